@@ -1,0 +1,110 @@
+"""The film: weighted samples -> pixels, frame-buffer formats, image files (OpenImageIO).
+
+Colours are linear floats.  8-bit files (PNG, PPM) store ``round(255 *
+clamp(c, 0, 1))`` with no transfer curve, as GzRender writes its frame
+buffer; EXR stores the linear floats.
+"""
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from castline.errors import CastlineError
+
+
+def resolve(colors, hit, background, pattern, shape):
+    """Blend weighted samples into pixels (a box filter over each pixel's samples).
+
+    Parameters
+    ----------
+    colors : (h, 3) float
+        Colours of the visible samples, in ``hit`` order.
+    hit : (n,) bool
+        ``n = k * height * width`` samples ordered (k, row, col).
+    background : (3,) float
+    pattern : SamplePattern
+    shape : (k, height, width)
+
+    Returns
+    -------
+    (height, width, 3) float32
+    """
+    k, height, width = shape
+    samples = np.empty((k * height * width, 3))
+    samples[:] = background
+    samples[hit] = colors
+    samples = samples.reshape(k, height, width, 3)
+    if k == 1:
+        return samples[0].astype(np.float32)
+    return np.tensordot(pattern.weights, samples, axes=1).astype(np.float32)
+
+
+@dataclass(frozen=True)
+class FrameBufferFormat:
+    """A frame-buffer layout: per-pixel colour storage plus a 32-bit z-buffer."""
+
+    name: str
+    description: str
+    color_bytes: int
+    depth_bytes: int = 4
+
+    def bytes_per_pixel(self):
+        return self.color_bytes + self.depth_bytes
+
+    def buffer_bytes(self, width, height):
+        return self.bytes_per_pixel() * width * height
+
+
+FRAME_BUFFER_FORMATS = (
+    FrameBufferFormat("rgba8", "8-bit RGBA + 32-bit Z", 4),
+    FrameBufferFormat("gz12", "GzRender 12-bit RGBA in 16-bit words + 32-bit Z", 8),
+    FrameBufferFormat("rgb32f", "float32 RGB + 32-bit Z", 12),
+)
+
+
+def to_gz12(image):
+    """GzRender's GzIntensity: ``ctoi(c) = (short)(c * 4095)`` per channel, (h, w, 3) -> uint16."""
+    return (np.clip(image, 0.0, 1.0) * 4095.0).astype(np.uint16)
+
+
+WRITERS = {".png": "uint8", ".ppm": "uint8", ".exr": "float", ".hdr": "float", ".tif": "float"}
+
+
+def write_image(path, image):
+    """Write an (h, w, 3) float image through OpenImageIO.
+
+    PNG and PPM get 8 bits per channel (clamped, no gamma); EXR, HDR and TIFF
+    get linear floats.
+    """
+    import OpenImageIO as oiio
+
+    path = Path(path)
+    suffix = path.suffix.lower()
+    if suffix not in WRITERS:
+        raise CastlineError(f"{path}: unsupported image format {suffix!r} (use {', '.join(WRITERS)})")
+    image = np.ascontiguousarray(image, dtype=np.float32)
+    if WRITERS[suffix] == "uint8":
+        pixels, fmt = np.round(np.clip(image, 0.0, 1.0) * 255.0).astype(np.uint8), oiio.UINT8
+    else:
+        pixels, fmt = image, oiio.FLOAT
+    path.parent.mkdir(parents=True, exist_ok=True)
+    out = oiio.ImageOutput.create(str(path))
+    if out is None:
+        raise CastlineError(f"{path}: OpenImageIO cannot write this file: {oiio.geterror()}")
+    spec = oiio.ImageSpec(image.shape[1], image.shape[0], image.shape[2], fmt)
+    if not out.open(str(path), spec) or not out.write_image(pixels):
+        message = out.geterror()
+        out.close()
+        raise CastlineError(f"{path}: cannot write image: {message}")
+    out.close()
+
+
+def read_image(path):
+    """Read an image as (h, w, c) float32 (8-bit files scaled to [0, 1])."""
+    import OpenImageIO as oiio
+
+    buf = oiio.ImageBuf(str(path))
+    if buf.has_error:
+        raise CastlineError(f"{path}: cannot read image: {buf.geterror()}")
+    return np.asarray(buf.get_pixels(oiio.FLOAT), dtype=np.float32)

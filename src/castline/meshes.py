@@ -1,0 +1,177 @@
+"""Triangle meshes: files through trimesh, trimesh primitives, GzRender ``.asc``.
+
+A :class:`Mesh` is in model space; the scene places it with its transform stack.
+"""
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from castline.errors import SceneError
+
+
+@dataclass(frozen=True)
+class Mesh:
+    """An indexed triangle mesh in model space.
+
+    Attributes
+    ----------
+    positions : (n, 3) float64
+    faces : (m, 3) int32
+        Vertex indices; the front side is where ``cross(p1 - p0, p2 - p0)`` points
+        (trimesh's outward normals, Mitsuba's front face).
+    normals : (n, 3) float64 or None
+        Unit vertex normals; None means flat (geometric normals).
+    uvs : (n, 2) float64 or None
+    source : str
+        Where the mesh came from, for error messages.
+    """
+
+    positions: np.ndarray
+    faces: np.ndarray
+    normals: np.ndarray | None
+    uvs: np.ndarray | None
+    source: str
+
+
+def checked_mesh(positions, faces, normals, uvs, *, source, field):
+    """Validate arrays and build a :class:`Mesh`; errors name ``source`` and ``field``."""
+    positions = np.ascontiguousarray(positions, dtype=np.float64)
+    faces = np.ascontiguousarray(faces, dtype=np.int64)
+    if positions.ndim != 2 or positions.shape[1] != 3 or len(positions) == 0:
+        raise SceneError(source, field, f"mesh has no vertices (shape {positions.shape})")
+    if faces.ndim != 2 or faces.shape[1] != 3 or len(faces) == 0:
+        raise SceneError(source, field, f"mesh has no triangles (faces shape {faces.shape})")
+    bad = ~np.isfinite(positions).all(axis=1)
+    if bad.any():
+        index = int(np.flatnonzero(bad)[0])
+        raise SceneError(source, field, f"vertex {index} is not finite: {positions[index].tolist()}")
+    if faces.min() < 0 or faces.max() >= len(positions):
+        raise SceneError(source, field, f"face index {int(faces.max())} out of range for {len(positions)} vertices")
+    if normals is not None:
+        normals = np.ascontiguousarray(normals, dtype=np.float64)
+        length = np.linalg.norm(normals, axis=1, keepdims=True)
+        if not np.isfinite(normals).all():
+            raise SceneError(source, field, "vertex normals contain non-finite values")
+        normals = np.divide(normals, length, out=np.zeros_like(normals), where=length > 0)
+    if uvs is not None:
+        uvs = np.ascontiguousarray(uvs, dtype=np.float64)
+        if not np.isfinite(uvs).all():
+            raise SceneError(source, field, "texture coordinates contain non-finite values")
+    return Mesh(positions, faces.astype(np.int32), normals, uvs, str(source))
+
+
+def read_asc(path, *, field="mesh"):
+    """Read the GzRender ``.asc`` format.
+
+    Each triangle is a line starting with ``triangle`` followed by three lines
+    ``x y z nx ny nz u v``.  CR, LF and CRLF line ends are accepted.
+    """
+    path = Path(path)
+    text = path.read_bytes().decode("utf-8", errors="replace")
+    lines = [line.split() for line in text.splitlines()]
+    lines = [tokens for tokens in lines if tokens]
+    rows = []
+    k = 0
+    while k < len(lines):
+        if lines[k][0].lower() != "triangle":
+            raise SceneError(path, field, f"line {k + 1}: expected 'triangle', found {' '.join(lines[k])!r}")
+        for vertex in lines[k + 1:k + 4]:
+            if len(vertex) != 8:
+                raise SceneError(path, field, f"vertex line {' '.join(vertex)!r} needs 8 numbers (x y z nx ny nz u v)")
+            try:
+                rows.append([float(value) for value in vertex])
+            except ValueError as error:
+                raise SceneError(path, field, f"vertex line {' '.join(vertex)!r}: {error}") from None
+        if len(lines[k + 1:k + 4]) != 3:
+            raise SceneError(path, field, "file ends inside a triangle")
+        k += 4
+    data = np.array(rows, dtype=np.float64).reshape(-1, 8)
+    faces = np.arange(len(data)).reshape(-1, 3)
+    return checked_mesh(data[:, :3], faces, data[:, 3:6], data[:, 6:8], source=path, field=field)
+
+
+def read_mesh_file(path, *, field="mesh"):
+    """Read OBJ, PLY, STL, glTF/GLB (trimesh) or ``.asc`` (GzRender)."""
+    path = Path(path)
+    if not path.is_file():
+        raise SceneError(path, field, "mesh file not found")
+    if path.suffix.lower() == ".asc":
+        return read_asc(path, field=field)
+    import trimesh
+
+    try:
+        loaded = trimesh.load(str(path), force="mesh", process=False)
+    except Exception as error:  # trimesh raises many types for unreadable files
+        raise SceneError(path, field, f"cannot read mesh: {error}") from None
+    return from_trimesh(loaded, source=path, field=field)
+
+
+def from_trimesh(mesh, *, source, field, smooth=True):
+    """Convert a ``trimesh.Trimesh``; vertex normals kept only if ``smooth``."""
+    uvs = getattr(mesh.visual, "uv", None)
+    if uvs is not None and len(uvs) != len(mesh.vertices):
+        uvs = None
+    normals = np.asarray(mesh.vertex_normals) if smooth and len(mesh.faces) else None
+    return checked_mesh(mesh.vertices, mesh.faces, normals, uvs, source=source, field=field)
+
+
+PRIMITIVE_PARAMETERS = {
+    "sphere": {"radius": 1.0, "subdivisions": 4},
+    "box": {"extents": [1.0, 1.0, 1.0]},
+    "cylinder": {"radius": 1.0, "height": 2.0, "sections": 64},
+    "cone": {"radius": 1.0, "height": 2.0, "sections": 64},
+    "capsule": {"radius": 1.0, "height": 1.0},
+    "torus": {"major_radius": 1.0, "minor_radius": 0.3},
+    "plane": {"size": [2.0, 2.0], "segments": 1},
+    "quad": {"size": [2.0, 2.0], "segments": 1},
+}
+
+
+def _grid(size, segments, *, normal_axis):
+    """A ``segments`` x ``segments`` grid of quads, two triangles each, centred at 0."""
+    n = segments + 1
+    a, b = np.meshgrid(np.linspace(-0.5, 0.5, n) * size[0], np.linspace(-0.5, 0.5, n) * size[1])
+    if normal_axis == "+y":  # floor in the xz-plane; counter-clockwise seen from +y
+        positions = np.stack([a.ravel(), np.zeros(a.size), b.ravel()], axis=1)
+        normal = [0.0, 1.0, 0.0]
+    else:  # wall in the xy-plane facing -z (towards the default camera)
+        positions = np.stack([a.ravel(), b.ravel(), np.zeros(a.size)], axis=1)
+        normal = [0.0, 0.0, -1.0]
+    idx = np.arange(n * n).reshape(n, n)
+    v00, v01, v10, v11 = idx[:-1, :-1], idx[:-1, 1:], idx[1:, :-1], idx[1:, 1:]
+    faces = np.concatenate([np.stack([v00, v10, v11], -1).reshape(-1, 3),
+                            np.stack([v00, v11, v01], -1).reshape(-1, 3)])
+    uvs = np.stack([(a.ravel() / size[0]) + 0.5, 0.5 - b.ravel() / size[1]], axis=1)
+    normals = np.tile(normal, (n * n, 1))
+    return positions, faces, normals, uvs
+
+
+def make_primitive(name, parameters, *, source, field):
+    """Build a primitive mesh; ``parameters`` override :data:`PRIMITIVE_PARAMETERS`."""
+    import trimesh
+
+    p = {**PRIMITIVE_PARAMETERS[name], **parameters}
+    if name in ("plane", "quad"):
+        positions, faces, normals, uvs = _grid(p["size"], int(p["segments"]),
+                                               normal_axis="+y" if name == "plane" else "-z")
+        return checked_mesh(positions, faces, normals, uvs, source=source, field=field)
+    if name == "sphere":
+        mesh = trimesh.creation.icosphere(subdivisions=int(p["subdivisions"]), radius=p["radius"])
+        # Exact sphere normals, not face averages.
+        return checked_mesh(mesh.vertices, mesh.faces, mesh.vertices / p["radius"], None,
+                            source=source, field=field)
+    if name == "box":
+        mesh = trimesh.creation.box(extents=p["extents"])
+        mesh.unmerge_vertices()  # one vertex per face corner: flat faces, sharp edges
+        return checked_mesh(mesh.vertices, mesh.faces, mesh.vertex_normals, None, source=source, field=field)
+    if name == "cylinder":
+        mesh = trimesh.creation.cylinder(radius=p["radius"], height=p["height"], sections=int(p["sections"]))
+    elif name == "cone":
+        mesh = trimesh.creation.cone(radius=p["radius"], height=p["height"], sections=int(p["sections"]))
+    elif name == "capsule":
+        mesh = trimesh.creation.capsule(radius=p["radius"], height=p["height"])
+    else:
+        mesh = trimesh.creation.torus(major_radius=p["major_radius"], minor_radius=p["minor_radius"])
+    return from_trimesh(mesh, source=source, field=field)

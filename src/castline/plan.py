@@ -1,0 +1,101 @@
+"""The render plan: which stages a scene needs, which it leaves out, and why.
+
+``render`` consults the plan; a stage the plan leaves out is not called at all.
+"""
+
+from dataclasses import dataclass
+
+from castline.film import FRAME_BUFFER_FORMATS
+
+
+@dataclass(frozen=True)
+class Stage:
+    name: str
+    runs: bool
+    why: str
+
+
+@dataclass(frozen=True)
+class Plan:
+    """Stages in execution order, plus the frame-buffer formats of the view."""
+
+    stages: tuple
+    width: int
+    height: int
+    samples_per_pixel: int
+
+    def runs(self, name):
+        return any(stage.name == name and stage.runs for stage in self.stages)
+
+    def format(self):
+        """Human-readable plan, as ``castline plan`` prints it."""
+        lines = ["stages:"]
+        width = max(len(s.name) for s in self.stages)
+        for stage in self.stages:
+            mark = "run " if stage.runs else "skip"
+            lines.append(f"  [{mark}] {stage.name:<{width}}  {stage.why}")
+        lines.append(f"frame buffer: {self.width} x {self.height} pixels, "
+                     f"{self.samples_per_pixel} sample(s) per pixel")
+        for fmt in FRAME_BUFFER_FORMATS:
+            size = fmt.buffer_bytes(self.width, self.height)
+            lines.append(f"  {fmt.name:<7} {fmt.description:<50} {fmt.bytes_per_pixel():>2} B/pixel "
+                         f"{size:>12,} B ({size / 2**20:.2f} MiB)")
+        return "\n".join(lines)
+
+
+PIPELINE_STAGES = {
+    "raycast": ("raycast",),
+    "scanline": ("rasterize",),
+    "lee": ("rasterize",),
+    "both": ("raycast", "rasterize", "difference"),
+}
+
+
+def build_plan(scene):
+    """Decide the stages of a render of ``scene``.
+
+    Returns
+    -------
+    Plan
+    """
+    render = scene.render
+    pattern = render.pattern
+    modes = {scene.materials[o.material].shading for o in scene.objects}
+    closed = [o.name for o in scene.objects if o.closed]
+    wanted = PIPELINE_STAGES[render.pipeline]
+    raster_kind = "scan-line" if render.pipeline == "scanline" else "LEE"
+    stages = [
+        Stage("raycast", "raycast" in wanted,
+              "Embree primary rays from the inverted camera matrices" if "raycast" in wanted
+              else f"pipeline is {render.pipeline!r}"),
+        Stage("rasterize", "rasterize" in wanted,
+              f"{raster_kind} traversal, fixed-point edges, top-left rule, z-buffer" if "rasterize" in wanted
+              else f"pipeline is {render.pipeline!r}"),
+        Stage("back-face culling", "rasterize" in wanted and bool(closed),
+              f"closed objects: {', '.join(closed)}" if closed else "no object is declared closed"),
+        Stage("screen-linear weights", render.interpolation == "screen",
+              "interpolation = 'screen' (classic Gouraud)" if render.interpolation == "screen"
+              else "interpolation is perspective-correct: barycentrics used as they are"),
+        Stage("flat shading (per face)", "flat" in modes, _who(scene, "flat")),
+        Stage("gouraud shading (per corner)", "gouraud" in modes, _who(scene, "gouraud")),
+        Stage("phong shading (per sample)", "phong" in modes, _who(scene, "phong")),
+        Stage("directional lights", bool(scene.lights),
+              f"{len(scene.lights)} light(s), lighting in {render.lighting_space} space" if scene.lights
+              else "the scene has no directional light"),
+        Stage("ambient term", scene.ambient is not None,
+              "one ambient light" if scene.ambient is not None else "the scene has no ambient light"),
+        Stage("textures", False, "no material has a texture"),
+        Stage("shadow rays", False, "the classic model has no shadows"),
+        Stage("resolve", pattern.count > 1,
+              f"{pattern.count} samples per pixel ({pattern.name}), weighted box filter" if pattern.count > 1
+              else "1 sample per pixel: samples are the pixels"),
+        Stage("difference", "difference" in wanted,
+              "compare the two pipelines' samples and images" if "difference" in wanted
+              else "only one pipeline runs"),
+    ]
+    return Plan(tuple(stages), scene.camera.width, scene.camera.height, pattern.count)
+
+
+def _who(scene, mode):
+    names = [o.name for o in scene.objects if scene.materials[o.material].shading == mode]
+    return f"objects: {', '.join(names)}" if names else f"no material uses {mode} shading"

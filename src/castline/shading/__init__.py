@@ -1,0 +1,1 @@
+"""The shading library both pipelines share: interpolation, lights, the classic model."""

@@ -1,0 +1,46 @@
+"""The SurfaceSamples record: what visibility hands to shading, from either pipeline.
+
+Everything after this record (shading, film, output) is shared, so a difference
+between the two pipelines' images is a difference in these arrays.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass
+class SurfaceSamples:
+    """Per-sample visibility results for ``n = k * height * width`` samples.
+
+    Samples are ordered ``(k, row, col)`` and flattened.
+
+    Attributes
+    ----------
+    shape : tuple (k, height, width)
+    hit : (n,) bool
+    object_id : (n,) int32
+        Index into ``Scene.objects``; -1 where nothing was hit.
+    prim_id : (n,) int32
+        Triangle index within the object's mesh; -1 where nothing was hit.
+    bary : (n, 3) float64
+        Perspective-correct barycentrics of the hit point with respect to the
+        triangle's vertices (``p = b0 v0 + b1 v1 + b2 v2``); 0 on a miss.
+    screen_z : (n,) int32 or float32
+        Screen-space depth in the camera's ``depth`` format (int32 in
+        [0, MAXINT] or float32 of the same value); MAXINT on a miss.
+    world_position : (n, 3) float64
+        Hit point rebuilt from the barycentrics and the world-space vertices.
+    """
+
+    shape: tuple
+    hit: np.ndarray
+    object_id: np.ndarray
+    prim_id: np.ndarray
+    bary: np.ndarray
+    screen_z: np.ndarray
+    world_position: np.ndarray
+
+    @property
+    def count(self):
+        return int(np.prod(self.shape))
