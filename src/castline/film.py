@@ -13,16 +13,13 @@ import numpy as np
 from castline.errors import CastlineError
 
 
-def resolve(colors, hit, background, pattern, shape):
+def resolve(sample_colors, pattern, shape):
     """Blend weighted samples into pixels (a box filter over each pixel's samples).
 
     Parameters
     ----------
-    colors : (h, 3) float
-        Colours of the visible samples, in ``hit`` order.
-    hit : (n,) bool
-        ``n = k * height * width`` samples ordered (k, row, col).
-    background : (3,) float
+    sample_colors : (n, 3) float
+        ``n = k * height * width`` sample colours ordered (k, row, col).
     pattern : SamplePattern
     shape : (k, height, width)
 
@@ -31,10 +28,7 @@ def resolve(colors, hit, background, pattern, shape):
     (height, width, 3) float32
     """
     k, height, width = shape
-    samples = np.empty((k * height * width, 3))
-    samples[:] = background
-    samples[hit] = colors
-    samples = samples.reshape(k, height, width, 3)
+    samples = sample_colors.reshape(k, height, width, 3)
     if k == 1:
         return samples[0].astype(np.float32)
     return np.tensordot(pattern.weights, samples, axes=1).astype(np.float32)

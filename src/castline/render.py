@@ -10,7 +10,6 @@ from castline.film import resolve
 from castline.plan import build_plan
 from castline.sampling import sample_positions
 from castline.shading.classic import shade_classic
-from castline.shading.interpolate import attribute_weights
 from castline.world import build_world
 
 
@@ -35,7 +34,28 @@ class RenderResult:
     timings: dict = field(default_factory=dict)
 
 
-def visibility(scene, world, pipeline, *, progress=None):
+class Prepared:
+    """Per-scene work that does not depend on the frame: world geometry and accelerators.
+
+    Built once and reused across frames (benchmarks, sweeps); the Embree BVH
+    is built on first use, so the rasterizer never pays for it.
+    """
+
+    def __init__(self, scene):
+        self.scene = scene
+        self.world = build_world(scene)
+        self._embree = None
+
+    @property
+    def embree(self):
+        if self._embree is None:
+            from castline.raycast.embree import EmbreeWorld
+
+            self._embree = EmbreeWorld(self.world)
+        return self._embree
+
+
+def visibility(scene, prepared, pipeline, *, progress=None):
     """SurfaceSamples of ``scene`` from one pipeline ("raycast", "scanline" or "lee")."""
     camera = scene.camera
     pattern = scene.render.pattern
@@ -44,20 +64,20 @@ def visibility(scene, world, pipeline, *, progress=None):
     if pipeline == "raycast":
         from castline.raycast import trace_primary
 
-        return trace_primary(world, camera, positions, shape, threads=scene.render.threads, progress=progress)
+        return trace_primary(prepared.world, camera, positions, shape, threads=scene.render.threads,
+                             progress=progress, embree=prepared.embree)
     raise CastlineError(f"pipeline {pipeline!r} is not available")
 
 
 def shade_and_resolve(scene, world, samples):
-    """The shared back end: interpolate, shade the visible samples, resolve pixels."""
-    face = world.global_face(samples.object_id[samples.hit], samples.prim_id[samples.hit])
-    weights = attribute_weights(samples.bary[samples.hit], face, world, scene.camera,
-                                scene.render.interpolation)
-    colors = shade_classic(scene, world, samples, face, weights)
-    return resolve(colors, samples.hit, scene.render.background, scene.render.pattern, samples.shape)
+    """The shared back end: shade the visible samples, then resolve pixels."""
+    colors = np.empty((samples.count, 3))
+    colors[:] = scene.render.background
+    shade_classic(scene, world, samples, colors)
+    return resolve(colors, scene.render.pattern, samples.shape)
 
 
-def render(scene, *, pipeline=None, progress=None, world=None):
+def render(scene, *, pipeline=None, progress=None, prepared=None):
     """Render ``scene`` with one pipeline.
 
     Parameters
@@ -67,8 +87,9 @@ def render(scene, *, pipeline=None, progress=None, world=None):
         Overrides ``scene.render.pipeline`` ("raycast", "scanline", "lee").
     progress : callable(int) or None
         Receives the number of samples finished, for progress bars.
-    world : WorldMesh, optional
-        Reuse prepared world geometry.
+    prepared : Prepared, optional
+        Reuse the scene's world geometry and acceleration structures; their
+        build time is then left out of ``timings``.
 
     Returns
     -------
@@ -80,12 +101,15 @@ def render(scene, *, pipeline=None, progress=None, world=None):
     plan = build_plan(scene.with_overrides(pipeline=pipeline))
     timings = {}
     start = time.perf_counter()
-    world = world or build_world(scene)
-    timings["setup"] = time.perf_counter() - start
+    if prepared is None:
+        prepared = Prepared(scene)
+        if pipeline == "raycast":
+            prepared.embree  # noqa: B018 -- build the BVH inside the setup timing
+        timings["setup"] = time.perf_counter() - start
     start = time.perf_counter()
-    samples = visibility(scene, world, pipeline, progress=progress)
+    samples = visibility(scene, prepared, pipeline, progress=progress)
     timings["visibility"] = time.perf_counter() - start
     start = time.perf_counter()
-    image = shade_and_resolve(scene, world, samples)
+    image = shade_and_resolve(scene, prepared.world, samples)
     timings["shade+resolve"] = time.perf_counter() - start
     return RenderResult(image, samples, pipeline, plan, timings)

@@ -23,18 +23,8 @@ class EmbreeWorld:
         # Commit now (embreex commits lazily on the first run).
         self.scene.run(np.zeros((1, 3), np.float32), np.array([[0, 0, 1]], np.float32), output=1)
 
-    def intersect(self, origins, directions, *, threads=0, chunk=1 << 17, progress=None):
-        """First hits of rays, split over ``threads`` Python threads (Embree drops the GIL).
-
-        Parameters
-        ----------
-        origins, directions : (n, 3) float32
-        threads : int
-            0 means one per core.
-        chunk : int
-            Rays per task (also the progress granularity).
-        progress : callable(int) or None
-            Called with the number of rays finished by each task.
+    def intersect(self, origins, directions):
+        """First hits of (n, 3) float32 rays on the calling thread.
 
         Returns
         -------
@@ -43,27 +33,29 @@ class EmbreeWorld:
         u, v : (n,) float32
             Embree's barycentrics: ``p = (1 - u - v) v0 + u v1 + v v2``.
         """
-        n = len(origins)
-        geom_id = np.empty(n, np.int32)
-        prim_id = np.empty(n, np.int32)
-        u = np.empty(n, np.float32)
-        v = np.empty(n, np.float32)
-        threads = threads or os.cpu_count() or 1
+        out = self.scene.run(origins, directions, output=1)
+        return out["geomID"], out["primID"], out["u"], out["v"]
 
-        def run(lo):
-            hi = min(lo + chunk, n)
-            out = self.scene.run(origins[lo:hi], directions[lo:hi], output=1)
-            geom_id[lo:hi], prim_id[lo:hi] = out["geomID"], out["primID"]
-            u[lo:hi], v[lo:hi] = out["u"], out["v"]
-            return hi - lo
 
-        starts = range(0, n, chunk)
-        if threads == 1:
-            done = map(run, starts)
-            for count in done:
-                progress and progress(count)
-        else:
-            with ThreadPoolExecutor(threads) as pool:
-                for count in pool.map(run, starts):
-                    progress and progress(count)
-        return geom_id, prim_id, u, v
+def run_chunks(task, n, *, threads=0, chunk=1 << 16, progress=None):
+    """Call ``task(lo, hi)`` over ``[0, n)`` in chunks on ``threads`` Python threads.
+
+    Embree and castline's nogil kernels release the GIL, so chunks run in
+    parallel.  Each chunk writes only its own slice: results do not depend on
+    the thread count.  ``progress(count)`` is called as chunks finish.
+    """
+    threads = threads or os.cpu_count() or 1
+    starts = range(0, n, chunk)
+
+    def run(lo):
+        hi = min(lo + chunk, n)
+        task(lo, hi)
+        return hi - lo
+
+    if threads == 1:
+        for count in map(run, starts):
+            progress and progress(count)
+        return
+    with ThreadPoolExecutor(threads) as pool:
+        for count in pool.map(run, starts):
+            progress and progress(count)

@@ -3,12 +3,15 @@
 import numpy as np
 
 from castline.camera import MAXINT
-from castline.depth import screen_depth, to_depth_format
-from castline.raycast.embree import EmbreeWorld
+from castline.raycast import _kernels
+from castline.raycast.embree import EmbreeWorld, run_chunks
 from castline.surface import SurfaceSamples
 
+# Rays aim from their near-plane point (z_ndc = 0) at their point at z_ndc = 1/2.
+AIM_DEPTH = MAXINT / 2.0
 
-def camera_rays(camera, positions):
+
+def camera_rays(camera, positions, *, dtype=np.float64):
     """World-space rays through screen positions.
 
     Each ray runs from the screen point's preimage on the near plane
@@ -23,24 +26,15 @@ def camera_rays(camera, positions):
 
     Returns
     -------
-    origins : (n, 3) float64
+    origins : (n, 3)
         On the near plane.
-    directions : (n, 3) float64
+    directions : (n, 3)
         Unit vectors.
     """
-    world_from_screen = camera.screen_from_world.inverse
-    n = len(positions)
-    near = np.empty((n, 4))
-    near[:, :2] = positions
-    near[:, 2] = 0.0
-    near[:, 3] = 1.0
-    far = near.copy()
-    far[:, 2] = MAXINT / 2.0
-    near = near @ world_from_screen.T
-    far = far @ world_from_screen.T
-    origins = near[:, :3] / near[:, 3:4]
-    directions = far[:, :3] / far[:, 3:4] - origins
-    directions /= np.linalg.norm(directions, axis=1, keepdims=True)
+    positions = np.ascontiguousarray(positions, dtype=np.float64)
+    origins = np.empty((len(positions), 3), dtype)
+    directions = np.empty((len(positions), 3), dtype)
+    _kernels.generate_rays(positions, camera.screen_from_world.inverse, AIM_DEPTH, origins, directions)
     return origins, directions
 
 
@@ -54,36 +48,42 @@ def trace_primary(world, camera, positions, shape, *, threads=0, progress=None, 
     positions : (n, 2) float64
         Screen positions, ordered like ``shape`` = (k, height, width).
     threads : int
-        Python threads for Embree (0 = one per core).
+        Python threads (0 = one per core); the result does not depend on it.
     progress : callable(int) or None
     embree : EmbreeWorld, optional
         Reuse a built scene (benchmarks).
     """
     embree = embree or EmbreeWorld(world)
-    origins, directions = camera_rays(camera, positions)
-    geom_id, prim_id, u, v = embree.intersect(
-        origins.astype(np.float32), directions.astype(np.float32), threads=threads, progress=progress)
-    hit = geom_id >= 0
-    face = world.global_face(geom_id, prim_id)
-    bary = np.zeros((len(positions), 3))
-    bary[hit, 1] = u[hit]
-    bary[hit, 2] = v[hit]
-    bary[hit, 0] = 1.0 - bary[hit, 1] - bary[hit, 2]
-    corners = world.positions[world.faces[face[hit]]]          # (h, 3 vertices, 3)
-    world_position = np.zeros((len(positions), 3))
-    world_position[hit] = np.einsum("hi,hij->hj", bary[hit], corners)
-    z = np.full(len(positions), np.inf)
-    z[hit] = screen_depth(camera, world_position[hit])
-    visible = hit & (z < MAXINT)                               # beyond the far plane: a miss
-    bary[~visible] = 0.0
-    world_position[~visible] = 0.0
+    positions = np.ascontiguousarray(positions, dtype=np.float64)
+    n = len(positions)
+    world_from_screen = camera.screen_from_world.inverse
+    screen_from_world = camera.screen_from_world.matrix
+    int_depth = camera.depth == "int"
+    object_id = np.empty(n, np.int32)
+    prim_id = np.empty(n, np.int32)
+    bary = np.empty((n, 3))
+    world_position = np.empty((n, 3))
+    z_int = np.empty(n if int_depth else 0, np.int32)
+    z_float = np.empty(0 if int_depth else n, np.float32)
+
+    def task(lo, hi):
+        origins = np.empty((hi - lo, 3), np.float32)
+        directions = np.empty((hi - lo, 3), np.float32)
+        _kernels.generate_rays(positions[lo:hi], world_from_screen, AIM_DEPTH, origins, directions)
+        geom, prim, u, v = embree.intersect(origins, directions)
+        _kernels.rebuild_hits(geom, prim, u, v, world.face_offset, world.faces, world.positions,
+                              screen_from_world, MAXINT, int_depth, object_id[lo:hi], prim_id[lo:hi],
+                              bary[lo:hi], world_position[lo:hi],
+                              z_float[lo:hi] if not int_depth else z_float,
+                              z_int[lo:hi] if int_depth else z_int)
+
+    run_chunks(task, n, threads=threads, progress=progress)
     return SurfaceSamples(
         shape=shape,
-        hit=visible,
-        object_id=np.where(visible, geom_id, -1).astype(np.int32),
-        prim_id=np.where(visible, prim_id, -1).astype(np.int32),
+        hit=object_id >= 0,
+        object_id=object_id,
+        prim_id=prim_id,
         bary=bary,
-        screen_z=to_depth_format(z, camera.depth),
+        screen_z=z_int if int_depth else z_float,
         world_position=world_position,
     )
-

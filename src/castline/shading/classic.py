@@ -2,98 +2,108 @@
 
 * flat: one colour per face, shaded at the face centroid with the geometric
   normal (turned to the side of the vertex normals when the mesh has them);
-* gouraud: shaded at each face corner with the vertex normal, colours
-  interpolated per sample;
+* gouraud: shaded at each face corner with the vertex normal (the geometric
+  normal for meshes without normals), colours interpolated per sample;
 * phong: normals interpolated and shaded per sample.
 
-Only the faces, corners or samples that are actually visible are shaded.
+Only faces that some sample sees are shaded in flat and Gouraud modes, and
+only objects of a mode run that mode's kernel.
 """
 
 import numpy as np
 
 from castline.shading import _kernels
-from castline.shading.interpolate import interpolate, interpolate_normals
+from castline.shading.interpolate import clip_w
 from castline.shading.lights import frames_for_objects
 
-
-def _material_table(scene):
-    names = list(scene.materials)
-    ms = [scene.materials[n] for n in names]
-    return {
-        "ka": np.array([m.ka for m in ms]), "kd": np.array([m.kd for m in ms]),
-        "ks": np.array([m.ks for m in ms]), "spec": np.array([m.spec for m in ms], dtype=np.float64),
-        "eye_constant": np.array([m.eye == "constant" for m in ms]),
-        "object_material": np.array([names.index(o.material) for o in scene.objects], dtype=np.int32),
-    }
+MODES = {"flat": 0, "gouraud": 1, "phong": 2}
 
 
-def _shade(frame, table, points, normals, material):
-    out = np.empty((len(points), 3))
-    _kernels.classic_model(
-        np.ascontiguousarray(frame.points(points)), np.ascontiguousarray(frame.normals(normals)),
-        material, table["ka"], table["kd"], table["ks"], table["spec"], table["eye_constant"],
-        frame.eye_point, frame.eye_direction, frame.light_dirs, frame.light_colors, frame.ambient, out)
-    return out
+class ShadingTables:
+    """The scene's materials, lights and lighting frames as flat arrays for the kernels."""
+
+    def __init__(self, scene):
+        names = list(scene.materials)
+        self.materials = np.array([
+            [*m.ka, *m.kd, *m.ks, m.spec, float(m.eye == "constant")]
+            for m in (scene.materials[n] for n in names)])
+        frames = frames_for_objects(scene)
+        self.objects = np.array([[names.index(o.material), *f.eye_point, *f.eye_direction]
+                                 for o, f in zip(scene.objects, frames)])
+        self.space_from_world = np.stack([f.space_from_world.matrix for f in frames])
+        self.normal_matrix = np.stack([f.space_from_world.normal_matrix() for f in frames])
+        n_lights = len(scene.lights)
+        self.light_dirs = np.stack([f.light_dirs.reshape(n_lights, 3) for f in frames])
+        self.light_colors = frames[0].light_colors.reshape(n_lights, 3)
+        self.ambient = frames[0].ambient
+        self.object_mode = np.array([MODES[scene.materials[o.material].shading] for o in scene.objects],
+                                    dtype=np.int32)
+
+    def args(self):
+        return (self.materials, self.objects, self.space_from_world, self.normal_matrix,
+                self.light_dirs, self.light_colors, self.ambient)
 
 
-def shade_classic(scene, world, samples, face, weights, *, frames=None):
-    """Colours of the visible samples.
+def shade_classic(scene, world, samples, out):
+    """Write the colour of every visible sample into ``out``.
 
     Parameters
     ----------
     scene : Scene
     world : WorldMesh
     samples : SurfaceSamples
-    face : (h,) int64
-        Global face of each *visible* sample (``samples.hit`` order).
-    weights : (h, 3) float64
-        Attribute weights of those samples (see ``attribute_weights``).
-    frames : list of LightingFrame, optional
-        Per object; computed from the scene when omitted.
-
-    Returns
-    -------
-    (h, 3) float64 colours in [0, 1].
+    out : (n, 3) float64
+        Sample colours; rows of misses are left as they are (the background).
     """
-    frames = frames or frames_for_objects(scene)
-    table = _material_table(scene)
-    object_id = samples.object_id[samples.hit]
-    points = samples.world_position[samples.hit]
-    colors = np.zeros((len(face), 3))
-    shading_of_object = [scene.materials[o.material].shading for o in scene.objects]
-    # Objects sharing a lighting frame and a shading mode are shaded in one call.
-    groups = {}
-    for k, mode in enumerate(shading_of_object):
-        groups.setdefault((id(frames[k]), mode), []).append(k)
-    for (_, mode), members in groups.items():
-        select = np.isin(object_id, members)
-        if not select.any():
-            continue
-        frame = frames[members[0]]
-        f, w = face[select], weights[select]
-        material = table["object_material"][object_id[select]]
-        if mode == "phong":
-            normals = interpolate_normals(world, f, w)
-            colors[select] = _shade(frame, table, points[select], normals, material)
-        elif mode == "flat":
-            unique, inverse = np.unique(f, return_inverse=True)
-            centroid = world.positions[world.faces[unique]].mean(axis=1)
-            normal = world.face_normals[unique].copy()
-            vertex_mean = world.normals[world.faces[unique]].sum(axis=1)
-            flip = np.einsum("ij,ij->i", normal, vertex_mean) < 0
-            normal[flip] *= -1.0
-            face_material = table["object_material"][world.face_object[unique]]
-            colors[select] = _shade(frame, table, centroid, normal, face_material)[inverse]
-        else:  # gouraud: shade each visible face's three corners, blend per sample
-            unique, inverse = np.unique(f, return_inverse=True)
-            corner_vertex = world.faces[unique].ravel()
-            corner_normal = world.normals[corner_vertex]
-            has = world.has_normals[world.face_object[unique]]
-            missing = np.repeat(~has, 3)
-            corner_normal[missing] = np.repeat(world.face_normals[unique], 3, axis=0)[missing]
-            corner_material = np.repeat(table["object_material"][world.face_object[unique]], 3)
-            corner_color = _shade(frame, table, world.positions[corner_vertex], corner_normal,
-                                  corner_material)
-            local_faces = np.arange(3 * len(unique), dtype=np.int32).reshape(-1, 3)
-            colors[select] = interpolate(corner_color, local_faces, inverse, w)
+    tables = ShadingTables(scene)
+    screen = scene.render.interpolation == "screen"
+    w_vertex = clip_w(world, scene.camera) if screen else np.ones(1)
+    modes = set(tables.object_mode.tolist())
+    common = (samples.object_id, samples.prim_id, samples.bary)
+    if MODES["phong"] in modes:
+        _kernels.shade_phong_samples(*common, samples.world_position, tables.object_mode, world.face_offset,
+                                     world.faces, world.normals, world.face_normals, w_vertex, screen,
+                                     *tables.args(), out)
+    if modes - {MODES["phong"]}:
+        face_slot = np.full(len(world.faces), -1, np.int64)
+        corner_colors = []
+        for mode in sorted(modes - {MODES["phong"]}):
+            visible = _visible_faces(samples, tables, world, mode)
+            face_slot[visible] = np.arange(len(visible)) + sum(len(c) for c in corner_colors)
+            corner_colors.append(_flat_colors(world, tables, visible) if mode == MODES["flat"]
+                                 else _corner_colors(world, tables, visible))
+        _kernels.gather_face_colors(*common, tables.object_mode, world.face_offset, world.faces, w_vertex,
+                                    screen, face_slot, np.concatenate(corner_colors), out)
+
+
+def _visible_faces(samples, tables, world, mode):
+    marked = np.zeros(len(world.faces), np.bool_)
+    _kernels.mark_faces(samples.object_id, samples.prim_id, tables.object_mode, world.face_offset, mode, marked)
+    return np.flatnonzero(marked)
+
+
+def _shade(tables, points, normals, obj):
+    colors = np.empty((len(points), 3))
+    _kernels.shade_points(np.ascontiguousarray(points), np.ascontiguousarray(normals),
+                          np.ascontiguousarray(obj, np.int32), *tables.args(), colors)
     return colors
+
+
+def _flat_colors(world, tables, faces):
+    """(m, 3, 3): one colour per face at its centroid, repeated for the three corners."""
+    corners = world.faces[faces]
+    normal = world.face_normals[faces].copy()
+    flip = np.einsum("ij,ij->i", normal, world.normals[corners].sum(axis=1)) < 0
+    normal[flip] *= -1.0  # the geometric normal on the side of the vertex normals
+    colors = _shade(tables, world.positions[corners].mean(axis=1), normal, world.face_object[faces])
+    return np.repeat(colors[:, None, :], 3, axis=1)
+
+
+def _corner_colors(world, tables, faces):
+    """(m, 3, 3): each face corner shaded with its vertex normal (geometric if none)."""
+    corners = world.faces[faces].ravel()
+    normals = world.normals[corners]
+    missing = ~np.repeat(world.has_normals[world.face_object[faces]], 3)
+    normals[missing] = np.repeat(world.face_normals[faces], 3, axis=0)[missing]
+    obj = np.repeat(world.face_object[faces], 3)
+    return _shade(tables, world.positions[corners], normals, obj).reshape(-1, 3, 3)

@@ -1,8 +1,19 @@
-"""Attribute interpolation from barycentrics: the one copy both pipelines use."""
+"""Attribute interpolation from barycentrics: the one copy both pipelines use.
+
+The per-sample math lives in ``_kernels.vertex_weights`` and
+``_kernels.shading_normal`` (inlined into the shading kernels); these wrappers
+expose it for arrays.
+"""
 
 import numpy as np
 
 from castline.shading import _kernels
+
+
+def clip_w(world, camera):
+    """Clip-space w of every vertex (the perspective divisor): (V,) float64."""
+    ndc = camera.ndc_from_world.matrix
+    return world.positions @ ndc[3, :3] + ndc[3, 3]
 
 
 def attribute_weights(bary, face, world, camera, interpolation):
@@ -17,36 +28,24 @@ def attribute_weights(bary, face, world, camera, interpolation):
     world : WorldMesh
     camera : CameraModel
     interpolation : {"perspective", "screen"}
-        ``"screen"`` returns the screen-linear weights the classic Gouraud
-        interpolation uses: ``l_i = b_i w_i / sum_j b_j w_j`` with ``w`` the
-        clip-space w of each vertex (the inverse of the perspective divide).
+        ``"screen"`` gives the screen-linear weights of classic Gouraud
+        interpolation: ``l_i = b_i w_i / sum_j b_j w_j`` with ``w`` the clip
+        w of each vertex (undoing the perspective division).
 
     Returns
     -------
     (n, 3) float64
     """
     if interpolation == "perspective":
-        return bary
-    ndc = camera.ndc_from_world.matrix
-    w_vertex = world.positions @ ndc[3, :3] + ndc[3, 3]           # (V,)
-    w = w_vertex[world.faces[face]]                               # (n, 3)
-    weighted = bary * w
+        return np.asarray(bary, dtype=np.float64)
+    weighted = bary * clip_w(world, camera)[world.faces[face]]
     return weighted / weighted.sum(axis=1, keepdims=True)
 
 
 def interpolate(values, faces, face, weights):
-    """Blend per-vertex values: (V, d) -> (n, d) float64."""
+    """Blend per-vertex values: (V, d) values, (n,) faces, (n, 3) weights -> (n, d) float64."""
     values = np.ascontiguousarray(values, dtype=np.float64)
     out = np.empty((len(face), values.shape[1]))
     _kernels.interpolate_rows(values, faces, np.ascontiguousarray(face, np.int64),
                               np.ascontiguousarray(weights, np.float64), out)
-    return out
-
-
-def interpolate_normals(world, face, weights):
-    """Unit shading normals (n, 3), re-normalised, geometric normal where they cancel."""
-    out = np.empty((len(face), 3))
-    _kernels.shading_normals(world.normals, world.face_normals, world.faces,
-                             np.ascontiguousarray(face, np.int64),
-                             np.ascontiguousarray(weights, np.float64), out)
     return out

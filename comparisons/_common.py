@@ -1,0 +1,62 @@
+"""Helpers shared by the benchmark scripts: timing medians and the benchmark scenes."""
+
+import os
+import platform
+import statistics
+import textwrap
+import time
+from pathlib import Path
+
+from castline import load_scene
+
+
+def median_time(function, repeats):
+    """Median wall time of ``repeats`` calls of ``function()`` in seconds, and the last result."""
+    times = []
+    result = None
+    for _ in range(repeats):
+        start = time.perf_counter()
+        result = function()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times), result
+
+
+def machine_line():
+    return (f"machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores, "
+            f"Python {platform.python_version()}")
+
+
+def icosphere_scene(directory, *, subdivisions, size, radius=4.2, pipeline="raycast", shading="phong"):
+    """A classic-Phong icosphere with two lights filling most of a size x size frame."""
+    path = Path(directory) / f"icosphere{subdivisions}_{size}.toml"
+    path.write_text(textwrap.dedent(f"""
+        [camera]
+        position = [0, 0, -10]
+        look_at = [0, 0, 0]
+        fov = 40.0
+        width = {size}
+        height = {size}
+        [render]
+        pipeline = "{pipeline}"
+        lighting_space = "world"
+        [[lights]]
+        type = "directional"
+        direction = [-0.5, 0.6, -0.6]
+        color = [0.8, 0.7, 0.6]
+        [[lights]]
+        type = "directional"
+        direction = [0.7, 0.1, -0.7]
+        color = [0.3, 0.4, 0.7]
+        [[lights]]
+        type = "ambient"
+        color = [0.1, 0.1, 0.1]
+        [materials.m]
+        shading = "{shading}"
+        [[objects]]
+        primitive = "sphere"
+        radius = {radius}
+        subdivisions = {subdivisions}
+        material = "m"
+        closed = true
+        """))
+    return load_scene(path)

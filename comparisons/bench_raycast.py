@@ -1,0 +1,122 @@
+"""Benchmark: castline's ray-cast frame against bare embreex and Mitsuba 3.
+
+An icosphere(subdivisions=6) (81,920 triangles) fills most of a 1024x1024
+frame, classic Phong with two lights.  In the same run:
+
+* castline: the whole frame (ray generation, intersection on all cores,
+  shading, resolve);
+* (a) one ``embreex`` ``scene.run`` over the same rays on one thread;
+* (b) Mitsuba 3 (llvm_ad_rgb where usable, else scalar_rgb) rendering the same
+  view: diffuse BSDF, one directional light, ``direct`` integrator, 1 spp.
+
+Prints medians of several runs; first-call (compile) times separately.
+Run: ``python comparisons/bench_raycast.py [--repeats 7] [--size 1024]``.
+"""
+
+import argparse
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _common import icosphere_scene, machine_line, median_time  # noqa: E402
+
+from castline import render  # noqa: E402
+from castline.render import Prepared  # noqa: E402
+from castline.raycast import camera_rays  # noqa: E402
+from castline.raycast.embree import EmbreeWorld  # noqa: E402
+from castline.sampling import sample_positions  # noqa: E402
+
+
+def mitsuba_frame(scene, world):
+    """A callable rendering the same view in Mitsuba (camera per MITSUBA.md), and the variant."""
+    from castline.reference.mitsuba import load_mitsuba
+
+    mi, variant = load_mitsuba()
+    camera = scene.camera
+    d = -camera.eye_image[2]
+    to_world = camera.image_from_world.inverted()
+    eye = camera.eye_world
+    target = to_world.apply_points(np.array([[0.0, 0.0, 1.0]]))[0]
+    up = to_world.apply_vectors(np.array([[0.0, 1.0, 0.0]]))[0]
+    mesh = mi.Mesh("sphere", len(world.positions), len(world.faces), has_vertex_normals=True,
+                   props=mi.Properties())
+    params = mi.traverse(mesh)
+    params["vertex_positions"] = mi.Float(world.positions.astype(np.float32).ravel())
+    params["faces"] = mi.UInt32(world.faces.astype(np.uint32).ravel())
+    params["vertex_normals"] = mi.Float(world.normals.astype(np.float32).ravel())
+    params.update()
+    mi_scene = mi.load_dict({
+        "type": "scene",
+        "integrator": {"type": "direct"},
+        "sensor": {
+            "type": "perspective", "fov": float(scene.camera_settings["fov"]), "fov_axis": "x",
+            "near_clip": float(d), "far_clip": 1e4,
+            "to_world": mi.ScalarTransform4f().look_at(origin=eye.tolist(), target=target.tolist(),
+                                                        up=up.tolist()),
+            "sampler": {"type": "stratified", "sample_count": 1, "jitter": False},
+            "film": {"type": "hdrfilm", "width": camera.width, "height": camera.height,
+                     "rfilter": {"type": "box"}},
+        },
+        "sphere": mesh,
+        "light": {"type": "directional", "direction": (-scene.lights[0].direction).tolist(),
+                  "irradiance": {"type": "rgb", "value": (np.pi * scene.lights[0].color).tolist()}},
+    })
+
+    def frame():
+        image = mi.render(mi_scene, spp=1)
+        return np.array(image)
+
+    return frame, variant
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=7)
+    parser.add_argument("--size", type=int, default=1024)
+    parser.add_argument("--subdivisions", type=int, default=6)
+    args = parser.parse_args()
+    print(machine_line())
+    with tempfile.TemporaryDirectory() as tmp:
+        scene = icosphere_scene(tmp, subdivisions=args.subdivisions, size=args.size)
+    start = time.perf_counter()
+    prepared = Prepared(scene)
+    prepared.embree  # noqa: B018
+    print(f"castline setup (world geometry + Embree BVH, once per scene): {time.perf_counter() - start:.3f} s")
+    world = prepared.world
+    n_rays = args.size * args.size
+    print(f"scene: icosphere({args.subdivisions}), {len(world.faces):,} triangles, "
+          f"{args.size}x{args.size}, classic Phong, 2 directional lights + ambient")
+
+    start = time.perf_counter()
+    first = render(scene, prepared=prepared)
+    print(f"castline first frame (includes numba compile or cache load): {time.perf_counter() - start:.3f} s, "
+          f"{first.samples.hit.mean():.0%} of samples hit")
+    t_castline, result = median_time(lambda: render(scene, prepared=prepared), args.repeats)
+    stages = ", ".join(f"{k} {v * 1e3:.1f} ms" for k, v in result.timings.items())
+    print(f"castline frame            median {t_castline * 1e3:8.1f} ms  ({n_rays / t_castline / 1e6:5.1f} Mrays/s; "
+          f"last: {stages})")
+
+    camera = scene.camera
+    positions = sample_positions(scene.render.pattern, camera.width, camera.height, camera.pixel_center)
+    origins, directions = camera_rays(camera, positions.reshape(-1, 2))
+    origins, directions = origins.astype(np.float32), directions.astype(np.float32)
+    embree = EmbreeWorld(world)
+    t_embree, _ = median_time(lambda: embree.scene.run(origins, directions, output=1), args.repeats)
+    print(f"(a) embreex scene.run 1T  median {t_embree * 1e3:8.1f} ms  ({n_rays / t_embree / 1e6:5.1f} Mrays/s)")
+
+    frame, variant = mitsuba_frame(scene, world)
+    start = time.perf_counter()
+    frame()
+    print(f"(b) mitsuba {variant} first call (kernel compile): {time.perf_counter() - start:.3f} s")
+    t_mitsuba, _ = median_time(frame, args.repeats)
+    print(f"(b) mitsuba {variant:<12} median {t_mitsuba * 1e3:8.1f} ms  (diffuse, 1 directional, direct, 1 spp)")
+    print(f"ratio castline / (a) embreex 1T: {t_castline / t_embree:.2f}  (goal <= 1)")
+    print(f"ratio castline / (b) mitsuba:    {t_castline / t_mitsuba:.2f}  (goal <= 1.5)")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,74 @@
+"""numba kernels of the ray caster: ray generation and hit reconstruction.
+
+Serial and ``nogil``: each runs inside one of the Python worker threads that
+also call Embree, so a chunk of rays is generated, traced and rebuilt on one
+core while the other core works on the next chunk.
+"""
+
+import numpy as np
+
+from castline._numba import kernel
+
+
+@kernel
+def generate_rays(positions, world_from_screen, z_far, origins, directions):
+    """Rays through screen points from their preimages at z = 0 (near plane) and z = ``z_far``.
+
+    positions (n, 2) float64; world_from_screen (4, 4); origins, directions (n, 3) float32 out.
+    """
+    m = world_from_screen
+    for s in range(positions.shape[0]):
+        x, y = positions[s, 0], positions[s, 1]
+        # near point (x, y, 0, 1) and far point (x, y, z_far, 1) through the inverse matrix
+        w0 = m[3, 0] * x + m[3, 1] * y + m[3, 3]
+        w1 = w0 + m[3, 2] * z_far
+        bx = m[0, 0] * x + m[0, 1] * y + m[0, 3]
+        by = m[1, 0] * x + m[1, 1] * y + m[1, 3]
+        bz = m[2, 0] * x + m[2, 1] * y + m[2, 3]
+        ox, oy, oz = bx / w0, by / w0, bz / w0
+        dx = (bx + m[0, 2] * z_far) / w1 - ox
+        dy = (by + m[1, 2] * z_far) / w1 - oy
+        dz = (bz + m[2, 2] * z_far) / w1 - oz
+        length = np.sqrt(dx * dx + dy * dy + dz * dz)
+        origins[s, 0], origins[s, 1], origins[s, 2] = ox, oy, oz
+        directions[s, 0], directions[s, 1], directions[s, 2] = dx / length, dy / length, dz / length
+
+
+@kernel
+def rebuild_hits(geom_id, prim_id, u, v, face_offset, faces, vertices, screen_from_world, maxint,
+                 int_depth, object_id, prim_out, bary, world_position, z_float, z_int):
+    """Barycentrics, float64 hit points and screen depth from Embree's (geomID, primID, u, v).
+
+    A hit whose screen z is not below ``maxint`` (beyond the far plane) becomes a miss.
+    """
+    m = screen_from_world
+    for s in range(geom_id.shape[0]):
+        g = geom_id[s]
+        if g >= 0:
+            f = face_offset[g] + prim_id[s]
+            b1 = np.float64(u[s])
+            b2 = np.float64(v[s])
+            b0 = 1.0 - b1 - b2
+            px = b0 * vertices[faces[f, 0], 0] + b1 * vertices[faces[f, 1], 0] + b2 * vertices[faces[f, 2], 0]
+            py = b0 * vertices[faces[f, 0], 1] + b1 * vertices[faces[f, 1], 1] + b2 * vertices[faces[f, 2], 1]
+            pz = b0 * vertices[faces[f, 0], 2] + b1 * vertices[faces[f, 1], 2] + b2 * vertices[faces[f, 2], 2]
+            zs = (m[2, 0] * px + m[2, 1] * py + m[2, 2] * pz + m[2, 3]) / \
+                 (m[3, 0] * px + m[3, 1] * py + m[3, 2] * pz + m[3, 3])
+            if zs < maxint:
+                object_id[s] = g
+                prim_out[s] = prim_id[s]
+                bary[s, 0], bary[s, 1], bary[s, 2] = b0, b1, b2
+                world_position[s, 0], world_position[s, 1], world_position[s, 2] = px, py, pz
+                if int_depth:
+                    z_int[s] = np.int32(np.floor(zs))
+                else:
+                    z_float[s] = np.float32(zs)
+                continue
+        object_id[s] = -1
+        prim_out[s] = -1
+        bary[s, 0] = bary[s, 1] = bary[s, 2] = 0.0
+        world_position[s, 0] = world_position[s, 1] = world_position[s, 2] = 0.0
+        if int_depth:
+            z_int[s] = maxint
+        else:
+            z_float[s] = np.float32(maxint)

@@ -1,0 +1,1 @@
+"""Mitsuba 3 references (the only package that imports mitsuba)."""

@@ -1,0 +1,154 @@
+"""The shared matrices equal the note's formulas; rays invert them exactly."""
+
+import numpy as np
+import pytest
+
+from castline import camera as cam
+from castline.camera import MAXINT
+from castline.raycast import camera_rays, trace_primary
+from castline.sampling import make_pattern, sample_positions
+from castline.world import build_world
+from conftest import camera_toml
+
+
+def test_01_image_from_world_hand_computed_axis_camera():
+    x_iw = cam.image_from_world([0, 0, -10], [0, 0, 0], [0, 1, 0])
+    expected = np.array([[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 10], [0, 0, 0, 1.0]])
+    np.testing.assert_allclose(x_iw.matrix, expected, atol=1e-15)
+
+
+def test_02_image_from_world_hand_computed_side_camera():
+    # c = (10,0,0) looking at 0: Z = (-1,0,0), Y = (0,1,0), X = Y x Z = (0,0,1).
+    x_iw = cam.image_from_world([10, 0, 0], [0, 0, 0], [0, 1, 0])
+    expected = np.array([[0, 0, 1, 0], [0, 1, 0, 0], [-1, 0, 0, 10], [0, 0, 0, 1.0]])
+    np.testing.assert_allclose(x_iw.matrix, expected, atol=1e-15)
+    np.testing.assert_allclose(x_iw.matrix @ x_iw.inverse, np.eye(4), atol=1e-15)
+
+
+def test_03_up_is_orthogonalised():
+    x_iw = cam.image_from_world([0, 0, -10], [0, 0, 0], [0, 1, -5])
+    np.testing.assert_allclose(x_iw.matrix[1, :3], [0, 1, 0], atol=1e-15)
+
+
+def test_04_world_plus_x_lands_on_image_right():
+    camera = cam.make_camera([0, 0, -10], [0, 0, 0], [0, 1, 0], 40, 64, 64)
+    sx = camera.screen_from_world.apply_points(np.array([[1.0, 0, 0]]))[0, 0]
+    assert sx > 32
+
+
+def test_05_gz_perspective_matrix():
+    m = cam.ndc_from_image_gz(90.0, 1.0).matrix  # tan(45 deg) = 1 = 1/d
+    np.testing.assert_allclose(m, [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 1, 1]], atol=1e-15)
+    # x_ndc = X / (Z/d + 1), z_ndc = Z / (Z + d) with d = 1/tan(20 deg)
+    d = 1 / np.tan(np.radians(20))
+    t = cam.ndc_from_image_gz(40.0, 1.0)
+    p = t.apply_points(np.array([[2.0, -1.0, 3.0]]))[0]
+    np.testing.assert_allclose(p, [2 / (3 / d + 1), -1 / (3 / d + 1), 3 / (3 + d)], rtol=1e-14)
+
+
+def test_06_pinhole_depth_maps_near_to_0_far_to_1():
+    t = cam.ndc_from_image_pinhole(60.0, 1.0, 0.5, 20.0)
+    z = t.apply_points(np.array([[0, 0, 0.5], [0, 0, 20.0], [1, 1, 5.0]]))
+    np.testing.assert_allclose(z[:2, 2], [0, 1], atol=1e-15)
+    np.testing.assert_allclose(z[2, :2], [1 / (5 * np.tan(np.radians(30)))] * 2, rtol=1e-14)
+
+
+def test_07_screen_from_ndc_matrix():
+    m = cam.screen_from_ndc(256, 128).matrix
+    np.testing.assert_array_equal(m, [[128, 0, 0, 128], [0, -64, 0, 64], [0, 0, MAXINT, 0], [0, 0, 0, 1]])
+
+
+def test_08_rotations_follow_the_note():
+    for axis, v, expected in (("x", [0, 1, 0], [0, 0, 1]), ("y", [0, 0, 1], [1, 0, 0]), ("z", [1, 0, 0], [0, 1, 0])):
+        r = cam.rotation(axis, 90)
+        np.testing.assert_allclose(r.apply_vectors(np.array([v], float))[0], expected, atol=1e-15)
+
+
+def test_09_stack_order_is_gzpushmatrix():
+    # First pushed is leftmost: [translate, scale] scales the vertex first, then translates.
+    m = cam.compose_stack([cam.translation([1, 0, 0]), cam.scaling(2.0)])
+    np.testing.assert_allclose(m.apply_points(np.array([[1.0, 0, 0]]))[0], [3, 0, 0])
+    np.testing.assert_allclose(m.matrix @ m.inverse, np.eye(4), atol=1e-15)
+
+
+def test_10_normal_matrix_keeps_normals_perpendicular_under_nonuniform_scale():
+    m = cam.compose_stack([cam.rotation("z", 30), cam.scaling([3.0, 1.0, 0.5])])
+    normal = np.array([1.0, 1.0, 0.0]) / np.sqrt(2)
+    tangent = np.array([1.0, -1.0, 0.0])
+    n_world = m.normal_matrix() @ normal
+    t_world = m.apply_vectors(tangent[None])[0]
+    assert abs(np.dot(n_world, t_world)) < 1e-12
+    # The note's HW4 shortcut (rotation only, no scale) breaks perpendicularity here.
+    shortcut = cam.rotation("z", 30).apply_vectors(normal[None])[0]
+    assert abs(np.dot(shortcut, t_world)) / np.linalg.norm(t_world) > 0.1
+
+
+def test_11_up_parallel_is_an_error():
+    with pytest.raises(ValueError, match="parallel"):
+        cam.image_from_world([0, 0, -10], [0, 0, 0], [0, 0, 3])
+
+
+WALL = """
+[render]
+pipeline = "raycast"
+[materials.m]
+shading = "flat"
+[[objects]]
+primitive = "sphere"
+radius = 2.5
+subdivisions = 4
+material = "m"
+"""
+
+
+@pytest.mark.parametrize("projection", ["gz", "pinhole"])
+@pytest.mark.parametrize("pixel_center", ["integer", "half"])
+def test_12_ray_of_each_sample_crosses_the_near_plane_at_its_screen_position(scene_from, projection, pixel_center):
+    extra = "near = 2.0\nfar = 40.0" if projection == "pinhole" else ""
+    scene = scene_from(camera_toml(projection=projection, pixel_center=pixel_center, width=40, height=30,
+                                   extra=extra) + WALL)
+    camera = scene.camera
+    positions = sample_positions(make_pattern("grid", 4), 40, 30, pixel_center).reshape(-1, 2)
+    origins, directions = camera_rays(camera, positions)
+    screen = camera.screen_from_world.apply_points(origins)
+    np.testing.assert_allclose(screen[:, :2], positions, atol=1e-9)
+    np.testing.assert_allclose(screen[:, 2], 0.0, atol=1e-3)  # z_ndc = 0: the near plane
+    image = camera.image_from_world.apply_points(origins)
+    near = 2.0 if projection == "pinhole" else 0.0
+    np.testing.assert_allclose(image[:, 2], near, atol=1e-12)
+    # Hand formula for the pixel centre: x_ndc = 2 sx / W - 1, X = x_ndc * (Z tan(fov/2) + 1) (gz, Z=0)
+    # or x_ndc * near * tan(fov/2) (pinhole); Y likewise with the aspect ratio.
+    t = np.tan(np.radians(20.0))
+    scale = 1.0 if projection == "gz" else near * t
+    x_ndc = 2 * positions[:, 0] / 40 - 1
+    y_ndc = 1 - 2 * positions[:, 1] / 30
+    np.testing.assert_allclose(image[:, 0], x_ndc * scale, atol=1e-12)
+    np.testing.assert_allclose(image[:, 1], y_ndc * scale * 30 / 40, atol=1e-12)
+    # Every ray comes from the centre of projection.
+    eye = camera.eye_world
+    to_origin = origins - eye
+    cross = np.cross(to_origin / np.linalg.norm(to_origin, axis=1, keepdims=True), directions)
+    assert np.abs(cross).max() < 1e-12
+
+
+@pytest.mark.parametrize("projection", ["gz", "pinhole"])
+@pytest.mark.parametrize("pixel_center", ["integer", "half"])
+def test_13_project_then_cast_hits_the_point_again(scene_from, projection, pixel_center):
+    extra = "near = 2.0\nfar = 40.0" if projection == "pinhole" else ""
+    scene = scene_from(camera_toml(projection=projection, pixel_center=pixel_center, width=40, height=30,
+                                   extra=extra) + WALL)
+    camera = scene.camera
+    world = build_world(scene)
+    # Points on the visible side of the mesh: face centroids facing the eye.
+    centroids = world.positions[world.faces].mean(axis=1)
+    facing = np.einsum("ij,ij->i", world.face_normals, camera.eye_world - centroids) > 0.3
+    points = centroids[facing][::7]
+    screen = camera.screen_from_world.apply_points(points)
+    samples = trace_primary(world, camera, screen[:, :2], (1, 1, len(points)))
+    assert samples.hit.all()
+    scale = np.abs(points).max()
+    # float32 rays into Embree: hit points agree to a few float32 ulps of the scene scale.
+    np.testing.assert_allclose(samples.world_position, points, atol=64 * np.finfo(np.float32).eps * scale)
+    face = world.global_face(samples.object_id, samples.prim_id)
+    facing_index = np.flatnonzero(facing)[::7]
+    np.testing.assert_array_equal(face, facing_index)  # centroids lie far from any edge
