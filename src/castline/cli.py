@@ -18,6 +18,8 @@ def _parser():
     r = sub.add_parser("render", help="render a scene (default: the bundled default scene)")
     r.add_argument("scene", nargs="?", help="scene TOML file (default: the bundled default scene)")
     r.add_argument("--pipeline", choices=("raycast", "scanline", "lee", "both"))
+    r.add_argument("--raster", choices=("lee", "scanline"), default="lee",
+                   help="traversal used by --pipeline both (default lee)")
     r.add_argument("-o", "--output", help="output image (.png, .ppm, .exr); default out/<scene>-<pipeline>.png")
     r.add_argument("--width", type=int)
     r.add_argument("--height", type=int)
@@ -56,6 +58,8 @@ def _render(args):
 
     scene = _load(args)
     pipeline = scene.render.pipeline
+    if pipeline == "both":
+        return _render_both(scene, args)
     output = Path(args.output) if args.output else Path("out") / f"{Path(scene.source).stem}-{pipeline}.png"
     total = scene.render.pattern.count * scene.camera.width * scene.camera.height
     with _progress_bar(total, not args.no_progress) as bar:
@@ -66,6 +70,25 @@ def _render(args):
     print(f"{output}: {scene.camera.width}x{scene.camera.height}, {pipeline}, "
           f"{scene.render.pattern.count} spp, {hits} of {total} samples hit; "
           + ", ".join(f"{k} {v * 1e3:.1f} ms" for k, v in t.items()))
+
+
+def _render_both(scene, args):
+    """Both pipelines: three images (ray cast, rasterized, difference) and the statistics."""
+    from castline.compare import compare_pipelines
+    from castline.film import write_image
+
+    base = Path(args.output) if args.output else Path("out") / f"{Path(scene.source).stem}.png"
+    total = scene.render.pattern.count * scene.camera.width * scene.camera.height
+    with _progress_bar(total, not args.no_progress) as bar:
+        comparison = compare_pipelines(scene, raster=args.raster, progress=bar.update)
+    paths = {name: base.with_name(f"{base.stem}-{name}{base.suffix}") for name in ("raycast", args.raster, "diff")}
+    write_image(paths["raycast"], comparison.raycast.image)
+    write_image(paths[args.raster], comparison.raster.image)
+    # The difference image is scaled so its largest difference is white.
+    scale = 1.0 / comparison.max_difference if comparison.max_difference > 0 else 1.0
+    write_image(paths["diff"], comparison.difference * scale)
+    print(", ".join(str(p) for p in paths.values()))
+    print(comparison.summary())
 
 
 def _plan(args):

@@ -66,6 +66,11 @@ def visibility(scene, prepared, pipeline, *, progress=None):
 
         return trace_primary(prepared.world, camera, positions, shape, threads=scene.render.threads,
                              progress=progress, embree=prepared.embree)
+    if pipeline in ("scanline", "lee"):
+        from castline.raster import rasterize
+
+        closed = np.array([o.closed for o in scene.objects])
+        return rasterize(prepared.world, camera, pattern, closed, algorithm=pipeline)
     raise CastlineError(f"pipeline {pipeline!r} is not available")
 
 

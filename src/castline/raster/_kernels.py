@@ -1,0 +1,211 @@
+"""numba kernels of the rasterizer: binning, tile traversal (LEE or scan-line), sample rebuild.
+
+Coverage uses fixed-point screen coordinates (8 sub-pixel bits) and exact
+int64 edge functions ``E(P) = A Px + B Py + C`` with the top-left rule as a
+bias (0 on top/left edges, -1 elsewhere; inside when ``E + bias >= 0``).
+Geometry is shifted by each sample offset so samples sit on the integer grid.
+Depth and barycentrics come from float64 plane equations of the unsnapped
+corners, evaluated per sample (never accumulated).
+"""
+
+import numpy as np
+from numba import prange
+
+from castline._numba import kernel, parallel_kernel
+
+SUBPIXEL = 256  # 8 sub-pixel bits
+
+
+@kernel
+def _ceil_div(p, q):
+    """ceil(p / q) for int64 with q > 0."""
+    return -((-p) // q)
+
+
+@kernel
+def bin_triangles(fixed, width, height, tile, tiles_x, tiles_y, counts, items, fill):
+    """Count (``fill`` False) or list (``fill`` True) triangles per tile in submission order.
+
+    ``fixed`` is (T, k, 3, 2) int64; a triangle goes into every tile its
+    bounding box (over all sample offsets, clamped to the viewport) touches.
+    """
+    cursor = counts.copy() if fill else counts
+    for t in range(fixed.shape[0]):
+        xmin = ymin = np.int64(1) << 62
+        xmax = ymax = -(np.int64(1) << 62)
+        for s in range(fixed.shape[1]):
+            for v in range(3):
+                xmin = min(xmin, fixed[t, s, v, 0])
+                xmax = max(xmax, fixed[t, s, v, 0])
+                ymin = min(ymin, fixed[t, s, v, 1])
+                ymax = max(ymax, fixed[t, s, v, 1])
+        i0 = max(_ceil_div(xmin, SUBPIXEL), 0)
+        i1 = min(xmax // SUBPIXEL, width - 1)
+        j0 = max(_ceil_div(ymin, SUBPIXEL), 0)
+        j1 = min(ymax // SUBPIXEL, height - 1)
+        if i0 > i1 or j0 > j1:
+            continue
+        for ty in range(j0 // tile, j1 // tile + 1):
+            for tx in range(i0 // tile, i1 // tile + 1):
+                b = ty * tiles_x + tx
+                if fill:
+                    items[cursor[b]] = t
+                    cursor[b] += 1
+                else:
+                    counts[b] += 1
+
+
+@kernel
+def _edge(xa, ya, xb, yb):
+    """Coefficients and top-left bias of the oriented edge a -> b (interior: E >= 0)."""
+    a = ya - yb
+    b = xb - xa
+    c = -(a * xa + b * ya)
+    top_left = (yb < ya) or (yb == ya and xb > xa)  # left: going up; top: horizontal, going right
+    return a, b, c, 0 if top_left else -1
+
+
+@kernel
+def _depth_test(s, j, i, z, int_depth, zbuf_i, zbuf_f, tri_buf, t):
+    """The note's rule: write only if the new z is less (ties keep the first)."""
+    if int_depth:
+        zi = np.int32(np.floor(z)) if z < 2147483647.0 else np.int32(2147483647)
+        if zi < zbuf_i[s, j, i]:
+            zbuf_i[s, j, i] = zi
+            tri_buf[s, j, i] = t
+    else:
+        zf = np.float32(z)
+        if zf < zbuf_f[s, j, i]:
+            zbuf_f[s, j, i] = zf
+            tri_buf[s, j, i] = t
+
+
+@parallel_kernel
+def raster_tiles(fixed, cull, xy, zcorner, centres, tile_order, bin_start, bin_items, tiles_x, tile,
+                 width, height, scanline, int_depth, zbuf_i, zbuf_f, tri_buf):
+    """Traverse every tile's triangles in submission order; tiles run in parallel.
+
+    Each tile owns its pixels, so the z-buffer has no races and the result is
+    independent of the thread count.
+    """
+    for q in prange(tile_order.shape[0]):
+        b = tile_order[q]
+        tx0 = (b % tiles_x) * tile
+        ty0 = (b // tiles_x) * tile
+        tx1 = min(tx0 + tile, width) - 1
+        ty1 = min(ty0 + tile, height) - 1
+        for item in range(bin_start[b], bin_start[b + 1]):
+            t = bin_items[item]
+            # float depth plane of the unsnapped corners: z = z0 + gx (x - x0) + gy (y - y0)
+            x0, y0 = xy[t, 0, 0], xy[t, 0, 1]
+            dx1, dy1 = xy[t, 1, 0] - x0, xy[t, 1, 1] - y0
+            dx2, dy2 = xy[t, 2, 0] - x0, xy[t, 2, 1] - y0
+            det = dx1 * dy2 - dy1 * dx2
+            dz1, dz2 = zcorner[t, 1] - zcorner[t, 0], zcorner[t, 2] - zcorner[t, 0]
+            gx = (dz1 * dy2 - dz2 * dy1) / det if det != 0.0 else 0.0
+            gy = (dx1 * dz2 - dx2 * dz1) / det if det != 0.0 else 0.0
+            for s in range(fixed.shape[1]):
+                X0, Y0 = fixed[t, s, 0, 0], fixed[t, s, 0, 1]
+                X1, Y1 = fixed[t, s, 1, 0], fixed[t, s, 1, 1]
+                X2, Y2 = fixed[t, s, 2, 0], fixed[t, s, 2, 1]
+                area = (X1 - X0) * (Y2 - Y0) - (Y1 - Y0) * (X2 - X0)
+                if area == 0:
+                    continue  # degenerate after snapping: covers nothing
+                if area < 0:  # screen-clockwise = back-facing (see clip.py)
+                    if cull[t]:
+                        continue
+                    X1, Y1, X2, Y2 = X2, Y2, X1, Y1
+                i0 = max(_ceil_div(min(X0, X1, X2), SUBPIXEL), tx0)
+                i1 = min(max(X0, X1, X2) // SUBPIXEL, tx1)
+                j0 = max(_ceil_div(min(Y0, Y1, Y2), SUBPIXEL), ty0)
+                j1 = min(max(Y0, Y1, Y2) // SUBPIXEL, ty1)
+                if i0 > i1 or j0 > j1:
+                    continue
+                # Edge k is opposite corner k.
+                a0, b0, c0, k0 = _edge(X1, Y1, X2, Y2)
+                a1, b1, c1, k1 = _edge(X2, Y2, X0, Y0)
+                a2, b2, c2, k2 = _edge(X0, Y0, X1, Y1)
+                cx, cy = centres[s, 0], centres[s, 1]
+                if scanline:
+                    # Corners sorted by y; the long edge joins top and bottom (opposite the middle
+                    # corner); the short edge switches at the middle corner's row.
+                    ys = (Y0, Y1, Y2)
+                    top, mid, bottom = 0, 1, 2
+                    if ys[mid] < ys[top]:
+                        top, mid = mid, top
+                    if ys[bottom] < ys[mid]:
+                        mid, bottom = bottom, mid
+                    if ys[mid] < ys[top]:
+                        top, mid = mid, top
+                    y_mid = ys[mid]
+                for j in range(j0, j1 + 1):
+                    py = SUBPIXEL * j
+                    if scanline:
+                        lo, hi = i0, i1
+                        for e in range(3):
+                            # upper half: long edge + edge opposite the bottom corner; lower half:
+                            # long edge + edge opposite the top corner; at the middle row: all three
+                            if (py < y_mid and e == top) or (py > y_mid and e == bottom):
+                                continue
+                            ea, eb, ec, ek = (a0, b0, c0, k0) if e == 0 else ((a1, b1, c1, k1) if e == 1
+                                                                               else (a2, b2, c2, k2))
+                            rest = eb * py + ec + ek
+                            if ea > 0:
+                                lo = max(lo, _ceil_div(-rest, SUBPIXEL * ea))
+                            elif ea < 0:
+                                hi = min(hi, rest // (-SUBPIXEL * ea))
+                            elif rest < 0:
+                                hi = lo - 1
+                        for i in range(lo, hi + 1):
+                            z = zcorner[t, 0] + gx * (i + cx - x0) + gy * (j + cy - y0)
+                            _depth_test(s, j, i, z, int_depth, zbuf_i, zbuf_f, tri_buf, t)
+                    else:
+                        e0 = a0 * SUBPIXEL * i0 + b0 * py + c0 + k0
+                        e1 = a1 * SUBPIXEL * i0 + b1 * py + c1 + k1
+                        e2 = a2 * SUBPIXEL * i0 + b2 * py + c2 + k2
+                        for i in range(i0, i1 + 1):
+                            if e0 >= 0 and e1 >= 0 and e2 >= 0:
+                                z = zcorner[t, 0] + gx * (i + cx - x0) + gy * (j + cy - y0)
+                                _depth_test(s, j, i, z, int_depth, zbuf_i, zbuf_f, tri_buf, t)
+                            e0 += SUBPIXEL * a0
+                            e1 += SUBPIXEL * a1
+                            e2 += SUBPIXEL * a2
+
+
+@parallel_kernel
+def rebuild_samples(tri_buf, xy, inv_w, corner_bary, face, face_object, face_offset, centres,
+                    object_id, prim_id, bary):
+    """Per sample: object, primitive and perspective-correct source barycentrics.
+
+    Screen-linear weights l come from the float corners; ``b ~ l_i / w_i``
+    normalised gives the perspective-correct blend of the corners'
+    source barycentrics.
+    """
+    k, height, width = tri_buf.shape
+    for r in prange(k * height):
+        s = r // height
+        j = r % height
+        py = j + centres[s, 1]
+        for i in range(width):
+            n = r * width + i
+            t = tri_buf[s, j, i]
+            if t < 0:
+                object_id[n] = -1
+                prim_id[n] = -1
+                bary[n, 0] = bary[n, 1] = bary[n, 2] = 0.0
+                continue
+            px = i + centres[s, 0]
+            xa, ya = xy[t, 0, 0] - px, xy[t, 0, 1] - py
+            xb, yb = xy[t, 1, 0] - px, xy[t, 1, 1] - py
+            xc, yc = xy[t, 2, 0] - px, xy[t, 2, 1] - py
+            l0 = (xb * yc - yb * xc) * inv_w[t, 0]
+            l1 = (xc * ya - yc * xa) * inv_w[t, 1]
+            l2 = (xa * yb - ya * xb) * inv_w[t, 2]
+            total = l0 + l1 + l2
+            l0, l1, l2 = l0 / total, l1 / total, l2 / total
+            for c in range(3):
+                bary[n, c] = l0 * corner_bary[t, 0, c] + l1 * corner_bary[t, 1, c] + l2 * corner_bary[t, 2, c]
+            f = face[t]
+            o = face_object[f]
+            object_id[n] = o
+            prim_id[n] = f - face_offset[o]

@@ -1,0 +1,86 @@
+"""The rasterizer front end: vertex stage -> fixed point -> tile bins -> traversal -> samples."""
+
+import numba
+import numpy as np
+
+from castline.camera import MAXINT
+from castline.raster import _kernels
+from castline.raster.clip import vertex_stage
+from castline.sampling import sample_positions
+from castline.shading.interpolate import interpolate
+from castline.surface import SurfaceSamples
+
+TILE = 64
+
+
+def sample_centres(camera, pattern):
+    """(k, 2) screen offset of sample ``s`` from the integer pixel grid (centre rule + pattern)."""
+    return sample_positions(pattern, 1, 1, camera.pixel_center)[:, 0, 0, :]
+
+
+def snap(xy, centres):
+    """Fixed-point corners per sample offset: (T, 3, 2) float, (k, 2) -> (T, k, 3, 2) int64.
+
+    Shifting the geometry by ``-centre`` puts the samples of offset ``s`` on
+    the integer pixel grid; ``round`` to 1/256 pixel is the D3D11 snapping.
+    """
+    shifted = xy[:, None, :, :] - centres[None, :, None, :]
+    return np.rint(shifted * _kernels.SUBPIXEL).astype(np.int64)
+
+
+def rasterize(world, camera, pattern, closed, *, algorithm="lee", triangles=None):
+    """Visibility by rasterization: the :class:`SurfaceSamples` of every sample.
+
+    Parameters
+    ----------
+    world : WorldMesh
+    camera : CameraModel
+    pattern : SamplePattern
+    closed : (O,) bool
+        Objects whose back faces may be culled.
+    algorithm : {"lee", "scanline"}
+        Linear edge equations over the bounding box, or spans between the
+        long and short edges; both cover exactly the same samples.
+    triangles : ScreenTriangles, optional
+        A vertex-stage result to reuse.
+
+    Returns
+    -------
+    SurfaceSamples
+    """
+    tris = triangles if triangles is not None else vertex_stage(world, camera, closed)
+    centres = sample_centres(camera, pattern)
+    k, height, width = pattern.count, camera.height, camera.width
+    fixed = snap(tris.xy, centres)
+    tiles_x, tiles_y = -(-width // TILE), -(-height // TILE)
+    counts = np.zeros(tiles_x * tiles_y, np.int64)
+    _kernels.bin_triangles(fixed, width, height, TILE, tiles_x, tiles_y, counts, np.empty(0, np.int64), False)
+    bin_start = np.concatenate([[0], np.cumsum(counts)])
+    items = np.empty(bin_start[-1], np.int64)
+    _kernels.bin_triangles(fixed, width, height, TILE, tiles_x, tiles_y, bin_start[:-1].copy(), items, True)
+    tile_order = np.argsort(-counts, kind="stable")  # busiest tiles first: better load balance
+    int_depth = camera.depth == "int"
+    zbuf_i = np.full((k, height, width) if int_depth else (1, 1, 1), MAXINT, np.int32)
+    zbuf_f = np.full((1, 1, 1) if int_depth else (k, height, width), MAXINT, np.float32)
+    tri_buf = np.full((k, height, width), -1, np.int64)
+    previous = numba.get_parallel_chunksize()
+    numba.set_parallel_chunksize(1)  # tiles are handed out one at a time
+    try:
+        _kernels.raster_tiles(fixed, tris.cull, tris.xy, tris.z, centres, tile_order, bin_start, items,
+                              tiles_x, TILE, width, height, algorithm == "scanline", int_depth,
+                              zbuf_i, zbuf_f, tri_buf)
+    finally:
+        numba.set_parallel_chunksize(previous)
+    n = k * height * width
+    object_id = np.empty(n, np.int32)
+    prim_id = np.empty(n, np.int32)
+    bary = np.empty((n, 3))
+    _kernels.rebuild_samples(tri_buf, tris.xy, tris.inv_w, tris.corner_bary, tris.face, world.face_object,
+                             world.face_offset, centres, object_id, prim_id, bary)
+    hit = object_id >= 0
+    face = np.where(hit, world.face_offset[np.maximum(object_id, 0)] + prim_id, 0)
+    world_position = interpolate(world.positions, world.faces, face, bary)
+    world_position[~hit] = 0.0
+    return SurfaceSamples(
+        shape=(k, height, width), hit=hit, object_id=object_id, prim_id=prim_id, bary=bary,
+        screen_z=(zbuf_i if int_depth else zbuf_f).reshape(-1), world_position=world_position)
