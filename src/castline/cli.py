@@ -24,6 +24,8 @@ def _parser():
     r.add_argument("--width", type=int)
     r.add_argument("--height", type=int)
     r.add_argument("--spp", type=int, help="samples per pixel (1 or a square, regular grid)")
+    r.add_argument("--wireframe", choices=("off", "overlay", "only"),
+                   help="draw triangle edges through the depth buffer (hidden lines removed)")
     r.add_argument("--no-progress", action="store_true", help="hide the progress bar")
     p = sub.add_parser("plan", help="print the stages a render of the scene runs and leaves out")
     p.add_argument("scene", nargs="?")
@@ -42,7 +44,8 @@ def _load(args):
         if value is not None and value < 1:
             raise CastlineError(f"--{flag}: must be a positive integer, got {value}")
     return scene.with_overrides(width=getattr(args, "width", None), height=getattr(args, "height", None),
-                                spp=getattr(args, "spp", None), pipeline=getattr(args, "pipeline", None))
+                                spp=getattr(args, "spp", None), pipeline=getattr(args, "pipeline", None),
+                                wireframe=getattr(args, "wireframe", None))
 
 
 def _progress_bar(total, enabled):

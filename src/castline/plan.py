@@ -89,6 +89,9 @@ def build_plan(scene):
         Stage("resolve", pattern.count > 1,
               f"{pattern.count} samples per pixel ({pattern.name}), weighted box filter" if pattern.count > 1
               else "1 sample per pixel: samples are the pixels"),
+        Stage("wireframe", render.wireframe != "off",
+              f"{render.wireframe}: midpoint lines through the depth buffer" if render.wireframe != "off"
+              else "wireframe is off"),
         Stage("difference", "difference" in wanted,
               "compare the two pipelines' samples and images" if "difference" in wanted
               else "only one pipeline runs"),

@@ -45,6 +45,17 @@ class Prepared:
         self.scene = scene
         self.world = build_world(scene)
         self._embree = None
+        self._triangles = None
+
+    @property
+    def triangles(self):
+        """The rasterizer's vertex stage (projected, culled, clipped triangles)."""
+        if self._triangles is None:
+            from castline.raster.clip import vertex_stage
+
+            closed = np.array([o.closed for o in self.scene.objects])
+            self._triangles = vertex_stage(self.world, self.scene.camera, closed)
+        return self._triangles
 
     @property
     def embree(self):
@@ -69,8 +80,8 @@ def visibility(scene, prepared, pipeline, *, progress=None):
     if pipeline in ("scanline", "lee"):
         from castline.raster import rasterize
 
-        closed = np.array([o.closed for o in scene.objects])
-        return rasterize(prepared.world, camera, pattern, closed, algorithm=pipeline)
+        return rasterize(prepared.world, camera, pattern, None, algorithm=pipeline,
+                         triangles=prepared.triangles)
     raise CastlineError(f"pipeline {pipeline!r} is not available")
 
 
@@ -80,6 +91,16 @@ def shade_and_resolve(scene, world, samples):
     colors[:] = scene.render.background
     shade_classic(scene, world, samples, colors)
     return resolve(colors, scene.render.pattern, samples.shape)
+
+
+def overlay_wireframe(scene, prepared, samples, image):
+    """Draw the scene's triangle edges over ``image`` through sample 0's depth buffer."""
+    from castline.raster.lines import draw_wireframe
+
+    k, height, width = samples.shape
+    depth = samples.screen_z.reshape(k, height, width)[0].astype(np.float64)
+    draw_wireframe(image, prepared.triangles, depth, scene.camera,
+                   offset=scene.render.line_depth_offset, color=scene.render.wire_color)
 
 
 def render(scene, *, pipeline=None, progress=None, prepared=None):
@@ -115,6 +136,14 @@ def render(scene, *, pipeline=None, progress=None, prepared=None):
     samples = visibility(scene, prepared, pipeline, progress=progress)
     timings["visibility"] = time.perf_counter() - start
     start = time.perf_counter()
-    image = shade_and_resolve(scene, prepared.world, samples)
+    if scene.render.wireframe == "only":
+        image = np.empty((scene.camera.height, scene.camera.width, 3), np.float32)
+        image[:] = scene.render.background
+    else:
+        image = shade_and_resolve(scene, prepared.world, samples)
     timings["shade+resolve"] = time.perf_counter() - start
+    if plan.runs("wireframe"):
+        start = time.perf_counter()
+        overlay_wireframe(scene, prepared, samples, image)
+        timings["wireframe"] = time.perf_counter() - start
     return RenderResult(image, samples, pipeline, plan, timings)

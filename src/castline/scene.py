@@ -88,6 +88,9 @@ class RenderSettings:
     interpolation: str = "perspective"
     lighting_space: str = "image"
     threads: int = 0
+    wireframe: str = "off"
+    wire_color: np.ndarray = field(default_factory=lambda: np.ones(3))
+    line_depth_offset: float = 1e-3
 
 
 @dataclass(frozen=True)
@@ -117,7 +120,7 @@ class Scene:
     materials: dict
     objects: list
 
-    def with_overrides(self, *, width=None, height=None, spp=None, pipeline=None):
+    def with_overrides(self, *, width=None, height=None, spp=None, pipeline=None, wireframe=None):
         """A copy with another resolution, sample count or pipeline (CLI flags)."""
         settings = dict(self.camera_settings)
         settings["width"] = width or settings["width"]
@@ -132,6 +135,8 @@ class Scene:
             render = _replace(render, pattern=pattern)
         if pipeline is not None:
             render = _replace(render, pipeline=pipeline)
+        if wireframe is not None:
+            render = _replace(render, wireframe=wireframe)
         return Scene(self.source, camera, settings, render, self.lights, self.ambient,
                      self.materials, self.objects)
 
@@ -307,7 +312,12 @@ def _read_render(t):
         interpolation=t.get("interpolation", "str", "perspective", choices=("perspective", "screen")),
         lighting_space=t.get("lighting_space", "str", "image", choices=("image", "world", "model")),
         threads=t.get("threads", "int", 0),
+        wireframe=t.get("wireframe", "str", "off", choices=("off", "overlay", "only")),
+        wire_color=t.get("wire_color", "vec3", np.ones(3)),
+        line_depth_offset=t.get("line_depth_offset", "number", 1e-3),
     )
+    if not 0.0 <= settings.line_depth_offset < 1.0:
+        t.fail("line_depth_offset", f"must be in [0, 1) (a fraction of the depth range), got {settings.line_depth_offset}")
     if settings.threads < 0:
         t.fail("threads", f"must be >= 0 (0 = all cores), got {settings.threads}")
     t.finish()

@@ -66,9 +66,14 @@ def _edge(xa, ya, xb, yb):
 
 
 @kernel
-def _depth_test(s, j, i, z, int_depth, zbuf_i, zbuf_f, tri_buf, t):
-    """The note's rule: write only if the new z is less (ties keep the first)."""
-    if int_depth:
+def _depth_test(s, j, i, z, int_depth, zbuf_i, zbuf_f, tri_buf, t, count):
+    """The note's rule: write only if the new z is less (ties keep the first).
+
+    With ``count`` the sample's coverage count is incremented instead.
+    """
+    if count:
+        tri_buf[s, j, i] += 1
+    elif int_depth:
         zi = np.int32(np.floor(z)) if z < 2147483647.0 else np.int32(2147483647)
         if zi < zbuf_i[s, j, i]:
             zbuf_i[s, j, i] = zi
@@ -82,11 +87,12 @@ def _depth_test(s, j, i, z, int_depth, zbuf_i, zbuf_f, tri_buf, t):
 
 @parallel_kernel
 def raster_tiles(fixed, cull, xy, zcorner, centres, tile_order, bin_start, bin_items, tiles_x, tile,
-                 width, height, scanline, int_depth, zbuf_i, zbuf_f, tri_buf):
+                 width, height, scanline, int_depth, count, zbuf_i, zbuf_f, tri_buf):
     """Traverse every tile's triangles in submission order; tiles run in parallel.
 
     Each tile owns its pixels, so the z-buffer has no races and the result is
-    independent of the thread count.
+    independent of the thread count.  ``tri_buf`` receives the winning
+    triangle per sample, or (``count``) the number of triangles covering it.
     """
     for q in prange(tile_order.shape[0]):
         b = tile_order[q]
@@ -158,7 +164,7 @@ def raster_tiles(fixed, cull, xy, zcorner, centres, tile_order, bin_start, bin_i
                                 hi = lo - 1
                         for i in range(lo, hi + 1):
                             z = zcorner[t, 0] + gx * (i + cx - x0) + gy * (j + cy - y0)
-                            _depth_test(s, j, i, z, int_depth, zbuf_i, zbuf_f, tri_buf, t)
+                            _depth_test(s, j, i, z, int_depth, zbuf_i, zbuf_f, tri_buf, t, count)
                     else:
                         e0 = a0 * SUBPIXEL * i0 + b0 * py + c0 + k0
                         e1 = a1 * SUBPIXEL * i0 + b1 * py + c1 + k1
@@ -166,7 +172,7 @@ def raster_tiles(fixed, cull, xy, zcorner, centres, tile_order, bin_start, bin_i
                         for i in range(i0, i1 + 1):
                             if e0 >= 0 and e1 >= 0 and e2 >= 0:
                                 z = zcorner[t, 0] + gx * (i + cx - x0) + gy * (j + cy - y0)
-                                _depth_test(s, j, i, z, int_depth, zbuf_i, zbuf_f, tri_buf, t)
+                                _depth_test(s, j, i, z, int_depth, zbuf_i, zbuf_f, tri_buf, t, count)
                             e0 += SUBPIXEL * a0
                             e1 += SUBPIXEL * a1
                             e2 += SUBPIXEL * a2

@@ -28,27 +28,28 @@ def snap(xy, centres):
     return np.rint(shifted * _kernels.SUBPIXEL).astype(np.int64)
 
 
-def rasterize(world, camera, pattern, closed, *, algorithm="lee", triangles=None):
-    """Visibility by rasterization: the :class:`SurfaceSamples` of every sample.
+def traverse(tris, camera, pattern, *, algorithm="lee", count=False):
+    """Cover the samples with screen triangles: fixed point, tile bins, z-buffered traversal.
 
     Parameters
     ----------
-    world : WorldMesh
+    tris : ScreenTriangles
     camera : CameraModel
     pattern : SamplePattern
-    closed : (O,) bool
-        Objects whose back faces may be culled.
     algorithm : {"lee", "scanline"}
         Linear edge equations over the bounding box, or spans between the
         long and short edges; both cover exactly the same samples.
-    triangles : ScreenTriangles, optional
-        A vertex-stage result to reuse.
+    count : bool
+        Count the triangles covering each sample instead of depth testing
+        (for coverage checks).
 
     Returns
     -------
-    SurfaceSamples
+    tri_buf : (k, height, width) int64
+        Winning triangle index (-1: none), or the coverage count.
+    zbuf : (k, height, width) int32 or float32
+        Depth buffer in the camera's format (MAXINT where nothing was drawn).
     """
-    tris = triangles if triangles is not None else vertex_stage(world, camera, closed)
     centres = sample_centres(camera, pattern)
     k, height, width = pattern.count, camera.height, camera.width
     fixed = snap(tris.xy, centres)
@@ -62,25 +63,49 @@ def rasterize(world, camera, pattern, closed, *, algorithm="lee", triangles=None
     int_depth = camera.depth == "int"
     zbuf_i = np.full((k, height, width) if int_depth else (1, 1, 1), MAXINT, np.int32)
     zbuf_f = np.full((1, 1, 1) if int_depth else (k, height, width), MAXINT, np.float32)
-    tri_buf = np.full((k, height, width), -1, np.int64)
+    tri_buf = np.full((k, height, width), 0 if count else -1, np.int64)
     previous = numba.get_parallel_chunksize()
     numba.set_parallel_chunksize(1)  # tiles are handed out one at a time
     try:
         _kernels.raster_tiles(fixed, tris.cull, tris.xy, tris.z, centres, tile_order, bin_start, items,
-                              tiles_x, TILE, width, height, algorithm == "scanline", int_depth,
+                              tiles_x, TILE, width, height, algorithm == "scanline", int_depth, count,
                               zbuf_i, zbuf_f, tri_buf)
     finally:
         numba.set_parallel_chunksize(previous)
+    return tri_buf, (zbuf_i if int_depth else zbuf_f)
+
+
+def rasterize(world, camera, pattern, closed, *, algorithm="lee", triangles=None):
+    """Visibility by rasterization: the :class:`SurfaceSamples` of every sample.
+
+    Parameters
+    ----------
+    world : WorldMesh
+    camera : CameraModel
+    pattern : SamplePattern
+    closed : (O,) bool
+        Objects whose back faces may be culled.
+    algorithm : {"lee", "scanline"}
+    triangles : ScreenTriangles, optional
+        A vertex-stage result to reuse.
+
+    Returns
+    -------
+    SurfaceSamples
+    """
+    tris = triangles if triangles is not None else vertex_stage(world, camera, closed)
+    tri_buf, zbuf = traverse(tris, camera, pattern, algorithm=algorithm)
+    k, height, width = tri_buf.shape
     n = k * height * width
     object_id = np.empty(n, np.int32)
     prim_id = np.empty(n, np.int32)
     bary = np.empty((n, 3))
     _kernels.rebuild_samples(tri_buf, tris.xy, tris.inv_w, tris.corner_bary, tris.face, world.face_object,
-                             world.face_offset, centres, object_id, prim_id, bary)
+                             world.face_offset, sample_centres(camera, pattern), object_id, prim_id, bary)
     hit = object_id >= 0
     face = np.where(hit, world.face_offset[np.maximum(object_id, 0)] + prim_id, 0)
     world_position = interpolate(world.positions, world.faces, face, bary)
     world_position[~hit] = 0.0
     return SurfaceSamples(
         shape=(k, height, width), hit=hit, object_id=object_id, prim_id=prim_id, bary=bary,
-        screen_z=(zbuf_i if int_depth else zbuf_f).reshape(-1), world_position=world_position)
+        screen_z=zbuf.reshape(-1), world_position=world_position)

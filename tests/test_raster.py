@@ -1,0 +1,264 @@
+"""The rasterizer: exact coverage, fill rule, clipping, LEE = scan-line, agreement with Embree."""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from castline import camera as cam
+from castline.compare import TIE_PIXELS, compare_pipelines, edge_distance
+from castline.raster.clip import ScreenTriangles, vertex_stage
+from castline.raster.pipeline import traverse
+from castline.render import Prepared, render
+from castline.sampling import make_pattern
+from conftest import camera_toml
+
+GRID = """
+[render]
+spp = {spp}
+[materials.m]
+shading = "flat"
+[[objects]]
+primitive = "{primitive}"
+{params}
+material = "m"
+closed = {closed}
+transform = {transform}
+"""
+
+
+def scene_with(scene_from, *, primitive="quad", params='size = [6, 6]\nsegments = 9', closed="false",
+               transform="[{ rotate_z = 17 }, { rotate_y = 25 }]", spp=1, **camera):
+    return scene_from(camera_toml(**camera) + GRID.format(primitive=primitive, params=params, closed=closed,
+                                                          transform=transform, spp=spp))
+
+
+def coverage(scene, algorithm="lee"):
+    prepared = Prepared(scene)
+    counts, _ = traverse(prepared.triangles, scene.camera, scene.render.pattern, algorithm=algorithm, count=True)
+    return counts
+
+
+def inside_silhouette(scene):
+    """Samples whose ray hits the mesh, away from the silhouette by more than TIE_PIXELS."""
+    result = render(scene)
+    return result.samples.hit.reshape(result.samples.shape)
+
+
+@pytest.mark.parametrize("algorithm", ["lee", "scanline"])
+@pytest.mark.parametrize("pixel_center", ["integer", "half"])
+def test_01_grid_of_quads_covers_every_interior_sample_once(scene_from, algorithm, pixel_center):
+    scene = scene_with(scene_from, pixel_center=pixel_center, spp=4)
+    counts = coverage(scene, algorithm)
+    assert counts.max() == 1  # nothing is covered twice, shared edges included
+    # Every sample the ray caster sees inside the grid is covered exactly once.
+    hit = inside_silhouette(scene)
+    assert (counts[hit] == 1).mean() > 0.999 and hit.sum() > 2000
+
+
+def test_02_edges_through_sample_positions_follow_the_top_left_rule():
+    # Pixel centres at integers; a square split along its diagonal, corners on pixel centres.
+    camera = cam.make_camera([0, 0, -10], [0, 0, 0], [0, 1, 0], 40, 16, 16)
+    a, b, c, d = [2, 2], [10, 2], [10, 10], [2, 10]
+    xy = np.array([[a, d, b], [b, d, c]], dtype=np.float64)  # both front-facing in screen terms
+    area = lambda t: (t[1, 0] - t[0, 0]) * (t[2, 1] - t[0, 1]) - (t[1, 1] - t[0, 1]) * (t[2, 0] - t[0, 0])
+    assert all(area(t) < 0 for t in xy)  # screen-clockwise corners: drawn since not culled
+    tris = ScreenTriangles(xy=xy, z=np.full((2, 3), 1e9), inv_w=np.ones((2, 3)),
+                           corner_bary=np.broadcast_to(np.eye(3), (2, 3, 3)).copy(),
+                           face=np.arange(2), cull=np.zeros(2, bool))
+    for algorithm in ("lee", "scanline"):
+        counts, _ = traverse(tris, camera, make_pattern("centre"), algorithm=algorithm, count=True)
+        counts = counts[0]
+        assert counts.max() == 1
+        # Square [2, 10] x [2, 10]: top row y=2 and left column x=2 are in; bottom row y=10 and
+        # right column x=10 are out (they belong to the neighbours below and to the right).
+        expected = np.zeros((16, 16), np.int64)
+        expected[2:10, 2:10] = 1
+        np.testing.assert_array_equal(counts, expected)
+        ids, _ = traverse(tris, camera, make_pattern("centre"), algorithm=algorithm)
+        # The diagonal b-d (x + y = 12) belongs to exactly one of the two triangles.
+        diagonal = [(j, 12 - j) for j in range(3, 10)]
+        assert len({int(ids[0, j, i]) for j, i in diagonal}) == 1
+
+
+@pytest.mark.parametrize("algorithm", ["lee", "scanline"])
+def test_03_closed_mesh_covers_each_sample_once_with_culling_and_twice_without(scene_from, algorithm):
+    kwargs = dict(primitive="sphere", params="radius = 2.0\nsubdivisions = 3", transform="[{ rotate_x = 20 }]")
+    culled = coverage(scene_with(scene_from, closed="true", **kwargs), algorithm)
+    both = coverage(scene_with(scene_from, closed="false", **kwargs), algorithm)
+    assert set(np.unique(culled)) == {0, 1}
+    assert set(np.unique(both)) == {0, 2}  # a convex closed surface: in and out, never once
+    np.testing.assert_array_equal(both, 2 * culled)
+
+
+triangle = st.lists(st.tuples(st.integers(-40, 300), st.integers(-40, 300)), min_size=3, max_size=3)
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.lists(triangle, min_size=1, max_size=25), st.sampled_from(["integer", "half"]),
+       st.sampled_from([1, 4]), st.booleans())
+def test_04_lee_and_scanline_agree_on_random_triangle_soups(soup, pixel_center, spp, cull):
+    camera = cam.make_camera([0, 0, -10], [0, 0, 0], [0, 1, 0], 40, 37, 29, pixel_center=pixel_center)
+    # Quarter-pixel coordinates: many corners and edges pass exactly through sample positions.
+    xy = np.array(soup, dtype=np.float64) / 8.0
+    n = len(xy)
+    rng = np.random.default_rng(len(soup))
+    tris = ScreenTriangles(xy=xy, z=rng.uniform(1e8, 2e9, (n, 3)), inv_w=np.ones((n, 3)),
+                           corner_bary=np.broadcast_to(np.eye(3), (n, 3, 3)).copy(), face=np.arange(n),
+                           cull=np.full(n, cull))
+    pattern = make_pattern("grid", spp)
+    for count in (True, False):
+        lee, z_lee = traverse(tris, camera, pattern, algorithm="lee", count=count)
+        scan, z_scan = traverse(tris, camera, pattern, algorithm="scanline", count=count)
+        np.testing.assert_array_equal(lee, scan)
+        np.testing.assert_array_equal(z_lee, z_scan)
+
+
+CLIP = """
+[materials.m]
+shading = "flat"
+[[objects]]
+primitive = "plane"
+size = [40, 40]
+segments = 3
+material = "m"
+[[objects]]
+primitive = "quad"
+size = [6, 6]
+material = "m"
+transform = [{ translate = [1.5, 0, 1] }, { rotate_y = 70 }]
+"""
+
+
+@pytest.mark.parametrize("projection", ["gz", "pinhole"])
+def test_05_triangles_through_the_near_plane_match_the_ray_caster(scene_from, projection):
+    # A floor of 40 x 40 under a low camera: most of its triangles have corners behind the eye;
+    # the quad rotated 70 deg about y crosses the near plane.
+    extra = "near = 0.3\nfar = 100.0" if projection == "pinhole" else ""
+    scene = scene_from(camera_toml(position="[0, 1, -2]", look_at="[0, 0.4, 2]", fov=70, width=80, height=60,
+                                   projection=projection, extra=extra) + CLIP)
+    tris = vertex_stage(Prepared(scene).world, scene.camera, np.zeros(2, bool))
+    assert len(tris.face) > len(np.unique(tris.face))  # clipped faces became two triangles
+    comparison = compare_pipelines(scene)
+    assert comparison.raycast.samples.hit.mean() > 0.4
+    # Nothing wraps around: every visibility difference is an edge tie.
+    assert comparison.differing_samples == comparison.tie_samples
+    assert comparison.differing_samples < 0.002 * comparison.raycast.samples.count
+
+
+def curved_scene(scene_from, projection, pixel_center, depth="int"):
+    extra = "near = 1.0\nfar = 40.0" if projection == "pinhole" else ""
+    body = """
+    [render]
+    spp = 4
+    [materials.m]
+    shading = "phong"
+    [[objects]]
+    primitive = "torus"
+    major_radius = 2.0
+    minor_radius = 0.8
+    material = "m"
+    closed = true
+    transform = [{ rotate_x = 60 }, { rotate_y = 20 }]
+    [[objects]]
+    primitive = "sphere"
+    radius = 1.0
+    subdivisions = 3
+    material = "m"
+    transform = [{ translate = [0.5, 0.3, -0.5] }]
+    """
+    return scene_from(camera_toml(width=96, height=72, fov=45, projection=projection, pixel_center=pixel_center,
+                                  depth=depth, extra=extra) + body)
+
+
+@pytest.mark.parametrize("projection", ["gz", "pinhole"])
+@pytest.mark.parametrize("pixel_center", ["integer", "half"])
+def test_06_primitive_ids_depth_and_barycentrics_agree_with_embree(scene_from, projection, pixel_center):
+    scene = curved_scene(scene_from, projection, pixel_center)
+    comparison = compare_pipelines(scene)
+    a, b = comparison.raycast.samples, comparison.raster.samples
+    # Differences only at edge ties, and few of them.
+    assert comparison.differing_samples == comparison.tie_samples
+    assert comparison.differing_samples < 0.002 * a.count
+    same = a.hit & b.hit & (a.object_id == b.object_id) & (a.prim_id == b.prim_id)
+    # Barycentrics: Embree returns float32 u, v (error ~ 1e-7 relative) from float32 rays;
+    # the rasterizer's come from float64 plane equations.  Agreement to about 1e-4.
+    assert np.abs(a.bary[same] - b.bary[same]).max() < 1e-4
+    # Depth: both floor the same screen z.  Embree's hit lies on a float32 ray, so its point is off by a
+    # few float32 ulps of the scene's coordinates (|dp| <= 8 eps32 max|p|); screen z moves by
+    # |grad z| |dp| with grad z = (m2 - z m3) / (m3 . p + m33).  Plus one unit for the floor.
+    m = scene.camera.screen_from_world.matrix
+    p = a.world_position[same]
+    w = p @ m[3, :3] + m[3, 3]
+    z = (p @ m[2, :3] + m[2, 3]) / w
+    grad = np.linalg.norm((m[2, :3][None] - z[:, None] * m[3, :3][None]) / w[:, None], axis=1)
+    scale = max(np.abs(p).max(), np.abs(scene.camera.eye_world).max())
+    tolerance = 1 + grad * 8 * np.finfo(np.float32).eps * scale
+    dz = np.abs(a.screen_z[same].astype(np.float64) - b.screen_z[same])
+    assert (dz <= tolerance).all(), (dz / tolerance).max()
+
+
+def test_07_float_depth_agrees_to_float32_precision(scene_from):
+    scene = curved_scene(scene_from, "gz", "half", depth="float")
+    comparison = compare_pipelines(scene, raster="scanline")
+    a, b = comparison.raycast.samples, comparison.raster.samples
+    same = a.hit & b.hit & (a.prim_id == b.prim_id) & (a.object_id == b.object_id)
+    assert a.screen_z.dtype == np.float32 and b.screen_z.dtype == np.float32
+    # float32 rounding of a value below MAXINT = 2^31 is at most 2^7; Embree's float32 hit adds ~1e-6 relative.
+    np.testing.assert_allclose(a.screen_z[same], b.screen_z[same], rtol=2e-6, atol=256)
+
+
+def test_08_screen_linear_interpolation_has_a_measurable_error(scene_from):
+    from castline.shading.interpolate import attribute_weights, interpolate
+
+    # A plane tilted 60 degrees away from the camera: screen-linear weights misplace attributes.
+    scene = scene_with(scene_from, params="size = [8, 8]\nsegments = 1", transform="[{ rotate_x = 60 }]",
+                       width=96, height=96)
+    result = render(scene, pipeline="lee")
+    s = result.samples
+    world = Prepared(scene).world
+    face = world.global_face(s.object_id[s.hit], s.prim_id[s.hit])
+    true_position = s.world_position[s.hit]
+    errors = {}
+    for mode in ("perspective", "screen"):
+        w = attribute_weights(s.bary[s.hit], face, world, scene.camera, mode)
+        errors[mode] = np.linalg.norm(interpolate(world.positions, world.faces, face, w) - true_position, axis=1)
+    print(f"position-as-attribute error on a plane tilted 60 deg (size 8): perspective "
+          f"{errors['perspective'].max():.2e}, screen-linear {errors['screen'].max():.3f} max, "
+          f"{errors['screen'].mean():.3f} mean")
+    assert errors["perspective"].max() < 1e-9
+    assert errors["screen"].max() > 0.05  # > 0.6 % of the plane's size
+
+
+def test_09_results_do_not_depend_on_the_thread_count(scene_from):
+    import numba
+
+    scene = curved_scene(scene_from, "gz", "integer")
+    results = []
+    for threads in (1, 2):
+        numba.set_num_threads(threads)
+        try:
+            results.append([render(scene.with_overrides(), pipeline=p) for p in ("lee", "scanline", "raycast")])
+        finally:
+            numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+    for one, two in zip(*results):
+        np.testing.assert_array_equal(one.samples.prim_id, two.samples.prim_id)
+        np.testing.assert_array_equal(one.samples.screen_z, two.samples.screen_z)
+        np.testing.assert_array_equal(one.image, two.image)
+
+
+def test_10_edge_distance_measures_pixels():
+    camera = cam.make_camera([0, 0, -10], [0, 0, 0], [0, 1, 0], 40, 64, 64)
+    from castline.world import WorldMesh
+
+    # A right triangle on the world z = 0 plane; its edge p0-p1 is horizontal on the screen.
+    p = np.array([[0.0, 0, 0], [0.5, 0, 0], [0, 0.5, 0]])
+    world = WorldMesh(p, np.array([[0, 1, 2]], np.int32), np.zeros((3, 3)), np.zeros((1, 3)),
+                      np.zeros(1, np.int32), np.array([0, 1]), np.array([0, 3]), np.array([False]))
+    screen = camera.screen_from_world.apply_points(p)[:, :2]
+    on_edge = (screen[0] + screen[1]) / 2 + [0, 0.001]
+    d = edge_distance(world, camera, np.array([0, 0, -1]), np.array([on_edge, screen.mean(0), on_edge]))
+    assert abs(d[0] - 0.001) < 1e-9 and d[0] < TIE_PIXELS  # 0.001 px below the horizontal edge
+    legs = np.linalg.norm(screen[1] - screen[0])  # isosceles right: centroid is height/3 from the hypotenuse
+    assert abs(d[1] - legs / np.sqrt(2) / 3) < 1e-9
+    assert np.isinf(d[2])
