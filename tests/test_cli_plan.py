@@ -65,18 +65,23 @@ def test_05_plan_prints_stages_and_frame_buffer_sizes(write_scene, capsys):
 
 
 def test_06_a_stage_left_out_is_not_called(scene_from, monkeypatch):
-    scene = scene_from(camera_toml() + SCENE)
-    plan = build_plan(scene)
-    assert not plan.runs("phong shading (per sample)") and not plan.runs("resolve")
     import castline.film as film
-    import castline.shading._kernels as kernels
+    import castline.shading.classic as classic
 
     def forbidden(*args, **kwargs):
         raise AssertionError("a stage the plan left out was called")
 
-    monkeypatch.setattr(kernels, "shade_phong_samples", forbidden)
-    monkeypatch.setattr(film.np, "tensordot", forbidden)
-    assert render(scene).image.max() > 0
+    flat = scene_from(camera_toml() + SCENE)
+    plan = build_plan(flat)
+    assert not plan.runs("phong shading (per sample)") and not plan.runs("resolve")
+    monkeypatch.setattr(film.np, "tensordot", forbidden)  # 1 spp: no resolve
+    assert render(flat).image.max() > 0
+    phong = scene_from(camera_toml() + SCENE.replace('"flat"', '"phong"'), name="phong.toml")
+    plan = build_plan(phong)
+    assert not plan.runs("flat shading (per face)") and not plan.runs("gouraud shading (per corner)")
+    monkeypatch.setattr(classic, "_visible_faces", forbidden)  # no per-face or per-corner shading
+    monkeypatch.setattr(classic, "_corner_colors", forbidden)
+    assert render(phong).image.max() > 0
 
 
 def test_07_resolve_blends_weighted_samples():

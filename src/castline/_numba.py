@@ -15,6 +15,11 @@ def kernel(function):
     return numba.njit(**KERNEL)(function)
 
 
+def inline_kernel(function):
+    """Compile a small helper that numba inlines into its callers (no call overhead)."""
+    return numba.njit(inline="always", **KERNEL)(function)
+
+
 def parallel_kernel(function):
     """Compile a kernel whose ``prange`` loops run on numba's thread pool."""
     return numba.njit(parallel=True, **KERNEL)(function)

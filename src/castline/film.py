@@ -30,7 +30,7 @@ def resolve(sample_colors, pattern, shape):
     k, height, width = shape
     samples = sample_colors.reshape(k, height, width, 3)
     if k == 1:
-        return samples[0].astype(np.float32)
+        return samples[0].astype(np.float32, copy=False)
     return np.tensordot(pattern.weights, samples, axes=1).astype(np.float32)
 
 

@@ -41,9 +41,9 @@ class Prepared:
     is built on first use, so the rasterizer never pays for it.
     """
 
-    def __init__(self, scene):
+    def __init__(self, scene, *, world=None):
         self.scene = scene
-        self.world = build_world(scene)
+        self.world = world if world is not None else build_world(scene)
         self._embree = None
         self._triangles = None
 
@@ -87,8 +87,7 @@ def visibility(scene, prepared, pipeline, *, progress=None):
 
 def shade_and_resolve(scene, world, samples):
     """The shared back end: shade the visible samples, then resolve pixels."""
-    colors = np.empty((samples.count, 3))
-    colors[:] = scene.render.background
+    colors = np.empty((samples.count, 3), np.float32)
     shade_classic(scene, world, samples, colors)
     return resolve(colors, scene.render.pattern, samples.shape)
 

@@ -11,12 +11,12 @@ corners, evaluated per sample (never accumulated).
 import numpy as np
 from numba import prange
 
-from castline._numba import kernel, parallel_kernel
+from castline._numba import inline_kernel, kernel, parallel_kernel
 
 SUBPIXEL = 256  # 8 sub-pixel bits
 
 
-@kernel
+@inline_kernel
 def _ceil_div(p, q):
     """ceil(p / q) for int64 with q > 0."""
     return -((-p) // q)
@@ -55,7 +55,7 @@ def bin_triangles(fixed, width, height, tile, tiles_x, tiles_y, counts, items, f
                     counts[b] += 1
 
 
-@kernel
+@inline_kernel
 def _edge(xa, ya, xb, yb):
     """Coefficients and top-left bias of the oriented edge a -> b (interior: E >= 0)."""
     a = ya - yb
@@ -65,7 +65,7 @@ def _edge(xa, ya, xb, yb):
     return a, b, c, 0 if top_left else -1
 
 
-@kernel
+@inline_kernel
 def _depth_test(s, j, i, z, int_depth, zbuf_i, zbuf_f, tri_buf, t, count):
     """The note's rule: write only if the new z is less (ties keep the first).
 
@@ -180,8 +180,8 @@ def raster_tiles(fixed, cull, xy, zcorner, centres, tile_order, bin_start, bin_i
 
 @parallel_kernel
 def rebuild_samples(tri_buf, xy, inv_w, corner_bary, face, face_object, face_offset, centres,
-                    object_id, prim_id, bary):
-    """Per sample: object, primitive and perspective-correct source barycentrics.
+                    faces, positions, object_id, prim_id, bary, world_position):
+    """Per sample: object, primitive, perspective-correct source barycentrics, world point.
 
     Screen-linear weights l come from the float corners; ``b ~ l_i / w_i``
     normalised gives the perspective-correct blend of the corners'
@@ -199,6 +199,7 @@ def rebuild_samples(tri_buf, xy, inv_w, corner_bary, face, face_object, face_off
                 object_id[n] = -1
                 prim_id[n] = -1
                 bary[n, 0] = bary[n, 1] = bary[n, 2] = 0.0
+                world_position[n, 0] = world_position[n, 1] = world_position[n, 2] = 0.0
                 continue
             px = i + centres[s, 0]
             xa, ya = xy[t, 0, 0] - px, xy[t, 0, 1] - py
@@ -209,9 +210,87 @@ def rebuild_samples(tri_buf, xy, inv_w, corner_bary, face, face_object, face_off
             l2 = (xa * yb - ya * xb) * inv_w[t, 2]
             total = l0 + l1 + l2
             l0, l1, l2 = l0 / total, l1 / total, l2 / total
+            f = face[t]
             for c in range(3):
                 bary[n, c] = l0 * corner_bary[t, 0, c] + l1 * corner_bary[t, 1, c] + l2 * corner_bary[t, 2, c]
-            f = face[t]
+            for c in range(3):
+                world_position[n, c] = (bary[n, 0] * positions[faces[f, 0], c] + bary[n, 1] * positions[faces[f, 1], c]
+                                        + bary[n, 2] * positions[faces[f, 2], c])
             o = face_object[f]
             object_id[n] = o
             prim_id[n] = f - face_offset[o]
+
+
+@parallel_kernel
+def classify_faces(clip, faces, screen, guard_x, guard_y, side_x, side_y, has_far, cull_face, status):
+    """Vertex stage, per face: 0 dropped, 1 drawn as is, -1 needs homogeneous clipping.
+
+    Dropped: all corners beyond one frustum plane (sides at ``side_x/side_y``
+    times w, near ``z < 0``, far ``z > w`` when ``has_far``), or clearly
+    back-facing on a closed object (screen area below minus the largest
+    change 1/256-pixel snapping could make; the tile kernel culls the rest
+    exactly).
+    """
+    for f in prange(faces.shape[0]):
+        a, b, c = faces[f, 0], faces[f, 1], faces[f, 2]
+        out = 0
+        clip_needed = False
+        for plane in range(6):
+            beyond = 0
+            for v in (a, b, c):
+                x, y, z, w = clip[v, 0], clip[v, 1], clip[v, 2], clip[v, 3]
+                if plane == 0:
+                    hit = x > side_x * w
+                elif plane == 1:
+                    hit = x < -side_x * w
+                elif plane == 2:
+                    hit = y > side_y * w
+                elif plane == 3:
+                    hit = y < -side_y * w
+                elif plane == 4:
+                    hit = z < 0.0
+                    clip_needed |= hit or abs(x) > guard_x * w or abs(y) > guard_y * w
+                else:
+                    hit = has_far and z > w
+                beyond += hit
+            if beyond == 3:
+                out = 1
+        if out:
+            status[f] = 0
+            continue
+        if clip_needed:
+            status[f] = -1
+            continue
+        if cull_face[f]:
+            x0 = screen[0, 0] * clip[a, 0] / clip[a, 3] + screen[0, 3]
+            y0 = screen[1, 1] * clip[a, 1] / clip[a, 3] + screen[1, 3]
+            x1 = screen[0, 0] * clip[b, 0] / clip[b, 3] + screen[0, 3]
+            y1 = screen[1, 1] * clip[b, 1] / clip[b, 3] + screen[1, 3]
+            x2 = screen[0, 0] * clip[c, 0] / clip[c, 3] + screen[0, 3]
+            y2 = screen[1, 1] * clip[c, 1] / clip[c, 3] + screen[1, 3]
+            area = (x1 - x0) * (y2 - y0) - (y1 - y0) * (x2 - x0)
+            perimeter = (abs(x1 - x0) + abs(y1 - y0) + abs(x2 - x1) + abs(y2 - y1)
+                         + abs(x0 - x2) + abs(y0 - y2))
+            if area < -(perimeter / 64.0 + 1e-3):  # screen-clockwise = back-facing (see clip.py)
+                status[f] = 0
+                continue
+        status[f] = 1
+
+
+@parallel_kernel
+def emit_faces(clip, faces, screen, status, slot, xy, z, inv_w, corner_bary, face):
+    """Write every face with status 1 into its output slot (projected, unclipped)."""
+    for f in prange(faces.shape[0]):
+        if status[f] != 1:
+            continue
+        t = slot[f]
+        face[t] = f
+        for k in range(3):
+            v = faces[f, k]
+            iw = 1.0 / clip[v, 3]
+            inv_w[t, k] = iw
+            xy[t, k, 0] = screen[0, 0] * clip[v, 0] * iw + screen[0, 3]
+            xy[t, k, 1] = screen[1, 1] * clip[v, 1] * iw + screen[1, 3]
+            z[t, k] = screen[2, 2] * clip[v, 2] * iw
+            for c in range(3):
+                corner_bary[t, k, c] = 1.0 if c == k else 0.0

@@ -13,6 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from castline.raster import _kernels
+
 # Guard band: 2**20 pixels in screen space (fixed-point products stay < 2**62).
 GUARD_PIXELS = 2.0**20
 
@@ -100,40 +102,43 @@ def vertex_stage(world, camera, closed):
     Returns
     -------
     ScreenTriangles
+        In submission order (by source face; a clipped face's pieces in a row).
     """
     ndc_from_world = camera.ndc_from_world.matrix
     screen = camera.screen_from_ndc.matrix
-    clip = world.positions @ ndc_from_world[:, :3].T + ndc_from_world[:, 3]      # (V, 4)
-    corners = clip[world.faces]                                                  # (F, 3, 4)
-    x, y, z, w = (corners[..., c] for c in range(4))
-    far_beyond = z > w if camera.projection == "pinhole" else np.zeros_like(z, bool)
-    # Frustum culling: drop a face only when all three corners are beyond the same plane.  The
-    # side planes sit 2 pixels outside the viewport: sub-pixel samples may lie past its border.
-    mx, my = 1.0 + 4.0 / camera.width, 1.0 + 4.0 / camera.height
-    outside = ((x > mx * w).all(1) | (x < -mx * w).all(1) | (y > my * w).all(1) | (y < -my * w).all(1)
-               | (z < 0).all(1) | far_beyond.all(1))
+    clip = np.ascontiguousarray(world.positions @ ndc_from_world[:, :3].T + ndc_from_world[:, 3])  # (V, 4)
     guard_x = GUARD_PIXELS * 2.0 / camera.width
     guard_y = GUARD_PIXELS * 2.0 / camera.height
-    needs_clip = ~outside & ((z < 0).any(1) | (np.abs(x) > guard_x * w).any(1) | (np.abs(y) > guard_y * w).any(1))
-    keep = np.flatnonzero(~outside & ~needs_clip)
-
-    pieces_clip, pieces_bary, pieces_face = [corners[keep]], [np.broadcast_to(np.eye(3), (len(keep), 3, 3))], [keep]
+    # The side planes sit 2 pixels outside the viewport: sub-pixel samples may lie past its border.
+    side_x, side_y = 1.0 + 4.0 / camera.width, 1.0 + 4.0 / camera.height
+    cull_face = np.asarray(closed, bool)[world.face_object]
+    status = np.empty(len(world.faces), np.int8)
+    _kernels.classify_faces(clip, world.faces, screen, guard_x, guard_y, side_x, side_y,
+                            camera.projection == "pinhole", cull_face, status)
     planes = clip_planes(guard_x, guard_y)
-    for f in np.flatnonzero(needs_clip):  # few faces: a plain loop is clear and cheap
-        points, bary = clip_polygon(list(corners[f]), list(np.eye(3)), planes)
-        for k in range(1, len(points) - 1):  # fan triangulation keeps the winding
-            pieces_clip.append(np.array([[points[0], points[k], points[k + 1]]]))
-            pieces_bary.append(np.array([[bary[0], bary[k], bary[k + 1]]]))
-            pieces_face.append(np.array([f]))
-    tri_clip = np.concatenate(pieces_clip)
-    tri_bary = np.concatenate(pieces_bary)
-    tri_face = np.concatenate(pieces_face).astype(np.int64)
-    order = np.argsort(tri_face, kind="stable")  # submission order: by source face
-    tri_clip, tri_bary, tri_face = tri_clip[order], tri_bary[order], tri_face[order]
-    inv_w = 1.0 / tri_clip[..., 3]
-    ndc = tri_clip[..., :3] * inv_w[..., None]
-    xy = np.stack([screen[0, 0] * ndc[..., 0] + screen[0, 3], screen[1, 1] * ndc[..., 1] + screen[1, 3]], -1)
-    return ScreenTriangles(
-        xy=np.ascontiguousarray(xy), z=np.ascontiguousarray(screen[2, 2] * ndc[..., 2]),
-        inv_w=np.ascontiguousarray(inv_w), corner_bary=np.ascontiguousarray(tri_bary), face=tri_face,
-        cull=np.asarray(closed, bool)[world.face_object[tri_face]])
+    pieces = {}
+    for f in np.flatnonzero(status < 0):  # few faces: a plain loop is clear and cheap
+        points, bary = clip_polygon(list(clip[world.faces[f]]), list(np.eye(3)), planes)
+        # fan triangulation keeps the winding
+        pieces[f] = [([points[0], points[k], points[k + 1]], [bary[0], bary[k], bary[k + 1]])
+                     for k in range(1, len(points) - 1)]
+    count = (status == 1).astype(np.int64)
+    for f, triangles in pieces.items():
+        count[f] = len(triangles)
+    slot = np.cumsum(count) - count
+    total = int(count.sum())
+    xy, z = np.empty((total, 3, 2)), np.empty((total, 3))
+    inv_w, corner_bary = np.empty((total, 3)), np.empty((total, 3, 3))
+    face = np.empty(total, np.int64)
+    _kernels.emit_faces(clip, world.faces, screen, status, slot, xy, z, inv_w, corner_bary, face)
+    for f, triangles in pieces.items():
+        for k, (points, bary) in enumerate(triangles):
+            t = slot[f] + k
+            h = np.array(points)
+            inv_w[t] = 1.0 / h[:, 3]
+            xy[t, :, 0] = screen[0, 0] * h[:, 0] * inv_w[t] + screen[0, 3]
+            xy[t, :, 1] = screen[1, 1] * h[:, 1] * inv_w[t] + screen[1, 3]
+            z[t] = screen[2, 2] * h[:, 2] * inv_w[t]
+            corner_bary[t] = bary
+            face[t] = f
+    return ScreenTriangles(xy=xy, z=z, inv_w=inv_w, corner_bary=corner_bary, face=face, cull=cull_face[face])

@@ -7,7 +7,6 @@ from castline.camera import MAXINT
 from castline.raster import _kernels
 from castline.raster.clip import vertex_stage
 from castline.sampling import sample_positions
-from castline.shading.interpolate import interpolate
 from castline.surface import SurfaceSamples
 
 TILE = 64
@@ -100,12 +99,10 @@ def rasterize(world, camera, pattern, closed, *, algorithm="lee", triangles=None
     object_id = np.empty(n, np.int32)
     prim_id = np.empty(n, np.int32)
     bary = np.empty((n, 3))
+    world_position = np.empty((n, 3))
     _kernels.rebuild_samples(tri_buf, tris.xy, tris.inv_w, tris.corner_bary, tris.face, world.face_object,
-                             world.face_offset, sample_centres(camera, pattern), object_id, prim_id, bary)
-    hit = object_id >= 0
-    face = np.where(hit, world.face_offset[np.maximum(object_id, 0)] + prim_id, 0)
-    world_position = interpolate(world.positions, world.faces, face, bary)
-    world_position[~hit] = 0.0
+                             world.face_offset, sample_centres(camera, pattern), world.faces, world.positions,
+                             object_id, prim_id, bary, world_position)
     return SurfaceSamples(
-        shape=(k, height, width), hit=hit, object_id=object_id, prim_id=prim_id, bary=bary,
+        shape=(k, height, width), hit=object_id >= 0, object_id=object_id, prim_id=prim_id, bary=bary,
         screen_z=zbuf.reshape(-1), world_position=world_position)

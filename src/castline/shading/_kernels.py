@@ -7,7 +7,7 @@ compaction copies are made; samples write only their own row (deterministic).
 import numpy as np
 from numba import prange
 
-from castline._numba import kernel, parallel_kernel
+from castline._numba import inline_kernel, kernel, parallel_kernel
 
 # An interpolated normal shorter than this is "cancelled": use the geometric normal.
 NORMAL_FALLBACK = 1e-12
@@ -18,7 +18,7 @@ KA, KD, KS, SPEC, EYE_CONSTANT = 0, 3, 6, 9, 10
 MATERIAL, EYE_POINT, EYE_DIRECTION = 0, 1, 4
 
 
-@kernel
+@inline_kernel
 def vertex_weights(b0, b1, b2, f, faces, w_vertex, screen):
     """Attribute weights of a sample: the barycentrics, or screen-linear ``b_i w_i / sum b_j w_j``."""
     if not screen:
@@ -30,7 +30,7 @@ def vertex_weights(b0, b1, b2, f, faces, w_vertex, screen):
     return a0 / total, a1 / total, a2 / total
 
 
-@kernel
+@inline_kernel
 def shading_normal(f, w0, w1, w2, faces, normals, face_normals):
     """Unit interpolated vertex normal; the geometric normal where the blend cancels."""
     v0, v1, v2 = faces[f, 0], faces[f, 1], faces[f, 2]
@@ -43,7 +43,7 @@ def shading_normal(f, w0, w1, w2, faces, normals, face_normals):
     return face_normals[f, 0], face_normals[f, 1], face_normals[f, 2]
 
 
-@kernel
+@inline_kernel
 def classic(px, py, pz, nx, ny, nz, obj, materials, objects, space_from_world, normal_matrix,
             light_dirs, light_colors, ambient, out, row):
     """The note's HW4 model at one world point with a world normal; writes ``out[row]``.
@@ -98,9 +98,13 @@ def classic(px, py, pz, nx, ny, nz, obj, materials, objects, space_from_world, n
         d_r += light_colors[k, 0] * nl
         d_g += light_colors[k, 1] * nl
         d_b += light_colors[k, 2] * nl
-    r = mat[KS] * s_r + mat[KD] * d_r + mat[KA] * ambient[0]
-    g = mat[KS + 1] * s_g + mat[KD + 1] * d_g + mat[KA + 1] * ambient[1]
-    b = mat[KS + 2] * s_b + mat[KD + 2] * d_b + mat[KA + 2] * ambient[2]
+    r = mat[KS] * s_r + mat[KD] * d_r
+    g = mat[KS + 1] * s_g + mat[KD + 1] * d_g
+    b = mat[KS + 2] * s_b + mat[KD + 2] * d_b
+    if ambient.shape[0] == 3:  # empty when the scene has no ambient light
+        r += mat[KA] * ambient[0]
+        g += mat[KA + 1] * ambient[1]
+        b += mat[KA + 2] * ambient[2]
     out[row, 0] = min(max(r, 0.0), 1.0)
     out[row, 1] = min(max(g, 0.0), 1.0)
     out[row, 2] = min(max(b, 0.0), 1.0)
@@ -117,40 +121,35 @@ def shade_points(points, normals, obj, materials, objects, space_from_world, nor
 
 
 @parallel_kernel
-def shade_phong_samples(object_id, prim_id, bary, world_position, object_mode, face_offset, faces,
-                        normals, face_normals, w_vertex, screen, materials, objects, space_from_world,
-                        normal_matrix, light_dirs, light_colors, ambient, out):
-    """Phong mode: interpolate the normal and shade every visible sample of a phong object."""
-    for s in prange(object_id.shape[0]):
-        obj = object_id[s]
-        if obj < 0 or object_mode[obj] != 2:
-            continue
-        f = face_offset[obj] + prim_id[s]
-        w0, w1, w2 = vertex_weights(bary[s, 0], bary[s, 1], bary[s, 2], f, faces, w_vertex, screen)
-        nx, ny, nz = shading_normal(f, w0, w1, w2, faces, normals, face_normals)
-        classic(world_position[s, 0], world_position[s, 1], world_position[s, 2], nx, ny, nz, obj,
-                materials, objects, space_from_world, normal_matrix, light_dirs, light_colors, ambient, out, s)
+def shade_samples(object_id, prim_id, bary, world_position, object_mode, face_offset, faces, normals,
+                  face_normals, w_vertex, screen, face_slot, corner_colors, background, materials, objects,
+                  space_from_world, normal_matrix, light_dirs, light_colors, ambient, out):
+    """Colour of every sample in one pass: background, flat, Gouraud or Phong by its object's mode.
 
-
-@parallel_kernel
-def gather_face_colors(object_id, prim_id, bary, object_mode, face_offset, faces, w_vertex, screen,
-                       face_slot, corner_colors, out):
-    """Flat (mode 0) and Gouraud (mode 1) samples: copy or blend their face's corner colours.
-
-    ``corner_colors[face_slot[f]]`` is (3 corners, 3 rgb); flat faces store one colour thrice.
+    Phong (mode 2) interpolates the normal and shades the sample; flat (0)
+    copies and Gouraud (1) blends the precomputed ``corner_colors[face_slot[f]]``
+    (3 corners, rgb; a flat face stores its colour thrice).
     """
     for s in prange(object_id.shape[0]):
         obj = object_id[s]
-        if obj < 0 or object_mode[obj] == 2:
+        if obj < 0:
+            out[s, 0], out[s, 1], out[s, 2] = background[0], background[1], background[2]
             continue
         f = face_offset[obj] + prim_id[s]
-        c = corner_colors[face_slot[f]]
-        if object_mode[obj] == 0:
+        mode = object_mode[obj]
+        if mode == 0:
+            c = corner_colors[face_slot[f]]
             out[s, 0], out[s, 1], out[s, 2] = c[0, 0], c[0, 1], c[0, 2]
-        else:
-            w0, w1, w2 = vertex_weights(bary[s, 0], bary[s, 1], bary[s, 2], f, faces, w_vertex, screen)
+            continue
+        w0, w1, w2 = vertex_weights(bary[s, 0], bary[s, 1], bary[s, 2], f, faces, w_vertex, screen)
+        if mode == 1:
+            c = corner_colors[face_slot[f]]
             for k in range(3):
                 out[s, k] = w0 * c[0, k] + w1 * c[1, k] + w2 * c[2, k]
+            continue
+        nx, ny, nz = shading_normal(f, w0, w1, w2, faces, normals, face_normals)
+        classic(world_position[s, 0], world_position[s, 1], world_position[s, 2], nx, ny, nz, obj,
+                materials, objects, space_from_world, normal_matrix, light_dirs, light_colors, ambient, out, s)
 
 
 @kernel

@@ -45,35 +45,34 @@ class ShadingTables:
 
 
 def shade_classic(scene, world, samples, out):
-    """Write the colour of every visible sample into ``out``.
+    """Write the colour of every sample (the background where nothing was hit) into ``out``.
 
     Parameters
     ----------
     scene : Scene
     world : WorldMesh
     samples : SurfaceSamples
-    out : (n, 3) float64
-        Sample colours; rows of misses are left as they are (the background).
+    out : (n, 3) float32 or float64
     """
     tables = ShadingTables(scene)
     screen = scene.render.interpolation == "screen"
     w_vertex = clip_w(world, scene.camera) if screen else np.ones(1)
-    modes = set(tables.object_mode.tolist())
-    common = (samples.object_id, samples.prim_id, samples.bary)
-    if MODES["phong"] in modes:
-        _kernels.shade_phong_samples(*common, samples.world_position, tables.object_mode, world.face_offset,
-                                     world.faces, world.normals, world.face_normals, w_vertex, screen,
-                                     *tables.args(), out)
-    if modes - {MODES["phong"]}:
+    face_slot = np.zeros(0, np.int64)
+    corner_colors = np.zeros((0, 3, 3))
+    per_face_modes = sorted(set(tables.object_mode.tolist()) - {MODES["phong"]})
+    if per_face_modes:  # shade the visible faces (flat) or their corners (Gouraud) first
         face_slot = np.full(len(world.faces), -1, np.int64)
-        corner_colors = []
-        for mode in sorted(modes - {MODES["phong"]}):
+        blocks = []
+        for mode in per_face_modes:
             visible = _visible_faces(samples, tables, world, mode)
-            face_slot[visible] = np.arange(len(visible)) + sum(len(c) for c in corner_colors)
-            corner_colors.append(_flat_colors(world, tables, visible) if mode == MODES["flat"]
-                                 else _corner_colors(world, tables, visible))
-        _kernels.gather_face_colors(*common, tables.object_mode, world.face_offset, world.faces, w_vertex,
-                                    screen, face_slot, np.concatenate(corner_colors), out)
+            face_slot[visible] = np.arange(len(visible)) + sum(len(b) for b in blocks)
+            blocks.append(_flat_colors(world, tables, visible) if mode == MODES["flat"]
+                          else _corner_colors(world, tables, visible))
+        corner_colors = np.concatenate(blocks)
+    _kernels.shade_samples(samples.object_id, samples.prim_id, samples.bary, samples.world_position,
+                           tables.object_mode, world.face_offset, world.faces, world.normals, world.face_normals,
+                           w_vertex, screen, face_slot, corner_colors, np.asarray(scene.render.background, float),
+                           *tables.args(), out)
 
 
 def _visible_faces(samples, tables, world, mode):

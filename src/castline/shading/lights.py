@@ -24,7 +24,8 @@ class LightingFrame:
     light_dirs : (L, 3) float64
         Unit vectors towards each directional light.
     light_colors : (L, 3) float64
-    ambient : (3,) float64
+    ambient : (3,) or (0,) float64
+        Empty when the scene has no ambient light (the term is skipped).
     eye_point : (3,) float64
         The centre of projection.
     eye_direction : (3,) float64
@@ -66,7 +67,7 @@ def lighting_frame(scene, space_from_world):
         eye_direction = _unit(space_from_world.apply_vectors(eye_direction[None])[0])
     eye_point = camera.eye_world if space_from_world is IDENTITY else \
         space_from_world.apply_points(camera.eye_world[None])[0]
-    ambient = scene.ambient if scene.ambient is not None else np.zeros(3)
+    ambient = scene.ambient if scene.ambient is not None else np.zeros(0)  # empty: no ambient term
     return LightingFrame(space_from_world, dirs, colors, ambient, eye_point, eye_direction)
 
 

@@ -1,0 +1,167 @@
+"""Benchmark: castline's scan-line frame against Mesa llvmpipe and castline's ray caster.
+
+Rows: icospheres of 5k, 82k and 330k triangles at 512x512 and 1024x1024,
+classic Phong (per-sample normals, two directional lights + ambient).
+
+* castline scanline: the whole frame (vertex stage, binning, traversal,
+  sample rebuild, the same shading as the ray caster, resolve); the world-space
+  mesh is prepared once, as llvmpipe's vertex buffer is uploaded once;
+* llvmpipe: the same mesh and the same clip matrix, depth-tested, per-pixel
+  Phong in GLSL, through moderngl (pixels read back, so the frame is done);
+* castline raycast: the whole ray-cast frame (BVH built once, outside).
+
+Set-up for llvmpipe (Debian)::
+
+    apt-get install -y libegl1 libegl-mesa0 libgl1-mesa-dri
+    pip install moderngl
+    # run with EGL_PLATFORM=surfaceless GALLIUM_DRIVER=llvmpipe (set below if unset)
+
+Run: ``python comparisons/bench_raster.py [--repeats 7]``.  Medians; compile
+and first-call times are kept out of the rows.
+"""
+
+import argparse
+import os
+import sys
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+os.environ.setdefault("EGL_PLATFORM", "surfaceless")
+os.environ.setdefault("GALLIUM_DRIVER", "llvmpipe")
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _common import icosphere_scene, machine_line, median_time  # noqa: E402
+
+from castline import render  # noqa: E402
+from castline.render import Prepared  # noqa: E402
+
+VERTEX_SHADER = """
+#version 330
+uniform mat4 clip_from_world;
+in vec3 position;
+in vec3 normal;
+out vec3 v_position;
+out vec3 v_normal;
+void main() {
+    v_position = position;
+    v_normal = normal;
+    gl_Position = clip_from_world * vec4(position, 1.0);
+}
+"""
+
+FRAGMENT_SHADER = """
+#version 330
+uniform vec3 light_dir[2];
+uniform vec3 light_color[2];
+uniform vec3 ambient;
+uniform vec3 eye;
+uniform vec3 ka;
+uniform vec3 kd;
+uniform vec3 ks;
+uniform float spec;
+in vec3 v_position;
+in vec3 v_normal;
+out vec4 color;
+void main() {
+    vec3 n = normalize(v_normal);
+    vec3 e = normalize(eye - v_position);
+    vec3 c = ka * ambient;
+    for (int k = 0; k < 2; ++k) {
+        float nl = dot(n, light_dir[k]);
+        float ne = dot(n, e);
+        if (nl * ne <= 0.0) continue;
+        vec3 m = ne > 0.0 ? n : -n;
+        nl = abs(nl);
+        vec3 r = 2.0 * nl * m - light_dir[k];
+        float re = clamp(dot(r, e), 0.0, 1.0);
+        c += kd * light_color[k] * nl + ks * light_color[k] * pow(re, spec);
+    }
+    color = vec4(clamp(c, 0.0, 1.0), 1.0);
+}
+"""
+
+
+class Llvmpipe:
+    """A standalone EGL context drawing castline scenes with the same clip matrix."""
+
+    def __init__(self):
+        import moderngl
+
+        self.ctx = moderngl.create_context(standalone=True, backend="egl")
+        self.renderer = self.ctx.info["GL_RENDERER"]
+        self.program = self.ctx.program(vertex_shader=VERTEX_SHADER, fragment_shader=FRAGMENT_SHADER)
+
+    def frame(self, scene, world):
+        ctx, prog = self.ctx, self.program
+        camera = scene.camera
+        # castline's clip space has z in [0, w]: inside GL's [-w, w], so depth order is kept.
+        prog["clip_from_world"].write(camera.ndc_from_world.matrix.T.astype("f4").tobytes())
+        prog["light_dir"].write(np.stack([l.direction for l in scene.lights]).astype("f4").tobytes())
+        prog["light_color"].write(np.stack([l.color for l in scene.lights]).astype("f4").tobytes())
+        prog["ambient"].value = tuple(scene.ambient)
+        prog["eye"].value = tuple(camera.eye_world)
+        material = scene.materials["m"]
+        prog["ka"].value, prog["kd"].value, prog["ks"].value = tuple(material.ka), tuple(material.kd), tuple(material.ks)
+        prog["spec"].value = material.spec
+        vertices = np.hstack([world.positions, world.normals]).astype("f4")
+        vbo = ctx.buffer(vertices.tobytes())
+        ibo = ctx.buffer(world.faces.astype("i4").tobytes())
+        vao = ctx.vertex_array(prog, [(vbo, "3f 3f", "position", "normal")], ibo)
+        fbo = ctx.framebuffer(color_attachments=[ctx.renderbuffer((camera.width, camera.height), 4, dtype="f4")],
+                              depth_attachment=ctx.depth_renderbuffer((camera.width, camera.height)))
+
+        def draw():
+            fbo.use()
+            ctx.enable(ctx.DEPTH_TEST)
+            fbo.clear(0.0, 0.0, 0.0, 1.0, depth=1.0)
+            vao.render()
+            return np.frombuffer(fbo.read(components=3, dtype="f4"), np.float32)
+
+        return draw
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=7)
+    args = parser.parse_args()
+    print(machine_line())
+    try:
+        gl = Llvmpipe()
+        print(f"llvmpipe: {gl.renderer}")
+    except Exception as error:  # report why the peer is missing, keep the other columns
+        gl = None
+        print(f"llvmpipe could not be started: {type(error).__name__}: {error}")
+    header = (f"{'triangles':>9} {'size':>9} | {'scanline ms':>11} {'llvmpipe ms':>11} {'raycast ms':>10} | "
+              f"{'scan/llvmpipe':>13} {'scan/raycast':>12}")
+    print(header)
+    print("-" * len(header))
+    with tempfile.TemporaryDirectory() as tmp:
+        for subdivisions in (4, 6, 7):
+            for size in (512, 1024):
+                scene = icosphere_scene(tmp, subdivisions=subdivisions, size=size)
+                prepared = Prepared(scene)
+                prepared.embree  # noqa: B018 -- BVH built once, outside the raycast timings
+                world = prepared.world
+
+                def scanline_frame():  # a fresh Prepared: the vertex stage runs every frame
+                    return render(scene, pipeline="scanline", prepared=Prepared(scene, world=world))
+
+                scanline_frame()  # compile / cache load
+                render(scene, pipeline="raycast", prepared=prepared)
+                t_scan, _ = median_time(scanline_frame, args.repeats)
+                t_ray, _ = median_time(lambda: render(scene, pipeline="raycast", prepared=prepared), args.repeats)
+                if gl is not None:
+                    draw = gl.frame(scene, prepared.world)
+                    draw()
+                    t_gl, _ = median_time(draw, args.repeats)
+                    gl_cols = f"{t_gl * 1e3:11.1f}", f"{t_scan / t_gl:13.2f}"
+                else:
+                    gl_cols = f"{'n/a':>11}", f"{'n/a':>13}"
+                print(f"{len(prepared.world.faces):>9,} {f'{size}x{size}':>9} | {t_scan * 1e3:11.1f} {gl_cols[0]} "
+                      f"{t_ray * 1e3:10.1f} | {gl_cols[1]} {t_scan / t_ray:12.2f}")
+    print("goal: scan/llvmpipe <= 1 and scan/raycast < 1 on every row")
+
+
+if __name__ == "__main__":
+    main()
