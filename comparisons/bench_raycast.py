@@ -14,6 +14,7 @@ Run: ``python comparisons/bench_raycast.py [--repeats 7] [--size 1024]``.
 """
 
 import argparse
+import dataclasses
 import sys
 import tempfile
 import time
@@ -32,45 +33,13 @@ from castline.sampling import sample_positions  # noqa: E402
 
 
 def mitsuba_frame(scene, world):
-    """A callable rendering the same view in Mitsuba (camera per MITSUBA.md), and the variant."""
-    from castline.reference.mitsuba import load_mitsuba
+    """A callable rendering the same view in Mitsuba (diffuse, the first light only), and the variant."""
+    from castline.reference.mitsuba import build_mitsuba_scene, load_mitsuba, render_mitsuba
 
     mi, variant = load_mitsuba()
-    camera = scene.camera
-    d = -camera.eye_image[2]
-    to_world = camera.image_from_world.inverted()
-    eye = camera.eye_world
-    target = to_world.apply_points(np.array([[0.0, 0.0, 1.0]]))[0]
-    up = to_world.apply_vectors(np.array([[0.0, 1.0, 0.0]]))[0]
-    mesh = mi.Mesh("sphere", len(world.positions), len(world.faces), has_vertex_normals=True,
-                   props=mi.Properties())
-    params = mi.traverse(mesh)
-    params["vertex_positions"] = mi.Float(world.positions.astype(np.float32).ravel())
-    params["faces"] = mi.UInt32(world.faces.astype(np.uint32).ravel())
-    params["vertex_normals"] = mi.Float(world.normals.astype(np.float32).ravel())
-    params.update()
-    mi_scene = mi.load_dict({
-        "type": "scene",
-        "integrator": {"type": "direct"},
-        "sensor": {
-            "type": "perspective", "fov": float(scene.camera_settings["fov"]), "fov_axis": "x",
-            "near_clip": float(d), "far_clip": 1e4,
-            "to_world": mi.ScalarTransform4f().look_at(origin=eye.tolist(), target=target.tolist(),
-                                                        up=up.tolist()),
-            "sampler": {"type": "stratified", "sample_count": 1, "jitter": False},
-            "film": {"type": "hdrfilm", "width": camera.width, "height": camera.height,
-                     "rfilter": {"type": "box"}},
-        },
-        "sphere": mesh,
-        "light": {"type": "directional", "direction": (-scene.lights[0].direction).tolist(),
-                  "irradiance": {"type": "rgb", "value": (np.pi * scene.lights[0].color).tolist()}},
-    })
-
-    def frame():
-        image = mi.render(mi_scene, spp=1)
-        return np.array(image)
-
-    return frame, variant
+    one_light = dataclasses.replace(scene, lights=scene.lights[:1])
+    mi_scene = build_mitsuba_scene(mi, one_light, world)
+    return (lambda: render_mitsuba(mi, one_light, world, mi_scene=mi_scene)), variant
 
 
 def main():

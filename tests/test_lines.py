@@ -75,7 +75,7 @@ transform = [{{ rotate_x = 25 }}, {{ rotate_y = 35 }}]
 """
 
 
-@pytest.mark.parametrize("pipeline", ["lee", "raycast"])
+@pytest.mark.parametrize("pipeline", ["scanline", "raycast"])
 def test_03_wireframe_over_a_shaded_box_hides_its_back_edges(scene_from, pipeline):
     # Red lines may appear only on the box's visible faces and outline; blue is its ambient colour.
     scene = scene_from(camera_toml(width=80, height=80) + WIRE.format(mode="overlay", closed="false"))

@@ -200,7 +200,7 @@ def test_06_primitive_ids_depth_and_barycentrics_agree_with_embree(scene_from, p
 
 def test_07_float_depth_agrees_to_float32_precision(scene_from):
     scene = curved_scene(scene_from, "gz", "half", depth="float")
-    comparison = compare_pipelines(scene, raster="scanline")
+    comparison = compare_pipelines(scene.with_overrides(raster="lee"))
     a, b = comparison.raycast.samples, comparison.raster.samples
     same = a.hit & b.hit & (a.prim_id == b.prim_id) & (a.object_id == b.object_id)
     assert a.screen_z.dtype == np.float32 and b.screen_z.dtype == np.float32
@@ -214,7 +214,7 @@ def test_08_screen_linear_interpolation_has_a_measurable_error(scene_from):
     # A plane tilted 60 degrees away from the camera: screen-linear weights misplace attributes.
     scene = scene_with(scene_from, params="size = [8, 8]\nsegments = 1", transform="[{ rotate_x = 60 }]",
                        width=96, height=96)
-    result = render(scene, pipeline="lee")
+    result = render(scene, pipeline="scanline")
     s = result.samples
     world = Prepared(scene).world
     face = world.global_face(s.object_id[s.hit], s.prim_id[s.hit])
@@ -238,7 +238,8 @@ def test_09_results_do_not_depend_on_the_thread_count(scene_from):
     for threads in (1, 2):
         numba.set_num_threads(threads)
         try:
-            results.append([render(scene.with_overrides(), pipeline=p) for p in ("lee", "scanline", "raycast")])
+            results.append([render(scene.with_overrides(raster=r), pipeline=p)
+                            for p, r in (("scanline", "lee"), ("scanline", "scanline"), ("raycast", None))])
         finally:
             numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
     for one, two in zip(*results):

@@ -17,6 +17,12 @@ Choices written down here (the conventions leave them open):
   and ``z_ndc = f (Z - n) / (Z (f - n))`` maps ``near -> 0``, ``far -> 1``.
 * Clip space (before the divide) has ``z_clip >= 0`` exactly on the visible
   side of the near plane for both projections; near-plane clipping uses that.
+* Depth: ``z_screen = MAXINT * z_ndc`` (affine in screen space).  ``depth =
+  "int"`` stores ``floor(z_screen)`` as int32 (the note casts to int; floor
+  equals truncation on [0, MAXINT]); ``depth = "float"`` stores
+  float32(z_screen).  Both buffers start at MAXINT and a sample is visible
+  only below it, which is also what removes geometry beyond a pinhole
+  camera's far plane.  Both pipelines' kernels apply exactly this rule.
 """
 
 from dataclasses import dataclass

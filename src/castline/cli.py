@@ -17,9 +17,9 @@ def _parser():
     sub = parser.add_subparsers(dest="command")
     r = sub.add_parser("render", help="render a scene (default: the bundled default scene)")
     r.add_argument("scene", nargs="?", help="scene TOML file (default: the bundled default scene)")
-    r.add_argument("--pipeline", choices=("raycast", "scanline", "lee", "both"))
-    r.add_argument("--raster", choices=("lee", "scanline"), default="lee",
-                   help="traversal used by --pipeline both (default lee)")
+    r.add_argument("--pipeline", choices=("raycast", "scanline", "both"))
+    r.add_argument("--raster", choices=("scanline", "lee"),
+                   help="the object-order traversal: scan-line spans or LEE edge equations (default scanline)")
     r.add_argument("-o", "--output", help="output image (.png, .ppm, .exr); default out/<scene>-<pipeline>.png")
     r.add_argument("--width", type=int)
     r.add_argument("--height", type=int)
@@ -45,6 +45,7 @@ def _load(args):
             raise CastlineError(f"--{flag}: must be a positive integer, got {value}")
     return scene.with_overrides(width=getattr(args, "width", None), height=getattr(args, "height", None),
                                 spp=getattr(args, "spp", None), pipeline=getattr(args, "pipeline", None),
+                                raster=getattr(args, "raster", None),
                                 wireframe=getattr(args, "wireframe", None))
 
 
@@ -83,10 +84,11 @@ def _render_both(scene, args):
     base = Path(args.output) if args.output else Path("out") / f"{Path(scene.source).stem}.png"
     total = scene.render.pattern.count * scene.camera.width * scene.camera.height
     with _progress_bar(total, not args.no_progress) as bar:
-        comparison = compare_pipelines(scene, raster=args.raster, progress=bar.update)
-    paths = {name: base.with_name(f"{base.stem}-{name}{base.suffix}") for name in ("raycast", args.raster, "diff")}
+        comparison = compare_pipelines(scene, progress=bar.update)
+    raster = scene.render.raster
+    paths = {name: base.with_name(f"{base.stem}-{name}{base.suffix}") for name in ("raycast", raster, "diff")}
     write_image(paths["raycast"], comparison.raycast.image)
-    write_image(paths[args.raster], comparison.raster.image)
+    write_image(paths[raster], comparison.raster.image)
     # The difference image is scaled so its largest difference is white.
     scale = 1.0 / comparison.max_difference if comparison.max_difference > 0 else 1.0
     write_image(paths["diff"], comparison.difference * scale)

@@ -86,13 +86,13 @@ def edge_distance(world, camera, face, positions):
     return out
 
 
-def compare_pipelines(scene, *, raster="lee", progress=None):
+def compare_pipelines(scene, *, progress=None):
     """Render ``scene`` with the ray caster and a rasterizer and measure the difference.
 
     Parameters
     ----------
     scene : Scene
-    raster : {"lee", "scanline"}
+        Its ``render.raster`` picks the rasterizer's traversal.
 
     Returns
     -------
@@ -100,7 +100,7 @@ def compare_pipelines(scene, *, raster="lee", progress=None):
     """
     prepared = Prepared(scene)
     ray = render(scene, pipeline="raycast", prepared=prepared, progress=progress)
-    ras = render(scene, pipeline=raster, prepared=prepared)
+    ras = render(scene, pipeline="scanline", prepared=prepared)
     a, b = ray.samples, ras.samples
     world = prepared.world
     differ = (a.hit != b.hit) | (a.object_id != b.object_id) | (a.prim_id != b.prim_id)

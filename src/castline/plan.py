@@ -46,7 +46,6 @@ class Plan:
 PIPELINE_STAGES = {
     "raycast": ("raycast",),
     "scanline": ("rasterize",),
-    "lee": ("rasterize",),
     "both": ("raycast", "rasterize", "difference"),
 }
 
@@ -63,7 +62,7 @@ def build_plan(scene):
     modes = {scene.materials[o.material].shading for o in scene.objects}
     closed = [o.name for o in scene.objects if o.closed]
     wanted = PIPELINE_STAGES[render.pipeline]
-    raster_kind = "scan-line" if render.pipeline == "scanline" else "LEE"
+    raster_kind = "scan-line" if render.raster == "scanline" else "LEE"
     stages = [
         Stage("raycast", "raycast" in wanted,
               "Embree primary rays from the inverted camera matrices" if "raycast" in wanted

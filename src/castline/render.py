@@ -67,7 +67,10 @@ class Prepared:
 
 
 def visibility(scene, prepared, pipeline, *, progress=None):
-    """SurfaceSamples of ``scene`` from one pipeline ("raycast", "scanline" or "lee")."""
+    """SurfaceSamples of ``scene`` from one pipeline ("raycast" or "scanline").
+
+    The object-order pipeline traverses with ``scene.render.raster`` ("scanline" or "lee").
+    """
     camera = scene.camera
     pattern = scene.render.pattern
     shape = (pattern.count, camera.height, camera.width)
@@ -77,10 +80,10 @@ def visibility(scene, prepared, pipeline, *, progress=None):
 
         return trace_primary(prepared.world, camera, positions, shape, threads=scene.render.threads,
                              progress=progress, embree=prepared.embree)
-    if pipeline in ("scanline", "lee"):
+    if pipeline == "scanline":
         from castline.raster import rasterize
 
-        return rasterize(prepared.world, camera, pattern, None, algorithm=pipeline,
+        return rasterize(prepared.world, camera, pattern, None, algorithm=scene.render.raster,
                          triangles=prepared.triangles)
     raise CastlineError(f"pipeline {pipeline!r} is not available")
 
@@ -109,7 +112,7 @@ def render(scene, *, pipeline=None, progress=None, prepared=None):
     ----------
     scene : Scene
     pipeline : str, optional
-        Overrides ``scene.render.pipeline`` ("raycast", "scanline", "lee").
+        Overrides ``scene.render.pipeline`` ("raycast" or "scanline").
     progress : callable(int) or None
         Receives the number of samples finished, for progress bars.
     prepared : Prepared, optional

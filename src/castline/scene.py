@@ -16,7 +16,8 @@ from castline.errors import SceneError
 from castline.meshes import PRIMITIVE_PARAMETERS, Mesh, make_primitive, read_mesh_file
 from castline.sampling import SamplePattern, make_pattern
 
-PIPELINES = ("raycast", "scanline", "lee", "both")
+PIPELINES = ("raycast", "scanline", "both")
+RASTERS = ("scanline", "lee")
 
 
 @dataclass(frozen=True)
@@ -83,6 +84,7 @@ class SceneObject:
 @dataclass(frozen=True)
 class RenderSettings:
     pipeline: str = "raycast"
+    raster: str = "scanline"
     pattern: SamplePattern = None
     background: np.ndarray = field(default_factory=lambda: np.zeros(3))
     interpolation: str = "perspective"
@@ -120,7 +122,7 @@ class Scene:
     materials: dict
     objects: list
 
-    def with_overrides(self, *, width=None, height=None, spp=None, pipeline=None, wireframe=None):
+    def with_overrides(self, *, width=None, height=None, spp=None, pipeline=None, raster=None, wireframe=None):
         """A copy with another resolution, sample count or pipeline (CLI flags)."""
         settings = dict(self.camera_settings)
         settings["width"] = width or settings["width"]
@@ -135,6 +137,8 @@ class Scene:
             render = _replace(render, pattern=pattern)
         if pipeline is not None:
             render = _replace(render, pipeline=pipeline)
+        if raster is not None:
+            render = _replace(render, raster=raster)
         if wireframe is not None:
             render = _replace(render, wireframe=wireframe)
         return Scene(self.source, camera, settings, render, self.lights, self.ambient,
@@ -307,6 +311,7 @@ def _read_render(t):
     background = t.get("background", "vec3", np.zeros(3))
     settings = RenderSettings(
         pipeline=pipeline,
+        raster=t.get("raster", "str", "scanline", choices=RASTERS),
         pattern=pattern,
         background=background,
         interpolation=t.get("interpolation", "str", "perspective", choices=("perspective", "screen")),

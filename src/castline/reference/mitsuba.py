@@ -8,6 +8,8 @@ be set before mitsuba is imported.  Without a usable LLVM, ``scalar_rgb``.
 import glob
 import os
 
+import numpy as np
+
 LLVM_CANDIDATES = ("/usr/lib/x86_64-linux-gnu/libLLVM-19.so", "/usr/lib/aarch64-linux-gnu/libLLVM-19.so",
                    "/usr/lib/llvm-19/lib/libLLVM-19.so")
 
@@ -42,3 +44,90 @@ def load_mitsuba(prefer="llvm_ad_rgb"):
             pass
     mi.set_variant("scalar_rgb")
     return mi, "scalar_rgb"
+
+
+def _look_at(mi, camera):
+    """Mitsuba's look_at for castline's camera: from the centre of projection along +Z."""
+    world_from_image = camera.image_from_world.inverted()
+    eye = camera.eye_world
+    target = world_from_image.apply_points(np.array([[0.0, 0.0, 1.0]]))[0]
+    up = world_from_image.apply_vectors(np.array([[0.0, 1.0, 0.0]]))[0]
+    return mi.ScalarTransform4f().look_at(origin=eye.tolist(), target=target.tolist(), up=up.tolist())
+
+
+def sensor_dict(mi, scene):
+    """A perspective sensor seeing exactly castline's view (after a column flip).
+
+    Recipe (MITSUBA.md, verified by tests/test_mitsuba.py): sensor at the
+    centre of projection with ``near_clip`` at the near plane, ``fov_axis =
+    'x'``, a non-jittered stratified sampler and a box filter; the image is a
+    left-right mirror of castline's (right- vs left-handed camera); for
+    ``pixel_center = "integer"`` the principal point moves by half a pixel.
+    """
+    camera = scene.camera
+    near = -camera.eye_image[2] if camera.projection == "gz" else scene.camera_settings["near"]
+    far = scene.camera_settings["far"] if camera.projection == "pinhole" else 1e7
+    k = int(round(np.sqrt(scene.render.pattern.count)))
+    sensor = {
+        "type": "perspective", "fov": float(scene.camera_settings["fov"]), "fov_axis": "x",
+        "near_clip": float(near), "far_clip": float(far), "to_world": _look_at(mi, camera),
+        "sampler": {"type": "stratified", "sample_count": k * k, "jitter": False},
+        "film": {"type": "hdrfilm", "width": camera.width, "height": camera.height, "rfilter": {"type": "box"},
+                 "pixel_format": "rgb"},
+    }
+    if camera.pixel_center == "integer":  # signs for the column-flipped image
+        sensor["principal_point_offset_x"] = 0.5 / camera.width
+        sensor["principal_point_offset_y"] = -0.5 / camera.height
+    return sensor
+
+
+def mesh_objects(mi, world, scene):
+    """One ``mi.Mesh`` per object, world space; vertex normals only for phong/gouraud objects.
+
+    Materials become ``diffuse`` with reflectance Kd: the classic model's
+    specular and ambient terms have no Mitsuba counterpart here.
+    """
+    shapes = {}
+    for k, obj in enumerate(scene.objects):
+        material = scene.materials[obj.material]
+        smooth = material.shading != "flat" and bool(world.has_normals[k])
+        positions, faces = world.object_positions(k), world.object_faces(k)
+        mesh = mi.Mesh(obj.name, len(positions), len(faces), has_vertex_normals=smooth, props=mi.Properties())
+        params = mi.traverse(mesh)
+        params["vertex_positions"] = mi.Float(positions.astype(np.float32).ravel())
+        params["faces"] = mi.UInt32(faces.astype(np.uint32).ravel())
+        if smooth:
+            lo, hi = world.vertex_offset[k], world.vertex_offset[k + 1]
+            params["vertex_normals"] = mi.Float(world.normals[lo:hi].astype(np.float32).ravel())
+        params.update()
+        bsdf = mi.load_dict({"type": "twosided", "bsdf": {"type": "diffuse", "reflectance": {
+            "type": "rgb", "value": material.kd.tolist()}}})
+        mesh.set_bsdf(bsdf)
+        shapes[f"shape{k}"] = mesh
+    return shapes
+
+
+def scene_dict(mi, scene, world, *, integrator):
+    """The Mitsuba scene dict of a castline scene (directional lights as ``E = pi Le``)."""
+    d = {"type": "scene", "integrator": integrator, "sensor": sensor_dict(mi, scene)}
+    d.update(mesh_objects(mi, world, scene))
+    for k, light in enumerate(scene.lights):
+        # Mitsuba's direction is where light travels (-L); a classic Kd Le (N.L) needs E = pi Le.
+        d[f"light{k}"] = {"type": "directional", "direction": (-light.direction).tolist(),
+                          "irradiance": {"type": "rgb", "value": (np.pi * light.color).tolist()}}
+    return d
+
+
+def build_mitsuba_scene(mi, scene, world, *, integrator=None):
+    """Load the Mitsuba scene of ``scene`` (``direct`` integrator by default)."""
+    return mi.load_dict(scene_dict(mi, scene, world, integrator=integrator or {"type": "direct"}))
+
+
+def render_mitsuba(mi, scene, world, *, integrator=None, mi_scene=None):
+    """Render in Mitsuba and return the image in castline's orientation: (h, w, c) float32.
+
+    ``mi_scene`` reuses a scene from :func:`build_mitsuba_scene` (benchmarks).
+    """
+    mi_scene = mi_scene or build_mitsuba_scene(mi, scene, world, integrator=integrator)
+    image = np.array(mi.render(mi_scene, spp=scene.render.pattern.count))
+    return image[:, ::-1]

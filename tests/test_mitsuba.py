@@ -1,0 +1,90 @@
+"""Agreement with Mitsuba 3: the camera (primitive ids) and a diffuse image, from one Scene."""
+
+import numpy as np
+import pytest
+
+from castline import render
+from castline.compare import TIE_PIXELS, edge_distance
+from castline.reference.mitsuba import load_mitsuba, render_mitsuba
+from castline.render import Prepared
+from castline.sampling import sample_positions
+from conftest import camera_toml
+
+pytestmark = pytest.mark.slow
+
+SCENE = """
+[render]
+lighting_space = "world"
+[[lights]]
+type = "directional"
+direction = [-0.4, 0.5, -0.75]
+color = [0.8, 0.6, 0.4]
+space = "world"
+[materials.m]
+ka = [0, 0, 0]
+kd = [0.7, 0.5, 0.3]
+ks = [0, 0, 0]
+shading = "flat"
+[[objects]]
+primitive = "sphere"
+radius = 2.5
+subdivisions = 3
+material = "m"
+transform = [{ rotate_y = 10 }, { rotate_x = 15 }]
+[[objects]]
+primitive = "box"
+extents = [1.5, 1.5, 1.5]
+material = "m"
+transform = [{ translate = [2.5, -1.2, -1.5] }, { rotate_y = 40 }]
+"""
+
+
+@pytest.fixture(scope="module")
+def mi():
+    module, variant = load_mitsuba()
+    print(f"Mitsuba variant: {variant}")
+    return module
+
+
+@pytest.mark.parametrize("projection", ["gz", "pinhole"])
+@pytest.mark.parametrize("pixel_center", ["integer", "half"])
+def test_01_primitive_ids_match_mitsuba_except_edge_ties(scene_from, mi, projection, pixel_center):
+    extra = "near = 1.0\nfar = 50.0" if projection == "pinhole" else ""
+    scene = scene_from(camera_toml(width=80, height=60, projection=projection, pixel_center=pixel_center,
+                                   extra=extra) + SCENE)
+    prepared = Prepared(scene)
+    ours = render(scene, prepared=prepared).samples
+    aov = render_mitsuba(mi, scene, prepared.world, integrator={"type": "aov", "aovs": "pi:prim_index,si:shape_index"})
+    world = prepared.world
+    # Mitsuba's shape_index AOV is 1 + the shape's index (0: background); compare where castline hits.
+    theirs_prim = aov[..., 0].astype(np.int64).ravel()
+    theirs_obj = aov[..., 1].astype(np.int64).ravel() - 1
+    assert (theirs_obj[ours.hit] >= 0).mean() > 0.99
+    ours_face = world.global_face(ours.object_id, ours.prim_id)
+    mask = ours.hit
+    theirs_face = world.face_offset[theirs_obj[mask]] + theirs_prim[mask]
+    differ = np.flatnonzero(mask)[theirs_face != ours_face[mask]]
+    positions = sample_positions(scene.render.pattern, 80, 60, pixel_center).reshape(-1, 2)[differ]
+    distance = edge_distance(world, scene.camera, ours_face[differ], positions)
+    assert mask.sum() > 1500
+    assert (distance <= TIE_PIXELS).all(), np.sort(distance)[-5:]
+
+
+def test_02_diffuse_image_matches_mitsuba(scene_from, mi):
+    scene = scene_from(camera_toml(width=80, height=60) + SCENE)
+    prepared = Prepared(scene)
+    result = render(scene, prepared=prepared)
+    theirs = render_mitsuba(mi, scene, prepared.world)[..., :3]
+    # Flat classic diffuse Kd Le (N.L) equals Mitsuba's diffuse a/pi E (N.L) with E = pi Le.  Compare away
+    # from edges (ties may hit another face).  Mitsuba traces shadow rays; in this view the box casts
+    # none onto visible surfaces, so every sample must agree.
+    s = result.samples
+    world = prepared.world
+    face = world.global_face(s.object_id, s.prim_id)
+    positions = sample_positions(scene.render.pattern, 80, 60, "integer").reshape(-1, 2)
+    away = np.full(s.count, False)
+    away[s.hit] = edge_distance(world, scene.camera, face[s.hit], positions[s.hit]) > 0.01
+    ours = result.image.reshape(-1, 3)
+    close = np.abs(ours - theirs.reshape(-1, 3)).max(axis=1) < 2e-5  # float32 radiance in Mitsuba
+    assert away.sum() > 1500
+    assert close[away].all(), f"{close[away].mean():.4f} of samples within 2e-5 of Mitsuba"
