@@ -92,7 +92,12 @@ def _render_both(scene, args):
     # The difference image is scaled so its largest difference is white.
     scale = 1.0 / comparison.max_difference if comparison.max_difference > 0 else 1.0
     write_image(paths["diff"], comparison.difference * scale)
-    print(", ".join(str(p) for p in paths.values()))
+    from castline.report.sheets import comparison_sheet
+
+    sheet = base.with_name(f"{base.stem}-sheet.png")
+    comparison_sheet(sheet, comparison, title=f"{scene.source}: {scene.camera.width}x{scene.camera.height}, "
+                                              f"{scene.render.pattern.count} spp, raster traversal {raster}")
+    print(", ".join(str(p) for p in (*paths.values(), sheet)))
     print(comparison.summary())
 
 

@@ -1,0 +1,1 @@
+"""Reports: comparison sheets (matplotlib)."""

@@ -1,0 +1,40 @@
+"""Comparison sheets: the two pipelines' images side by side with their difference."""
+
+import numpy as np
+
+
+def comparison_sheet(path, comparison, *, title):
+    """Write a PNG sheet: ray cast | rasterized | difference heat map | visibility disagreements.
+
+    Parameters
+    ----------
+    path : str or Path
+    comparison : castline.compare.Comparison
+    title : str
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    ray, ras = comparison.raycast, comparison.raster
+    k, height, width = ray.samples.shape
+    differ = ((ray.samples.prim_id != ras.samples.prim_id) | (ray.samples.object_id != ras.samples.object_id))
+    differ_pixels = differ.reshape(k, height, width).any(axis=0)
+    fig, axes = plt.subplots(1, 4, figsize=(16, 4.6), constrained_layout=True)
+    for ax, image, label in ((axes[0], ray.image, f"ray cast ({ray.timings['visibility'] * 1e3:.0f} ms visibility)"),
+                             (axes[1], ras.image, f"rasterized ({ras.timings['visibility'] * 1e3:.0f} ms visibility)")):
+        ax.imshow(np.clip(image, 0, 1), interpolation="nearest")
+        ax.set_title(label)
+    heat = axes[2].imshow(comparison.difference.max(axis=2), cmap="magma", interpolation="nearest")
+    axes[2].set_title(f"|difference| (max {comparison.max_difference:.3g})")
+    fig.colorbar(heat, ax=axes[2], shrink=0.8)
+    axes[3].imshow(differ_pixels, cmap="gray_r", interpolation="nearest")
+    axes[3].set_title(f"visibility differs: {comparison.differing_samples} samples,\n"
+                      f"{comparison.tie_share:.0%} edge ties")
+    for ax in axes:
+        ax.set_xticks([])
+        ax.set_yticks([])
+    fig.suptitle(title)
+    fig.savefig(path, dpi=80)
+    plt.close(fig)
