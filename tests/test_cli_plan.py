@@ -95,3 +95,10 @@ def test_07_resolve_blends_weighted_samples():
 
 def test_08_gz12_matches_ctoi():
     np.testing.assert_array_equal(to_gz12(np.array([0.0, 0.5, 1.0, 2.0])), [0, 2047, 4095, 4095])
+
+
+def test_09_unsupported_output_format_fails_before_rendering(write_scene, capsys):
+    path = write_scene(camera_toml() + SCENE)
+    assert cli.main(["render", str(path), "-o", "picture.gif", "--no-progress"]) == 2
+    err = capsys.readouterr().err
+    assert "picture.gif" in err and "unsupported image format" in err and ".png" in err

@@ -60,6 +60,10 @@ def _render(args):
     from castline.film import write_image
     from castline.render import render
 
+    from castline.film import WRITERS
+
+    if args.output and Path(args.output).suffix.lower() not in WRITERS:
+        raise CastlineError(f"-o {args.output}: unsupported image format (use {', '.join(WRITERS)})")
     scene = _load(args)
     pipeline = scene.render.pipeline
     if pipeline == "both":
