@@ -24,6 +24,7 @@ import argparse
 import os
 import sys
 import tempfile
+import time
 from pathlib import Path
 
 import numpy as np
@@ -136,6 +137,7 @@ def main():
               f"{'scan/llvmpipe':>13} {'scan/raycast':>12}")
     print(header)
     print("-" * len(header))
+    compile_reported = False
     with tempfile.TemporaryDirectory() as tmp:
         for subdivisions in (4, 6, 7):
             for size in (512, 1024):
@@ -147,8 +149,16 @@ def main():
                 def scanline_frame():  # a fresh Prepared: the vertex stage runs every frame
                     return render(scene, pipeline="scanline", prepared=Prepared(scene, world=world))
 
+                start = time.perf_counter()
                 scanline_frame()  # compile / cache load
+                first_scan = time.perf_counter() - start
+                start = time.perf_counter()
                 render(scene, pipeline="raycast", prepared=prepared)
+                first_ray = time.perf_counter() - start
+                if not compile_reported:
+                    print(f"first frames (numba compile or cache load, kept out of the rows): "
+                          f"scanline {first_scan:.2f} s, raycast {first_ray:.2f} s")
+                    compile_reported = True
                 t_scan, _ = median_time(scanline_frame, args.repeats)
                 t_ray, _ = median_time(lambda: render(scene, pipeline="raycast", prepared=prepared), args.repeats)
                 if gl is not None:

@@ -63,9 +63,8 @@ def test_02_edges_through_sample_positions_follow_the_top_left_rule():
     xy = np.array([[a, d, b], [b, d, c]], dtype=np.float64)  # both front-facing in screen terms
     area = lambda t: (t[1, 0] - t[0, 0]) * (t[2, 1] - t[0, 1]) - (t[1, 1] - t[0, 1]) * (t[2, 0] - t[0, 0])
     assert all(area(t) < 0 for t in xy)  # screen-clockwise corners: drawn since not culled
-    tris = ScreenTriangles(xy=xy, z=np.full((2, 3), 1e9), inv_w=np.ones((2, 3)),
-                           corner_bary=np.broadcast_to(np.eye(3), (2, 3, 3)).copy(),
-                           face=np.arange(2), cull=np.zeros(2, bool))
+    tris = ScreenTriangles(xy=xy, z=np.full((2, 3), 1e9), inv_w=np.ones((2, 3)), clip_slot=np.full(2, -1),
+                           clip_bary=np.zeros((0, 3, 3)), face=np.arange(2), cull=np.zeros(2, bool))
     for algorithm in ("lee", "scanline"):
         counts, _ = traverse(tris, camera, make_pattern("centre"), algorithm=algorithm, count=True)
         counts = counts[0]
@@ -103,9 +102,8 @@ def test_04_lee_and_scanline_agree_on_random_triangle_soups(soup, pixel_center, 
     xy = np.array(soup, dtype=np.float64) / 8.0
     n = len(xy)
     rng = np.random.default_rng(len(soup))
-    tris = ScreenTriangles(xy=xy, z=rng.uniform(1e8, 2e9, (n, 3)), inv_w=np.ones((n, 3)),
-                           corner_bary=np.broadcast_to(np.eye(3), (n, 3, 3)).copy(), face=np.arange(n),
-                           cull=np.full(n, cull))
+    tris = ScreenTriangles(xy=xy, z=rng.uniform(1e8, 2e9, (n, 3)), inv_w=np.ones((n, 3)), clip_slot=np.full(n, -1),
+                           clip_bary=np.zeros((0, 3, 3)), face=np.arange(n), cull=np.full(n, cull))
     pattern = make_pattern("grid", spp)
     for count in (True, False):
         lee, z_lee = traverse(tris, camera, pattern, algorithm="lee", count=count)

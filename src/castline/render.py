@@ -74,10 +74,10 @@ def visibility(scene, prepared, pipeline, *, progress=None):
     camera = scene.camera
     pattern = scene.render.pattern
     shape = (pattern.count, camera.height, camera.width)
-    positions = sample_positions(pattern, camera.width, camera.height, camera.pixel_center).reshape(-1, 2)
     if pipeline == "raycast":
         from castline.raycast import trace_primary
 
+        positions = sample_positions(pattern, camera.width, camera.height, camera.pixel_center).reshape(-1, 2)
         return trace_primary(prepared.world, camera, positions, shape, threads=scene.render.threads,
                              progress=progress, embree=prepared.embree)
     if pipeline == "scanline":

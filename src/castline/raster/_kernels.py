@@ -22,29 +22,32 @@ def _ceil_div(p, q):
     return -((-p) // q)
 
 
+@inline_kernel
+def _snap(value, centre):
+    """Fixed-point coordinate (1/256 pixel, round to nearest even) of ``value`` shifted by ``-centre``."""
+    return np.int64(round((value - centre) * SUBPIXEL))
+
+
 @kernel
-def bin_triangles(fixed, width, height, tile, tiles_x, tiles_y, counts, items, fill):
+def bin_triangles(xy, centres, width, height, tile, tiles_x, counts, items, fill):
     """Count (``fill`` False) or list (``fill`` True) triangles per tile in submission order.
 
-    ``fixed`` is (T, k, 3, 2) int64; a triangle goes into every tile its
-    bounding box (over all sample offsets, clamped to the viewport) touches.
+    A triangle goes into every tile that its bounding box, widened by the
+    sample offsets and one pixel, touches (clamped to the viewport); the tile
+    kernel then tests exact fixed-point bounds, so a spare tile costs only time.
     """
     cursor = counts.copy() if fill else counts
-    for t in range(fixed.shape[0]):
-        xmin = ymin = np.int64(1) << 62
-        xmax = ymax = -(np.int64(1) << 62)
-        for s in range(fixed.shape[1]):
-            for v in range(3):
-                xmin = min(xmin, fixed[t, s, v, 0])
-                xmax = max(xmax, fixed[t, s, v, 0])
-                ymin = min(ymin, fixed[t, s, v, 1])
-                ymax = max(ymax, fixed[t, s, v, 1])
-        i0 = max(_ceil_div(xmin, SUBPIXEL), 0)
-        i1 = min(xmax // SUBPIXEL, width - 1)
-        j0 = max(_ceil_div(ymin, SUBPIXEL), 0)
-        j1 = min(ymax // SUBPIXEL, height - 1)
-        if i0 > i1 or j0 > j1:
+    c_lo_x, c_hi_x = centres[:, 0].min(), centres[:, 0].max()
+    c_lo_y, c_hi_y = centres[:, 1].min(), centres[:, 1].max()
+    for t in range(xy.shape[0]):
+        x_lo = min(xy[t, 0, 0], xy[t, 1, 0], xy[t, 2, 0]) - c_hi_x - 1.0
+        x_hi = max(xy[t, 0, 0], xy[t, 1, 0], xy[t, 2, 0]) - c_lo_x + 1.0
+        y_lo = min(xy[t, 0, 1], xy[t, 1, 1], xy[t, 2, 1]) - c_hi_y - 1.0
+        y_hi = max(xy[t, 0, 1], xy[t, 1, 1], xy[t, 2, 1]) - c_lo_y + 1.0
+        if x_hi < 0.0 or y_hi < 0.0 or x_lo > width - 1.0 or y_lo > height - 1.0:
             continue
+        i0, i1 = max(int(np.floor(x_lo)), 0), min(int(np.ceil(x_hi)), width - 1)
+        j0, j1 = max(int(np.floor(y_lo)), 0), min(int(np.ceil(y_hi)), height - 1)
         for ty in range(j0 // tile, j1 // tile + 1):
             for tx in range(i0 // tile, i1 // tile + 1):
                 b = ty * tiles_x + tx
@@ -86,7 +89,7 @@ def _depth_test(s, j, i, z, int_depth, zbuf_i, zbuf_f, tri_buf, t, count):
 
 
 @parallel_kernel
-def raster_tiles(fixed, cull, xy, zcorner, centres, tile_order, bin_start, bin_items, tiles_x, tile,
+def raster_tiles(cull, xy, zcorner, centres, tile_order, bin_start, bin_items, tiles_x, tile,
                  width, height, scanline, int_depth, count, zbuf_i, zbuf_f, tri_buf):
     """Traverse every tile's triangles in submission order; tiles run in parallel.
 
@@ -110,10 +113,12 @@ def raster_tiles(fixed, cull, xy, zcorner, centres, tile_order, bin_start, bin_i
             dz1, dz2 = zcorner[t, 1] - zcorner[t, 0], zcorner[t, 2] - zcorner[t, 0]
             gx = (dz1 * dy2 - dz2 * dy1) / det if det != 0.0 else 0.0
             gy = (dx1 * dz2 - dx2 * dz1) / det if det != 0.0 else 0.0
-            for s in range(fixed.shape[1]):
-                X0, Y0 = fixed[t, s, 0, 0], fixed[t, s, 0, 1]
-                X1, Y1 = fixed[t, s, 1, 0], fixed[t, s, 1, 1]
-                X2, Y2 = fixed[t, s, 2, 0], fixed[t, s, 2, 1]
+            for s in range(centres.shape[0]):
+                cx, cy = centres[s, 0], centres[s, 1]
+                # shifting the geometry by -centre puts this offset's samples on the integer grid
+                X0, Y0 = _snap(xy[t, 0, 0], cx), _snap(xy[t, 0, 1], cy)
+                X1, Y1 = _snap(xy[t, 1, 0], cx), _snap(xy[t, 1, 1], cy)
+                X2, Y2 = _snap(xy[t, 2, 0], cx), _snap(xy[t, 2, 1], cy)
                 area = (X1 - X0) * (Y2 - Y0) - (Y1 - Y0) * (X2 - X0)
                 if area == 0:
                     continue  # degenerate after snapping: covers nothing
@@ -131,7 +136,6 @@ def raster_tiles(fixed, cull, xy, zcorner, centres, tile_order, bin_start, bin_i
                 a0, b0, c0, k0 = _edge(X1, Y1, X2, Y2)
                 a1, b1, c1, k1 = _edge(X2, Y2, X0, Y0)
                 a2, b2, c2, k2 = _edge(X0, Y0, X1, Y1)
-                cx, cy = centres[s, 0], centres[s, 1]
                 if scanline:
                     # Corners sorted by y; the long edge joins top and bottom (opposite the middle
                     # corner); the short edge switches at the middle corner's row.
@@ -179,7 +183,7 @@ def raster_tiles(fixed, cull, xy, zcorner, centres, tile_order, bin_start, bin_i
 
 
 @parallel_kernel
-def rebuild_samples(tri_buf, xy, inv_w, corner_bary, face, face_object, face_offset, centres,
+def rebuild_samples(tri_buf, xy, inv_w, clip_slot, clip_bary, face, face_object, face_offset, centres,
                     faces, positions, object_id, prim_id, bary, world_position):
     """Per sample: object, primitive, perspective-correct source barycentrics, world point.
 
@@ -211,8 +215,12 @@ def rebuild_samples(tri_buf, xy, inv_w, corner_bary, face, face_object, face_off
             total = l0 + l1 + l2
             l0, l1, l2 = l0 / total, l1 / total, l2 / total
             f = face[t]
-            for c in range(3):
-                bary[n, c] = l0 * corner_bary[t, 0, c] + l1 * corner_bary[t, 1, c] + l2 * corner_bary[t, 2, c]
+            q = clip_slot[t]
+            if q < 0:  # unclipped: the corners are the source triangle's
+                bary[n, 0], bary[n, 1], bary[n, 2] = l0, l1, l2
+            else:
+                for c in range(3):
+                    bary[n, c] = l0 * clip_bary[q, 0, c] + l1 * clip_bary[q, 1, c] + l2 * clip_bary[q, 2, c]
             for c in range(3):
                 world_position[n, c] = (bary[n, 0] * positions[faces[f, 0], c] + bary[n, 1] * positions[faces[f, 1], c]
                                         + bary[n, 2] * positions[faces[f, 2], c])
@@ -221,53 +229,66 @@ def rebuild_samples(tri_buf, xy, inv_w, corner_bary, face, face_object, face_off
             prim_id[n] = f - face_offset[o]
 
 
+# Outcodes of a vertex: beyond a frustum plane (sides, near z < 0, far z > w), or beyond the guard band.
+OUT_RIGHT, OUT_LEFT, OUT_UP, OUT_DOWN, OUT_NEAR, OUT_FAR, OUT_GUARD = 1, 2, 4, 8, 16, 32, 64
+OUT_FRUSTUM = OUT_RIGHT | OUT_LEFT | OUT_UP | OUT_DOWN | OUT_NEAR | OUT_FAR
+
+
 @parallel_kernel
-def classify_faces(clip, faces, screen, guard_x, guard_y, side_x, side_y, has_far, cull_face, status):
+def project_vertices(positions, ndc_from_world, screen, side_x, side_y, guard_x, guard_y, has_far,
+                     clip, xy, z, outcode):
+    """Clip coordinates, outcodes and (in front of the near plane) screen position of every vertex."""
+    m = ndc_from_world
+    for v in prange(positions.shape[0]):
+        px, py, pz = positions[v, 0], positions[v, 1], positions[v, 2]
+        x = m[0, 0] * px + m[0, 1] * py + m[0, 2] * pz + m[0, 3]
+        y = m[1, 0] * px + m[1, 1] * py + m[1, 2] * pz + m[1, 3]
+        zc = m[2, 0] * px + m[2, 1] * py + m[2, 2] * pz + m[2, 3]
+        w = m[3, 0] * px + m[3, 1] * py + m[3, 2] * pz + m[3, 3]
+        clip[v, 0], clip[v, 1], clip[v, 2], clip[v, 3] = x, y, zc, w
+        code = 0
+        if x > side_x * w:
+            code |= OUT_RIGHT
+        if x < -side_x * w:
+            code |= OUT_LEFT
+        if y > side_y * w:
+            code |= OUT_UP
+        if y < -side_y * w:
+            code |= OUT_DOWN
+        if zc < 0.0:
+            code |= OUT_NEAR
+        if has_far and zc > w:
+            code |= OUT_FAR
+        if abs(x) > guard_x * w or abs(y) > guard_y * w:
+            code |= OUT_GUARD
+        outcode[v] = code
+        if zc >= 0.0:  # w > 0 here: safe to divide
+            xy[v, 0] = screen[0, 0] * x / w + screen[0, 3]
+            xy[v, 1] = screen[1, 1] * y / w + screen[1, 3]
+            z[v] = screen[2, 2] * zc / w
+        else:
+            xy[v, 0] = xy[v, 1] = z[v] = np.nan  # never read: such faces are clipped first
+
+
+@parallel_kernel
+def classify_faces(faces, outcode, xy, cull_face, status):
     """Vertex stage, per face: 0 dropped, 1 drawn as is, -1 needs homogeneous clipping.
 
-    Dropped: all corners beyond one frustum plane (sides at ``side_x/side_y``
-    times w, near ``z < 0``, far ``z > w`` when ``has_far``), or clearly
-    back-facing on a closed object (screen area below minus the largest
-    change 1/256-pixel snapping could make; the tile kernel culls the rest
-    exactly).
+    Dropped: all corners beyond one frustum plane (the AND of their
+    outcodes), or clearly back-facing on a closed object (screen area below
+    minus the largest change 1/256-pixel snapping could make; the tile kernel
+    culls the rest exactly).
     """
     for f in prange(faces.shape[0]):
         a, b, c = faces[f, 0], faces[f, 1], faces[f, 2]
-        out = 0
-        clip_needed = False
-        for plane in range(6):
-            beyond = 0
-            for v in (a, b, c):
-                x, y, z, w = clip[v, 0], clip[v, 1], clip[v, 2], clip[v, 3]
-                if plane == 0:
-                    hit = x > side_x * w
-                elif plane == 1:
-                    hit = x < -side_x * w
-                elif plane == 2:
-                    hit = y > side_y * w
-                elif plane == 3:
-                    hit = y < -side_y * w
-                elif plane == 4:
-                    hit = z < 0.0
-                    clip_needed |= hit or abs(x) > guard_x * w or abs(y) > guard_y * w
-                else:
-                    hit = has_far and z > w
-                beyond += hit
-            if beyond == 3:
-                out = 1
-        if out:
+        if outcode[a] & outcode[b] & outcode[c] & OUT_FRUSTUM:
             status[f] = 0
             continue
-        if clip_needed:
+        if (outcode[a] | outcode[b] | outcode[c]) & (OUT_NEAR | OUT_GUARD):
             status[f] = -1
             continue
         if cull_face[f]:
-            x0 = screen[0, 0] * clip[a, 0] / clip[a, 3] + screen[0, 3]
-            y0 = screen[1, 1] * clip[a, 1] / clip[a, 3] + screen[1, 3]
-            x1 = screen[0, 0] * clip[b, 0] / clip[b, 3] + screen[0, 3]
-            y1 = screen[1, 1] * clip[b, 1] / clip[b, 3] + screen[1, 3]
-            x2 = screen[0, 0] * clip[c, 0] / clip[c, 3] + screen[0, 3]
-            y2 = screen[1, 1] * clip[c, 1] / clip[c, 3] + screen[1, 3]
+            x0, y0, x1, y1, x2, y2 = xy[a, 0], xy[a, 1], xy[b, 0], xy[b, 1], xy[c, 0], xy[c, 1]
             area = (x1 - x0) * (y2 - y0) - (y1 - y0) * (x2 - x0)
             perimeter = (abs(x1 - x0) + abs(y1 - y0) + abs(x2 - x1) + abs(y2 - y1)
                          + abs(x0 - x2) + abs(y0 - y2))
@@ -278,19 +299,16 @@ def classify_faces(clip, faces, screen, guard_x, guard_y, side_x, side_y, has_fa
 
 
 @parallel_kernel
-def emit_faces(clip, faces, screen, status, slot, xy, z, inv_w, corner_bary, face):
+def emit_faces(faces, clip, vertex_xy, vertex_z, status, slot, xy, z, inv_w, face, clip_slot):
     """Write every face with status 1 into its output slot (projected, unclipped)."""
     for f in prange(faces.shape[0]):
         if status[f] != 1:
             continue
         t = slot[f]
         face[t] = f
+        clip_slot[t] = -1
         for k in range(3):
             v = faces[f, k]
-            iw = 1.0 / clip[v, 3]
-            inv_w[t, k] = iw
-            xy[t, k, 0] = screen[0, 0] * clip[v, 0] * iw + screen[0, 3]
-            xy[t, k, 1] = screen[1, 1] * clip[v, 1] * iw + screen[1, 3]
-            z[t, k] = screen[2, 2] * clip[v, 2] * iw
-            for c in range(3):
-                corner_bary[t, k, c] = 1.0 if c == k else 0.0
+            inv_w[t, k] = 1.0 / clip[v, 3]
+            xy[t, k, 0], xy[t, k, 1] = vertex_xy[v, 0], vertex_xy[v, 1]
+            z[t, k] = vertex_z[v]

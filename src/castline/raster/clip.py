@@ -31,8 +31,11 @@ class ScreenTriangles:
         Screen z of the corners (affine in screen space).
     inv_w : (T, 3) float64
         1 / clip w of the corners, for perspective-correct weights.
-    corner_bary : (T, 3, 3) float64
-        Barycentrics of each corner in its source triangle (identity when unclipped).
+    clip_slot : (T,) int64
+        -1 for an unclipped triangle (its corners are the source's), else an
+        index into ``clip_bary``.
+    clip_bary : (C, 3, 3) float64
+        Barycentrics of each corner of a clipped piece in its source triangle.
     face : (T,) int64
         Global source face.
     cull : (T,) bool
@@ -42,7 +45,8 @@ class ScreenTriangles:
     xy: np.ndarray
     z: np.ndarray
     inv_w: np.ndarray
-    corner_bary: np.ndarray
+    clip_slot: np.ndarray
+    clip_bary: np.ndarray
     face: np.ndarray
     cull: np.ndarray
 
@@ -104,17 +108,19 @@ def vertex_stage(world, camera, closed):
     ScreenTriangles
         In submission order (by source face; a clipped face's pieces in a row).
     """
-    ndc_from_world = camera.ndc_from_world.matrix
     screen = camera.screen_from_ndc.matrix
-    clip = np.ascontiguousarray(world.positions @ ndc_from_world[:, :3].T + ndc_from_world[:, 3])  # (V, 4)
     guard_x = GUARD_PIXELS * 2.0 / camera.width
     guard_y = GUARD_PIXELS * 2.0 / camera.height
     # The side planes sit 2 pixels outside the viewport: sub-pixel samples may lie past its border.
     side_x, side_y = 1.0 + 4.0 / camera.width, 1.0 + 4.0 / camera.height
+    n_vertices = len(world.positions)
+    clip, vertex_xy = np.empty((n_vertices, 4)), np.empty((n_vertices, 2))
+    vertex_z, outcode = np.empty(n_vertices), np.empty(n_vertices, np.uint8)
+    _kernels.project_vertices(world.positions, camera.ndc_from_world.matrix, screen, side_x, side_y,
+                              guard_x, guard_y, camera.projection == "pinhole", clip, vertex_xy, vertex_z, outcode)
     cull_face = np.asarray(closed, bool)[world.face_object]
     status = np.empty(len(world.faces), np.int8)
-    _kernels.classify_faces(clip, world.faces, screen, guard_x, guard_y, side_x, side_y,
-                            camera.projection == "pinhole", cull_face, status)
+    _kernels.classify_faces(world.faces, outcode, vertex_xy, cull_face, status)
     planes = clip_planes(guard_x, guard_y)
     pieces = {}
     for f in np.flatnonzero(status < 0):  # few faces: a plain loop is clear and cheap
@@ -127,10 +133,10 @@ def vertex_stage(world, camera, closed):
         count[f] = len(triangles)
     slot = np.cumsum(count) - count
     total = int(count.sum())
-    xy, z = np.empty((total, 3, 2)), np.empty((total, 3))
-    inv_w, corner_bary = np.empty((total, 3)), np.empty((total, 3, 3))
-    face = np.empty(total, np.int64)
-    _kernels.emit_faces(clip, world.faces, screen, status, slot, xy, z, inv_w, corner_bary, face)
+    xy, z, inv_w = np.empty((total, 3, 2)), np.empty((total, 3)), np.empty((total, 3))
+    face, clip_slot = np.empty(total, np.int64), np.empty(total, np.int64)
+    _kernels.emit_faces(world.faces, clip, vertex_xy, vertex_z, status, slot, xy, z, inv_w, face, clip_slot)
+    clip_bary = []
     for f, triangles in pieces.items():
         for k, (points, bary) in enumerate(triangles):
             t = slot[f] + k
@@ -139,6 +145,9 @@ def vertex_stage(world, camera, closed):
             xy[t, :, 0] = screen[0, 0] * h[:, 0] * inv_w[t] + screen[0, 3]
             xy[t, :, 1] = screen[1, 1] * h[:, 1] * inv_w[t] + screen[1, 3]
             z[t] = screen[2, 2] * h[:, 2] * inv_w[t]
-            corner_bary[t] = bary
             face[t] = f
-    return ScreenTriangles(xy=xy, z=z, inv_w=inv_w, corner_bary=corner_bary, face=face, cull=cull_face[face])
+            clip_slot[t] = len(clip_bary)
+            clip_bary.append(bary)
+    return ScreenTriangles(xy=xy, z=z, inv_w=inv_w, clip_slot=clip_slot,
+                           clip_bary=np.array(clip_bary, dtype=np.float64).reshape(-1, 3, 3),
+                           face=face, cull=cull_face[face])

@@ -1,4 +1,4 @@
-"""The rasterizer front end: vertex stage -> fixed point -> tile bins -> traversal -> samples."""
+"""The rasterizer front end: vertex stage -> tile bins -> fixed-point traversal -> samples."""
 
 import numba
 import numpy as np
@@ -15,16 +15,6 @@ TILE = 64
 def sample_centres(camera, pattern):
     """(k, 2) screen offset of sample ``s`` from the integer pixel grid (centre rule + pattern)."""
     return sample_positions(pattern, 1, 1, camera.pixel_center)[:, 0, 0, :]
-
-
-def snap(xy, centres):
-    """Fixed-point corners per sample offset: (T, 3, 2) float, (k, 2) -> (T, k, 3, 2) int64.
-
-    Shifting the geometry by ``-centre`` puts the samples of offset ``s`` on
-    the integer pixel grid; ``round`` to 1/256 pixel is the D3D11 snapping.
-    """
-    shifted = xy[:, None, :, :] - centres[None, :, None, :]
-    return np.rint(shifted * _kernels.SUBPIXEL).astype(np.int64)
 
 
 def traverse(tris, camera, pattern, *, algorithm="lee", count=False):
@@ -51,13 +41,12 @@ def traverse(tris, camera, pattern, *, algorithm="lee", count=False):
     """
     centres = sample_centres(camera, pattern)
     k, height, width = pattern.count, camera.height, camera.width
-    fixed = snap(tris.xy, centres)
     tiles_x, tiles_y = -(-width // TILE), -(-height // TILE)
     counts = np.zeros(tiles_x * tiles_y, np.int64)
-    _kernels.bin_triangles(fixed, width, height, TILE, tiles_x, tiles_y, counts, np.empty(0, np.int64), False)
+    _kernels.bin_triangles(tris.xy, centres, width, height, TILE, tiles_x, counts, np.empty(0, np.int64), False)
     bin_start = np.concatenate([[0], np.cumsum(counts)])
     items = np.empty(bin_start[-1], np.int64)
-    _kernels.bin_triangles(fixed, width, height, TILE, tiles_x, tiles_y, bin_start[:-1].copy(), items, True)
+    _kernels.bin_triangles(tris.xy, centres, width, height, TILE, tiles_x, bin_start[:-1].copy(), items, True)
     tile_order = np.argsort(-counts, kind="stable")  # busiest tiles first: better load balance
     int_depth = camera.depth == "int"
     zbuf_i = np.full((k, height, width) if int_depth else (1, 1, 1), MAXINT, np.int32)
@@ -66,7 +55,7 @@ def traverse(tris, camera, pattern, *, algorithm="lee", count=False):
     previous = numba.get_parallel_chunksize()
     numba.set_parallel_chunksize(1)  # tiles are handed out one at a time
     try:
-        _kernels.raster_tiles(fixed, tris.cull, tris.xy, tris.z, centres, tile_order, bin_start, items,
+        _kernels.raster_tiles(tris.cull, tris.xy, tris.z, centres, tile_order, bin_start, items,
                               tiles_x, TILE, width, height, algorithm == "scanline", int_depth, count,
                               zbuf_i, zbuf_f, tri_buf)
     finally:
@@ -100,7 +89,7 @@ def rasterize(world, camera, pattern, closed, *, algorithm="lee", triangles=None
     prim_id = np.empty(n, np.int32)
     bary = np.empty((n, 3))
     world_position = np.empty((n, 3))
-    _kernels.rebuild_samples(tri_buf, tris.xy, tris.inv_w, tris.corner_bary, tris.face, world.face_object,
+    _kernels.rebuild_samples(tri_buf, tris.xy, tris.inv_w, tris.clip_slot, tris.clip_bary, tris.face, world.face_object,
                              world.face_offset, sample_centres(camera, pattern), world.faces, world.positions,
                              object_id, prim_id, bary, world_position)
     return SurfaceSamples(
