@@ -180,3 +180,13 @@ def test_09_huge_exponent_and_zero_exponent_stay_finite(scene_from):
     for spec in (0, 1e6):
         image = render(sphere_scene(scene_from, spec=spec, subdivisions=2)).image
         assert np.isfinite(image).all() and image.min() >= 0 and image.max() <= 1
+
+
+def test_10_power_by_squaring_matches_pow():
+    from castline.shading._kernels import power
+
+    x = np.linspace(1e-3, 1.0, 257)
+    for n in (0.0, 1.0, 2.0, 7.0, 32.0, 48.0, 1000.0, 1e6, 2.5, 31.7):
+        got = np.array([power(v, n) for v in x])
+        # Each squaring doubles the relative rounding error: within (n + 4) eps of pow (pow itself above 2^16).
+        np.testing.assert_allclose(got, x**n, rtol=(min(n, 2.0**16) + 4) * np.finfo(float).eps, atol=1e-300)

@@ -14,8 +14,27 @@ NORMAL_FALLBACK = 1e-12
 
 # Columns of the material table.
 KA, KD, KS, SPEC, EYE_CONSTANT = 0, 3, 6, 9, 10
-# Columns of the per-object table: material index, eye point (3), constant eye vector (3).
-MATERIAL, EYE_POINT, EYE_DIRECTION = 0, 1, 4
+# Columns of the per-object table: material index, eye point (3), constant eye vector (3),
+# 1 when the lighting space is the world itself (no transform needed).
+MATERIAL, EYE_POINT, EYE_DIRECTION, IN_WORLD = 0, 1, 4, 7
+# Integer exponents up to this are raised by repeated squaring; each squaring doubles the relative
+# rounding error, so the result is within about n eps (<= 1.5e-11 here) of pow's.
+MAX_SQUARING_EXPONENT = 2.0**16
+
+
+@inline_kernel
+def power(x, n):
+    """x ** n for 0 < x <= 1: repeated squaring for integer n (a few multiplies), else pow."""
+    if n != np.floor(n) or n > MAX_SQUARING_EXPONENT:
+        return x ** n
+    k = int(n)
+    result = 1.0
+    while k > 0:
+        if k & 1:
+            result *= x
+        x *= x
+        k >>= 1
+    return result
 
 
 @inline_kernel
@@ -53,14 +72,18 @@ def classic(px, py, pz, nx, ny, nz, obj, materials, objects, space_from_world, n
     Point and normal are first moved into the object's lighting space, where
     ``light_dirs[obj]`` and the eye are given.  Result clamped to [0, 1].
     """
-    m = space_from_world[obj]
-    q = normal_matrix[obj]
-    x = m[0, 0] * px + m[0, 1] * py + m[0, 2] * pz + m[0, 3]
-    y = m[1, 0] * px + m[1, 1] * py + m[1, 2] * pz + m[1, 3]
-    z = m[2, 0] * px + m[2, 1] * py + m[2, 2] * pz + m[2, 3]
-    ax = q[0, 0] * nx + q[0, 1] * ny + q[0, 2] * nz
-    ay = q[1, 0] * nx + q[1, 1] * ny + q[1, 2] * nz
-    az = q[2, 0] * nx + q[2, 1] * ny + q[2, 2] * nz
+    if objects[obj, IN_WORLD] != 0.0:
+        x, y, z = px, py, pz
+        ax, ay, az = nx, ny, nz
+    else:
+        m = space_from_world[obj]
+        q = normal_matrix[obj]
+        x = m[0, 0] * px + m[0, 1] * py + m[0, 2] * pz + m[0, 3]
+        y = m[1, 0] * px + m[1, 1] * py + m[1, 2] * pz + m[1, 3]
+        z = m[2, 0] * px + m[2, 1] * py + m[2, 2] * pz + m[2, 3]
+        ax = q[0, 0] * nx + q[0, 1] * ny + q[0, 2] * nz
+        ay = q[1, 0] * nx + q[1, 1] * ny + q[1, 2] * nz
+        az = q[2, 0] * nx + q[2, 1] * ny + q[2, 2] * nz
     length = np.sqrt(ax * ax + ay * ay + az * az)
     if length > 0.0:  # a degenerate face has no normal: it gets the ambient term only
         length = 1.0 / length
@@ -91,7 +114,7 @@ def classic(px, py, pz, nx, ny, nz, obj, materials, objects, space_from_world, n
             continue
         # R = 2 (N.L) N - L with the (possibly flipped) N, so R.E = 2 (N.L)(N.E) - L.E
         re = min(2.0 * nl * (sign * ne) - (lx * ex + ly * ey + lz * ez), 1.0)
-        p = re ** mat[SPEC] if re > 0.0 else 0.0
+        p = power(re, mat[SPEC]) if re > 0.0 else 0.0
         s_r += light_colors[k, 0] * p
         s_g += light_colors[k, 1] * p
         s_b += light_colors[k, 2] * p

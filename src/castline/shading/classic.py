@@ -12,6 +12,7 @@ only objects of a mode run that mode's kernel.
 
 import numpy as np
 
+from castline.camera import IDENTITY
 from castline.shading import _kernels
 from castline.shading.interpolate import clip_w
 from castline.shading.lights import frames_for_objects
@@ -28,7 +29,8 @@ class ShadingTables:
             [*m.ka, *m.kd, *m.ks, m.spec, float(m.eye == "constant")]
             for m in (scene.materials[n] for n in names)])
         frames = frames_for_objects(scene)
-        self.objects = np.array([[names.index(o.material), *f.eye_point, *f.eye_direction]
+        self.objects = np.array([[names.index(o.material), *f.eye_point, *f.eye_direction,
+                                  float(f.space_from_world is IDENTITY)]
                                  for o, f in zip(scene.objects, frames)])
         self.space_from_world = np.stack([f.space_from_world.matrix for f in frames])
         self.normal_matrix = np.stack([f.space_from_world.normal_matrix() for f in frames])
