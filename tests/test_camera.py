@@ -152,3 +152,15 @@ def test_13_project_then_cast_hits_the_point_again(scene_from, projection, pixel
     face = world.global_face(samples.object_id, samples.prim_id)
     facing_index = np.flatnonzero(facing)[::7]
     np.testing.assert_array_equal(face, facing_index)  # centroids lie far from any edge
+
+
+def test_14_pattern_rays_equal_rays_through_the_sample_positions(scene_from):
+    scene = scene_from(camera_toml(width=24, height=18, pixel_center="half") + WALL)
+    world = build_world(scene)
+    pattern = make_pattern("gz6")
+    shape = (6, 18, 24)
+    from_pattern = trace_primary(world, scene.camera, pattern, shape)
+    from_positions = trace_primary(world, scene.camera, sample_positions(pattern, 24, 18, "half").reshape(-1, 2), shape)
+    for name in ("hit", "object_id", "prim_id", "bary", "screen_z", "world_position"):
+        np.testing.assert_array_equal(getattr(from_pattern, name), getattr(from_positions, name))
+    assert from_pattern.hit.any()

@@ -190,3 +190,19 @@ def test_10_power_by_squaring_matches_pow():
         got = np.array([power(v, n) for v in x])
         # Each squaring doubles the relative rounding error: within (n + 4) eps of pow (pow itself above 2^16).
         np.testing.assert_allclose(got, x**n, rtol=(min(n, 2.0**16) + 4) * np.finfo(float).eps, atol=1e-300)
+
+
+def test_11_streamed_shading_equals_shading_after_visibility(scene_from):
+    from castline.plan import build_plan
+    from castline.shading.classic import ClassicShader
+    from castline.world import build_world
+
+    scene = sphere_scene(scene_from, subdivisions=3)
+    assert build_plan(scene).runs("streamed shading")
+    result = render(scene)
+    assert "visibility+shading" in result.timings
+    colors = np.empty((result.samples.count, 3), np.float32)
+    ClassicShader(scene, build_world(scene)).shade(result.samples, colors)
+    np.testing.assert_array_equal(result.image.reshape(-1, 3), colors)
+    flat = sphere_scene(scene_from, shading="flat", subdivisions=3)
+    assert not build_plan(flat).runs("streamed shading")

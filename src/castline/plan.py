@@ -63,6 +63,7 @@ def build_plan(scene):
     closed = [o.name for o in scene.objects if o.closed]
     wanted = PIPELINE_STAGES[render.pipeline]
     raster_kind = "scan-line" if render.raster == "scanline" else "LEE"
+    streamed = render.pipeline == "raycast" and modes == {"phong"} and render.wireframe != "only"
     stages = [
         Stage("raycast", "raycast" in wanted,
               "Embree primary rays from the inverted camera matrices" if "raycast" in wanted
@@ -75,6 +76,12 @@ def build_plan(scene):
         Stage("screen-linear weights", render.interpolation == "screen",
               "interpolation = 'screen' (classic Gouraud)" if render.interpolation == "screen"
               else "interpolation is perspective-correct: barycentrics used as they are"),
+        Stage("shading", render.wireframe != "only",
+              "classic model" if render.wireframe != "only" else "wireframe 'only': lines over the background"),
+        Stage("streamed shading", streamed,
+              "phong-only scene: each ray chunk is shaded on its worker thread beside Embree" if streamed
+              else ("flat or gouraud faces need all visible faces first" if "raycast" in wanted
+                    and modes - {"phong"} else "only the ray caster streams its samples")),
         Stage("flat shading (per face)", "flat" in modes, _who(scene, "flat")),
         Stage("gouraud shading (per corner)", "gouraud" in modes, _who(scene, "gouraud")),
         Stage("phong shading (per sample)", "phong" in modes, _who(scene, "phong")),

@@ -8,8 +8,7 @@ import numpy as np
 from castline.errors import CastlineError
 from castline.film import resolve
 from castline.plan import build_plan
-from castline.sampling import sample_positions
-from castline.shading.classic import shade_classic
+from castline.shading.classic import ClassicShader
 from castline.world import build_world
 
 
@@ -66,10 +65,11 @@ class Prepared:
         return self._embree
 
 
-def visibility(scene, prepared, pipeline, *, progress=None):
+def visibility(scene, prepared, pipeline, *, progress=None, on_chunk=None):
     """SurfaceSamples of ``scene`` from one pipeline ("raycast" or "scanline").
 
     The object-order pipeline traverses with ``scene.render.raster`` ("scanline" or "lee").
+    ``on_chunk(samples, lo, hi)`` (ray caster only) sees each finished range of samples.
     """
     camera = scene.camera
     pattern = scene.render.pattern
@@ -77,22 +77,14 @@ def visibility(scene, prepared, pipeline, *, progress=None):
     if pipeline == "raycast":
         from castline.raycast import trace_primary
 
-        positions = sample_positions(pattern, camera.width, camera.height, camera.pixel_center).reshape(-1, 2)
-        return trace_primary(prepared.world, camera, positions, shape, threads=scene.render.threads,
-                             progress=progress, embree=prepared.embree)
+        return trace_primary(prepared.world, camera, pattern, shape, threads=scene.render.threads,
+                             progress=progress, embree=prepared.embree, on_chunk=on_chunk)
     if pipeline == "scanline":
         from castline.raster import rasterize
 
         return rasterize(prepared.world, camera, pattern, None, algorithm=scene.render.raster,
                          triangles=prepared.triangles)
     raise CastlineError(f"pipeline {pipeline!r} is not available")
-
-
-def shade_and_resolve(scene, world, samples):
-    """The shared back end: shade the visible samples, then resolve pixels."""
-    colors = np.empty((samples.count, 3), np.float32)
-    shade_classic(scene, world, samples, colors)
-    return resolve(colors, scene.render.pattern, samples.shape)
 
 
 def overlay_wireframe(scene, prepared, samples, image):
@@ -134,16 +126,23 @@ def render(scene, *, pipeline=None, progress=None, prepared=None):
         if pipeline == "raycast":
             prepared.embree  # noqa: B018 -- build the BVH inside the setup timing
         timings["setup"] = time.perf_counter() - start
+    pattern = scene.render.pattern
+    colors = np.empty((pattern.count * scene.camera.height * scene.camera.width, 3), np.float32)
+    shader = ClassicShader(scene, prepared.world) if plan.runs("shading") else None
+    on_chunk = None
+    if plan.runs("streamed shading"):  # shade each ray chunk on its worker thread, beside Embree
+        def on_chunk(samples, lo, hi):
+            shader.shade_range(samples, colors, lo, hi)
     start = time.perf_counter()
-    samples = visibility(scene, prepared, pipeline, progress=progress)
-    timings["visibility"] = time.perf_counter() - start
+    samples = visibility(scene, prepared, pipeline, progress=progress, on_chunk=on_chunk)
+    timings["visibility+shading" if on_chunk else "visibility"] = time.perf_counter() - start
     start = time.perf_counter()
-    if scene.render.wireframe == "only":
-        image = np.empty((scene.camera.height, scene.camera.width, 3), np.float32)
-        image[:] = scene.render.background
-    else:
-        image = shade_and_resolve(scene, prepared.world, samples)
-    timings["shade+resolve"] = time.perf_counter() - start
+    if shader is None:
+        colors[:] = scene.render.background
+    elif on_chunk is None:
+        shader.shade(samples, colors)
+    image = resolve(colors, pattern, samples.shape)
+    timings["resolve" if on_chunk else "shade+resolve"] = time.perf_counter() - start
     if plan.runs("wireframe"):
         start = time.perf_counter()
         overlay_wireframe(scene, prepared, samples, image)

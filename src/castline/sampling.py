@@ -84,6 +84,14 @@ def make_pattern(name, spp=None, *, seed=0):
     return SamplePattern(name, offsets, np.full(spp, 1.0 / spp))
 
 
+def pattern_offsets(pattern, pixel_center):
+    """(k, 2) position of each sample relative to the integer pixel grid: centre rule + pattern offset.
+
+    Sample ``s`` of pixel (i, j) is at ``(i, j) + pattern_offsets(...)[s]``.
+    """
+    return pattern.offsets + (0.5 if pixel_center == "half" else 0.0)
+
+
 def pixel_centres(width, height, pixel_center):
     """Screen positions of the pixel centres: (height, width, 2) float64 (x, y)."""
     shift = 0.5 if pixel_center == "half" else 0.0
@@ -95,7 +103,7 @@ def sample_positions(pattern, width, height, pixel_center):
     """Screen positions of every sample: (k, height, width, 2) float64 (x, y).
 
     Sample ``s`` of pixel ``(i, j)`` (column i, row j) is at
-    ``centre(i, j) + pattern.offsets[s]``.
+    ``(i, j) + pattern_offsets(pattern, pixel_center)[s]``.
     """
-    centres = pixel_centres(width, height, pixel_center)
-    return centres[None] + pattern.offsets[:, None, None, :]
+    grid = pixel_centres(width, height, "integer")
+    return grid[None] + pattern_offsets(pattern, pixel_center)[:, None, None, :]

@@ -6,15 +6,10 @@ import numpy as np
 from castline.camera import MAXINT
 from castline.raster import _kernels
 from castline.raster.clip import vertex_stage
-from castline.sampling import sample_positions
+from castline.sampling import pattern_offsets
 from castline.surface import SurfaceSamples
 
 TILE = 64
-
-
-def sample_centres(camera, pattern):
-    """(k, 2) screen offset of sample ``s`` from the integer pixel grid (centre rule + pattern)."""
-    return sample_positions(pattern, 1, 1, camera.pixel_center)[:, 0, 0, :]
 
 
 def traverse(tris, camera, pattern, *, algorithm="lee", count=False):
@@ -39,7 +34,7 @@ def traverse(tris, camera, pattern, *, algorithm="lee", count=False):
     zbuf : (k, height, width) int32 or float32
         Depth buffer in the camera's format (MAXINT where nothing was drawn).
     """
-    centres = sample_centres(camera, pattern)
+    centres = pattern_offsets(pattern, camera.pixel_center)
     k, height, width = pattern.count, camera.height, camera.width
     tiles_x, tiles_y = -(-width // TILE), -(-height // TILE)
     counts = np.zeros(tiles_x * tiles_y, np.int64)
@@ -90,7 +85,7 @@ def rasterize(world, camera, pattern, closed, *, algorithm="lee", triangles=None
     bary = np.empty((n, 3))
     world_position = np.empty((n, 3))
     _kernels.rebuild_samples(tri_buf, tris.xy, tris.inv_w, tris.clip_slot, tris.clip_bary, tris.face, world.face_object,
-                             world.face_offset, sample_centres(camera, pattern), world.faces, world.positions,
+                             world.face_offset, pattern_offsets(pattern, camera.pixel_center), world.faces, world.positions,
                              object_id, prim_id, bary, world_position)
     return SurfaceSamples(
         shape=(k, height, width), hit=object_id >= 0, object_id=object_id, prim_id=prim_id, bary=bary,

@@ -7,31 +7,41 @@ core while the other core works on the next chunk.
 
 import numpy as np
 
-from castline._numba import kernel
+from castline._numba import inline_kernel, kernel
+
+
+@inline_kernel
+def _ray(x, y, m, z_far, origins, directions, row):
+    """The ray through screen (x, y): from its preimage at z = 0 (near plane) towards z = ``z_far``."""
+    w0 = m[3, 0] * x + m[3, 1] * y + m[3, 3]
+    w1 = w0 + m[3, 2] * z_far
+    bx = m[0, 0] * x + m[0, 1] * y + m[0, 3]
+    by = m[1, 0] * x + m[1, 1] * y + m[1, 3]
+    bz = m[2, 0] * x + m[2, 1] * y + m[2, 3]
+    ox, oy, oz = bx / w0, by / w0, bz / w0
+    dx = (bx + m[0, 2] * z_far) / w1 - ox
+    dy = (by + m[1, 2] * z_far) / w1 - oy
+    dz = (bz + m[2, 2] * z_far) / w1 - oz
+    length = np.sqrt(dx * dx + dy * dy + dz * dz)
+    origins[row, 0], origins[row, 1], origins[row, 2] = ox, oy, oz
+    directions[row, 0], directions[row, 1], directions[row, 2] = dx / length, dy / length, dz / length
 
 
 @kernel
 def generate_rays(positions, world_from_screen, z_far, origins, directions):
-    """Rays through screen points from their preimages at z = 0 (near plane) and z = ``z_far``.
-
-    positions (n, 2) float64; world_from_screen (4, 4); origins, directions (n, 3) float32 out.
-    """
-    m = world_from_screen
+    """Rays through (n, 2) screen positions into (n, 3) float32 origins and unit directions."""
     for s in range(positions.shape[0]):
-        x, y = positions[s, 0], positions[s, 1]
-        # near point (x, y, 0, 1) and far point (x, y, z_far, 1) through the inverse matrix
-        w0 = m[3, 0] * x + m[3, 1] * y + m[3, 3]
-        w1 = w0 + m[3, 2] * z_far
-        bx = m[0, 0] * x + m[0, 1] * y + m[0, 3]
-        by = m[1, 0] * x + m[1, 1] * y + m[1, 3]
-        bz = m[2, 0] * x + m[2, 1] * y + m[2, 3]
-        ox, oy, oz = bx / w0, by / w0, bz / w0
-        dx = (bx + m[0, 2] * z_far) / w1 - ox
-        dy = (by + m[1, 2] * z_far) / w1 - oy
-        dz = (bz + m[2, 2] * z_far) / w1 - oz
-        length = np.sqrt(dx * dx + dy * dy + dz * dz)
-        origins[s, 0], origins[s, 1], origins[s, 2] = ox, oy, oz
-        directions[s, 0], directions[s, 1], directions[s, 2] = dx / length, dy / length, dz / length
+        _ray(positions[s, 0], positions[s, 1], world_from_screen, z_far, origins, directions, s)
+
+
+@kernel
+def generate_grid_rays(lo, width, height, offsets, world_from_screen, z_far, origins, directions):
+    """Rays of samples ``lo, lo + 1, ...`` ordered (k, row, col): pixel (i, j) + ``offsets[k]``."""
+    for r in range(origins.shape[0]):
+        n = lo + r
+        s, rest = n // (width * height), n % (width * height)
+        j, i = rest // width, rest % width
+        _ray(i + offsets[s, 0], j + offsets[s, 1], world_from_screen, z_far, origins, directions, r)
 
 
 @kernel

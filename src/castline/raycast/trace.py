@@ -5,6 +5,7 @@ import numpy as np
 from castline.camera import MAXINT
 from castline.raycast import _kernels
 from castline.raycast.embree import EmbreeWorld, run_chunks
+from castline.sampling import SamplePattern, pattern_offsets
 from castline.surface import SurfaceSamples
 
 # Rays aim from their near-plane point (z_ndc = 0) at their point at z_ndc = 1/2.
@@ -38,24 +39,34 @@ def camera_rays(camera, positions, *, dtype=np.float64):
     return origins, directions
 
 
-def trace_primary(world, camera, positions, shape, *, threads=0, progress=None, embree=None):
+def trace_primary(world, camera, samples, shape, *, threads=0, progress=None, embree=None, on_chunk=None):
     """Visibility by ray casting: the :class:`SurfaceSamples` of every sample.
 
     Parameters
     ----------
     world : WorldMesh
     camera : CameraModel
-    positions : (n, 2) float64
-        Screen positions, ordered like ``shape`` = (k, height, width).
+    samples : (n, 2) float64 or SamplePattern
+        Screen positions ordered like ``shape`` = (k, height, width), or the
+        pattern whose samples of every pixel are traced (positions are then
+        generated inside the ray kernel).
     threads : int
         Python threads (0 = one per core); the result does not depend on it.
     progress : callable(int) or None
     embree : EmbreeWorld, optional
         Reuse a built scene (benchmarks).
+    on_chunk : callable(SurfaceSamples, lo, hi) or None
+        Called on the worker thread as soon as samples ``lo:hi`` are final
+        (streamed shading); it must touch only that range.
     """
     embree = embree or EmbreeWorld(world)
-    positions = np.ascontiguousarray(positions, dtype=np.float64)
-    n = len(positions)
+    if isinstance(samples, SamplePattern):
+        positions = None
+        offsets = pattern_offsets(samples, camera.pixel_center)
+        n = int(np.prod(shape))
+    else:
+        positions = np.ascontiguousarray(samples, dtype=np.float64)
+        n = len(positions)
     world_from_screen = camera.screen_from_world.inverse
     screen_from_world = camera.screen_from_world.matrix
     int_depth = camera.depth == "int"
@@ -65,25 +76,26 @@ def trace_primary(world, camera, positions, shape, *, threads=0, progress=None, 
     world_position = np.empty((n, 3))
     z_int = np.empty(n if int_depth else 0, np.int32)
     z_float = np.empty(0 if int_depth else n, np.float32)
+    result = SurfaceSamples(shape=shape, hit=np.empty(n, np.bool_), object_id=object_id, prim_id=prim_id,
+                             bary=bary, screen_z=z_int if int_depth else z_float, world_position=world_position)
 
     def task(lo, hi):
         origins = np.empty((hi - lo, 3), np.float32)
         directions = np.empty((hi - lo, 3), np.float32)
-        _kernels.generate_rays(positions[lo:hi], world_from_screen, AIM_DEPTH, origins, directions)
+        if positions is None:
+            _kernels.generate_grid_rays(lo, camera.width, camera.height, offsets, world_from_screen, AIM_DEPTH,
+                                        origins, directions)
+        else:
+            _kernels.generate_rays(positions[lo:hi], world_from_screen, AIM_DEPTH, origins, directions)
         geom, prim, u, v = embree.intersect(origins, directions)
         _kernels.rebuild_hits(geom, prim, u, v, world.face_offset, world.faces, world.positions,
                               screen_from_world, MAXINT, int_depth, object_id[lo:hi], prim_id[lo:hi],
                               bary[lo:hi], world_position[lo:hi],
                               z_float[lo:hi] if not int_depth else z_float,
                               z_int[lo:hi] if int_depth else z_int)
+        np.greater_equal(object_id[lo:hi], 0, out=result.hit[lo:hi])
+        if on_chunk is not None:
+            on_chunk(result, lo, hi)
 
     run_chunks(task, n, threads=threads, progress=progress)
-    return SurfaceSamples(
-        shape=shape,
-        hit=object_id >= 0,
-        object_id=object_id,
-        prim_id=prim_id,
-        bary=bary,
-        screen_z=z_int if int_depth else z_float,
-        world_position=world_position,
-    )
+    return result

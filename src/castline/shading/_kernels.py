@@ -175,6 +175,11 @@ def shade_samples(object_id, prim_id, bary, world_position, object_mode, face_of
                 materials, objects, space_from_world, normal_matrix, light_dirs, light_colors, ambient, out, s)
 
 
+# The same body compiled serially, for shading sample ranges inside the ray caster's worker threads
+# (parallel numba kernels must not be entered from several Python threads at once).
+shade_samples_serial = kernel(shade_samples.py_func)
+
+
 @kernel
 def mark_faces(object_id, prim_id, object_mode, face_offset, mode, marked):
     """marked[f] = True for every face of a ``mode`` object that some sample sees."""

@@ -46,6 +46,58 @@ class ShadingTables:
                 self.light_dirs, self.light_colors, self.ambient)
 
 
+class ClassicShader:
+    """Shades samples of one scene with the classic model.
+
+    Flat and Gouraud objects need the set of visible faces before any sample
+    can be shaded (their colours are computed per face or corner, once); a
+    scene of Phong objects only does not, so its samples can be shaded in
+    independent ranges as soon as visibility delivers them (``streamable``).
+    """
+
+    def __init__(self, scene, world):
+        self.world = world
+        self.tables = ShadingTables(scene)
+        self.screen = scene.render.interpolation == "screen"
+        self.w_vertex = clip_w(world, scene.camera) if self.screen else np.ones(1)
+        self.background = np.asarray(scene.render.background, float)
+        self.per_face_modes = sorted(set(self.tables.object_mode.tolist()) - {MODES["phong"]})
+        self.face_slot = np.zeros(0, np.int64)
+        self.corner_colors = np.zeros((0, 3, 3))
+
+    @property
+    def streamable(self):
+        return not self.per_face_modes
+
+    def shade(self, samples, out):
+        """Colour every sample (background where nothing was hit) into ``out`` (n, 3)."""
+        if self.per_face_modes:  # shade the visible faces (flat) or their corners (Gouraud) first
+            self._shade_visible_faces(samples)
+        self._run(_kernels.shade_samples, samples, out, 0, samples.count)
+
+    def shade_range(self, samples, out, lo, hi):
+        """Colour samples ``lo:hi`` on the calling thread (``streamable`` scenes only)."""
+        self._run(_kernels.shade_samples_serial, samples, out, lo, hi)
+
+    def _run(self, kernel, samples, out, lo, hi):
+        world, tables = self.world, self.tables
+        kernel(samples.object_id[lo:hi], samples.prim_id[lo:hi], samples.bary[lo:hi],
+               samples.world_position[lo:hi], tables.object_mode, world.face_offset, world.faces, world.normals,
+               world.face_normals, self.w_vertex, self.screen, self.face_slot, self.corner_colors,
+               self.background, *tables.args(), out[lo:hi])
+
+    def _shade_visible_faces(self, samples):
+        world, tables = self.world, self.tables
+        self.face_slot = np.full(len(world.faces), -1, np.int64)
+        blocks = []
+        for mode in self.per_face_modes:
+            visible = _visible_faces(samples, tables, world, mode)
+            self.face_slot[visible] = np.arange(len(visible)) + sum(len(b) for b in blocks)
+            blocks.append(_flat_colors(world, tables, visible) if mode == MODES["flat"]
+                          else _corner_colors(world, tables, visible))
+        self.corner_colors = np.concatenate(blocks)
+
+
 def shade_classic(scene, world, samples, out):
     """Write the colour of every sample (the background where nothing was hit) into ``out``.
 
@@ -56,25 +108,7 @@ def shade_classic(scene, world, samples, out):
     samples : SurfaceSamples
     out : (n, 3) float32 or float64
     """
-    tables = ShadingTables(scene)
-    screen = scene.render.interpolation == "screen"
-    w_vertex = clip_w(world, scene.camera) if screen else np.ones(1)
-    face_slot = np.zeros(0, np.int64)
-    corner_colors = np.zeros((0, 3, 3))
-    per_face_modes = sorted(set(tables.object_mode.tolist()) - {MODES["phong"]})
-    if per_face_modes:  # shade the visible faces (flat) or their corners (Gouraud) first
-        face_slot = np.full(len(world.faces), -1, np.int64)
-        blocks = []
-        for mode in per_face_modes:
-            visible = _visible_faces(samples, tables, world, mode)
-            face_slot[visible] = np.arange(len(visible)) + sum(len(b) for b in blocks)
-            blocks.append(_flat_colors(world, tables, visible) if mode == MODES["flat"]
-                          else _corner_colors(world, tables, visible))
-        corner_colors = np.concatenate(blocks)
-    _kernels.shade_samples(samples.object_id, samples.prim_id, samples.bary, samples.world_position,
-                           tables.object_mode, world.face_offset, world.faces, world.normals, world.face_normals,
-                           w_vertex, screen, face_slot, corner_colors, np.asarray(scene.render.background, float),
-                           *tables.args(), out)
+    ClassicShader(scene, world).shade(samples, out)
 
 
 def _visible_faces(samples, tables, world, mode):
