@@ -101,12 +101,17 @@ material = "m"
 """
 
 
+def sphere_view(scene_from, projection, pixel_center):
+    """A 40 x 30 view of the sphere above; the pinhole camera has near 2 and far 40."""
+    extra = "near = 2.0\nfar = 40.0" if projection == "pinhole" else ""
+    return scene_from(camera_toml(projection=projection, pixel_center=pixel_center, width=40, height=30,
+                                  extra=extra) + WALL)
+
+
 @pytest.mark.parametrize("projection", ["gz", "pinhole"])
 @pytest.mark.parametrize("pixel_center", ["integer", "half"])
 def test_12_ray_of_each_sample_crosses_the_near_plane_at_its_screen_position(scene_from, projection, pixel_center):
-    extra = "near = 2.0\nfar = 40.0" if projection == "pinhole" else ""
-    scene = scene_from(camera_toml(projection=projection, pixel_center=pixel_center, width=40, height=30,
-                                   extra=extra) + WALL)
+    scene = sphere_view(scene_from, projection, pixel_center)
     camera = scene.camera
     positions = sample_positions(make_pattern("grid", 4), 40, 30, pixel_center).reshape(-1, 2)
     origins, directions = camera_rays(camera, positions)
@@ -134,9 +139,7 @@ def test_12_ray_of_each_sample_crosses_the_near_plane_at_its_screen_position(sce
 @pytest.mark.parametrize("projection", ["gz", "pinhole"])
 @pytest.mark.parametrize("pixel_center", ["integer", "half"])
 def test_13_project_then_cast_hits_the_point_again(scene_from, projection, pixel_center):
-    extra = "near = 2.0\nfar = 40.0" if projection == "pinhole" else ""
-    scene = scene_from(camera_toml(projection=projection, pixel_center=pixel_center, width=40, height=30,
-                                   extra=extra) + WALL)
+    scene = sphere_view(scene_from, projection, pixel_center)
     camera = scene.camera
     world = build_world(scene)
     # Points on the visible side of the mesh: face centroids facing the eye.
