@@ -10,15 +10,25 @@ from pathlib import Path
 from castline import load_scene
 
 
-def median_time(function, repeats):
-    """Median wall time of ``repeats`` calls of ``function()`` in seconds, and the last result."""
-    times = []
-    result = None
+def interleaved_medians(functions, repeats):
+    """Median seconds of each named callable, timed round-robin so all see the same machine load.
+
+    Parameters
+    ----------
+    functions : dict of str -> callable
+    repeats : int
+
+    Returns
+    -------
+    dict of str -> float
+    """
+    times = {name: [] for name in functions}
     for _ in range(repeats):
-        start = time.perf_counter()
-        result = function()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times), result
+        for name, function in functions.items():
+            start = time.perf_counter()
+            function()
+            times[name].append(time.perf_counter() - start)
+    return {name: statistics.median(values) for name, values in times.items()}
 
 
 def machine_line():

@@ -16,8 +16,9 @@ Set-up for llvmpipe (Debian)::
     pip install moderngl
     # run with EGL_PLATFORM=surfaceless GALLIUM_DRIVER=llvmpipe (set below if unset)
 
-Run: ``python comparisons/bench_raster.py [--repeats 7]``.  Medians; compile
-and first-call times are kept out of the rows.
+Run: ``python comparisons/bench_raster.py [--repeats 7]``.  Medians of frames
+timed round-robin (so all columns see the same machine load); compile and
+first-call times are kept out of the rows.
 """
 
 import argparse
@@ -32,7 +33,7 @@ import numpy as np
 os.environ.setdefault("EGL_PLATFORM", "surfaceless")
 os.environ.setdefault("GALLIUM_DRIVER", "llvmpipe")
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _common import icosphere_scene, machine_line, median_time  # noqa: E402
+from _common import icosphere_scene, interleaved_medians, machine_line  # noqa: E402
 
 from castline import render  # noqa: E402
 from castline.render import Prepared  # noqa: E402
@@ -159,12 +160,15 @@ def main():
                     print(f"first frames (numba compile or cache load, kept out of the rows): "
                           f"scanline {first_scan:.2f} s, raycast {first_ray:.2f} s")
                     compile_reported = True
-                t_scan, _ = median_time(scanline_frame, args.repeats)
-                t_ray, _ = median_time(lambda: render(scene, pipeline="raycast", prepared=prepared), args.repeats)
+                frames = {"scanline": scanline_frame,
+                          "raycast": lambda: render(scene, pipeline="raycast", prepared=prepared)}
                 if gl is not None:
-                    draw = gl.frame(scene, prepared.world)
-                    draw()
-                    t_gl, _ = median_time(draw, args.repeats)
+                    frames["llvmpipe"] = gl.frame(scene, world)
+                    frames["llvmpipe"]()
+                medians = interleaved_medians(frames, args.repeats)  # round-robin: the same load for all
+                t_scan, t_ray = medians["scanline"], medians["raycast"]
+                if gl is not None:
+                    t_gl = medians["llvmpipe"]
                     gl_cols = f"{t_gl * 1e3:11.1f}", f"{t_scan / t_gl:13.2f}"
                 else:
                     gl_cols = f"{'n/a':>11}", f"{'n/a':>13}"

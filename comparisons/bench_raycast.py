@@ -9,7 +9,8 @@ frame, classic Phong with two lights.  In the same run:
 * (b) Mitsuba 3 (llvm_ad_rgb where usable, else scalar_rgb) rendering the same
   view: diffuse BSDF, one directional light, ``direct`` integrator, 1 spp.
 
-Prints medians of several runs; first-call (compile) times separately.
+Prints medians of several runs, timed round-robin so all three see the same
+machine load; first-call (compile) times separately.
 Run: ``python comparisons/bench_raycast.py [--repeats 7] [--size 1024]``.
 """
 
@@ -23,7 +24,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _common import icosphere_scene, machine_line, median_time  # noqa: E402
+from _common import icosphere_scene, interleaved_medians, machine_line  # noqa: E402
 
 from castline import render  # noqa: E402
 from castline.render import Prepared  # noqa: E402
@@ -64,25 +65,32 @@ def main():
     first = render(scene, prepared=prepared)
     print(f"castline first frame (includes numba compile or cache load): {time.perf_counter() - start:.3f} s, "
           f"{first.samples.hit.mean():.0%} of samples hit")
-    t_castline, result = median_time(lambda: render(scene, prepared=prepared), args.repeats)
-    stages = ", ".join(f"{k} {v * 1e3:.1f} ms" for k, v in result.timings.items())
-    print(f"castline frame            median {t_castline * 1e3:8.1f} ms  ({n_rays / t_castline / 1e6:5.1f} Mrays/s; "
-          f"last: {stages})")
-
     camera = scene.camera
     positions = sample_positions(scene.render.pattern, camera.width, camera.height, camera.pixel_center)
     origins, directions = camera_rays(camera, positions.reshape(-1, 2))
     origins, directions = origins.astype(np.float32), directions.astype(np.float32)
     embree = EmbreeWorld(world)
-    t_embree, _ = median_time(lambda: embree.scene.run(origins, directions, output=1), args.repeats)
-    print(f"(a) embreex scene.run 1T  median {t_embree * 1e3:8.1f} ms  ({n_rays / t_embree / 1e6:5.1f} Mrays/s)")
-
     frame, variant = mitsuba_frame(scene, world)
     start = time.perf_counter()
     frame()
     print(f"(b) mitsuba {variant} first call (kernel compile): {time.perf_counter() - start:.3f} s")
-    t_mitsuba, _ = median_time(frame, args.repeats)
-    print(f"(b) mitsuba {variant:<12} median {t_mitsuba * 1e3:8.1f} ms  (diffuse, 1 directional, direct, 1 spp)")
+    results = {}
+
+    def castline_frame():
+        results["last"] = render(scene, prepared=prepared)
+
+    medians = interleaved_medians({
+        "castline": castline_frame,
+        "embreex": lambda: embree.scene.run(origins, directions, output=1),
+        "mitsuba": frame,
+    }, args.repeats)
+    t_castline, t_embree, t_mitsuba = medians["castline"], medians["embreex"], medians["mitsuba"]
+    stages = ", ".join(f"{k} {v * 1e3:.1f} ms" for k, v in results["last"].timings.items())
+    print(f"timed round-robin, {args.repeats} repeats each; medians:")
+    print(f"castline frame            {t_castline * 1e3:8.1f} ms  ({n_rays / t_castline / 1e6:5.1f} Mrays/s; "
+          f"last: {stages})")
+    print(f"(a) embreex scene.run 1T  {t_embree * 1e3:8.1f} ms  ({n_rays / t_embree / 1e6:5.1f} Mrays/s)")
+    print(f"(b) mitsuba {variant:<12}  {t_mitsuba * 1e3:8.1f} ms  (diffuse, 1 directional, direct, 1 spp)")
     print(f"ratio castline / (a) embreex 1T: {t_castline / t_embree:.2f}  (goal <= 1)")
     print(f"ratio castline / (b) mitsuba:    {t_castline / t_mitsuba:.2f}  (goal <= 1.5)")
 

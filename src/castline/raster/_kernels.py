@@ -94,8 +94,10 @@ def raster_tiles(cull, xy, zcorner, centres, tile_order, bin_start, bin_items, t
     """Traverse every tile's triangles in submission order; tiles run in parallel.
 
     Each tile owns its pixels, so the z-buffer has no races and the result is
-    independent of the thread count.  ``tri_buf`` receives the winning
-    triangle per sample, or (``count``) the number of triangles covering it.
+    independent of the thread count.  Each tile first clears its own part of
+    the buffers (z to MAXINT; ``tri_buf`` to -1, or 0 with ``count``), then
+    ``tri_buf`` receives the winning triangle per sample, or (``count``) the
+    number of triangles covering it.
     """
     for q in prange(tile_order.shape[0]):
         b = tile_order[q]
@@ -103,6 +105,14 @@ def raster_tiles(cull, xy, zcorner, centres, tile_order, bin_start, bin_items, t
         ty0 = (b // tiles_x) * tile
         tx1 = min(tx0 + tile, width) - 1
         ty1 = min(ty0 + tile, height) - 1
+        for s in range(tri_buf.shape[0]):
+            for j in range(ty0, ty1 + 1):
+                for i in range(tx0, tx1 + 1):
+                    tri_buf[s, j, i] = 0 if count else -1
+                    if int_depth:
+                        zbuf_i[s, j, i] = 2147483647  # MAXINT
+                    else:
+                        zbuf_f[s, j, i] = np.float32(2147483647.0)
         for item in range(bin_start[b], bin_start[b + 1]):
             t = bin_items[item]
             # float depth plane of the unsnapped corners: z = z0 + gx (x - x0) + gy (y - y0)
@@ -213,7 +223,8 @@ def rebuild_samples(tri_buf, xy, inv_w, clip_slot, clip_bary, face, face_object,
             l1 = (xc * ya - yc * xa) * inv_w[t, 1]
             l2 = (xa * yb - ya * xb) * inv_w[t, 2]
             total = l0 + l1 + l2
-            l0, l1, l2 = l0 / total, l1 / total, l2 / total
+            inv_total = 1.0 / total
+            l0, l1, l2 = l0 * inv_total, l1 * inv_total, l2 * inv_total
             f = face[t]
             q = clip_slot[t]
             if q < 0:  # unclipped: the corners are the source triangle's

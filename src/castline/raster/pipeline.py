@@ -3,7 +3,6 @@
 import numba
 import numpy as np
 
-from castline.camera import MAXINT
 from castline.raster import _kernels
 from castline.raster.clip import vertex_stage
 from castline.sampling import pattern_offsets
@@ -29,7 +28,7 @@ def traverse(tris, camera, pattern, *, algorithm="lee", count=False):
 
     Returns
     -------
-    tri_buf : (k, height, width) int64
+    tri_buf : (k, height, width) int32
         Winning triangle index (-1: none), or the coverage count.
     zbuf : (k, height, width) int32 or float32
         Depth buffer in the camera's format (MAXINT where nothing was drawn).
@@ -44,9 +43,9 @@ def traverse(tris, camera, pattern, *, algorithm="lee", count=False):
     _kernels.bin_triangles(tris.xy, centres, width, height, TILE, tiles_x, bin_start[:-1].copy(), items, True)
     tile_order = np.argsort(-counts, kind="stable")  # busiest tiles first: better load balance
     int_depth = camera.depth == "int"
-    zbuf_i = np.full((k, height, width) if int_depth else (1, 1, 1), MAXINT, np.int32)
-    zbuf_f = np.full((1, 1, 1) if int_depth else (k, height, width), MAXINT, np.float32)
-    tri_buf = np.full((k, height, width), 0 if count else -1, np.int64)
+    zbuf_i = np.empty((k, height, width) if int_depth else (1, 1, 1), np.int32)  # cleared per tile
+    zbuf_f = np.empty((1, 1, 1) if int_depth else (k, height, width), np.float32)
+    tri_buf = np.empty((k, height, width), np.int32)
     previous = numba.get_parallel_chunksize()
     numba.set_parallel_chunksize(1)  # tiles are handed out one at a time
     try:
