@@ -102,3 +102,19 @@ def test_09_unsupported_output_format_fails_before_rendering(write_scene, capsys
     assert cli.main(["render", str(path), "-o", "picture.gif", "--no-progress"]) == 2
     err = capsys.readouterr().err
     assert "picture.gif" in err and "unsupported image format" in err and ".png" in err
+
+
+def test_10_bare_castline_renders_the_default_comparison(tmp_path, monkeypatch, capsys):
+    import shutil
+    from pathlib import Path
+
+    (tmp_path / "scenes").mkdir()
+    shutil.copy(Path(__file__).resolve().parents[1] / "scenes" / "default.toml", tmp_path / "scenes")
+    monkeypatch.chdir(tmp_path)
+    assert cli.main([]) == 0
+    for name in ("raycast", "scanline", "diff", "sheet"):
+        assert (tmp_path / "out" / f"default-{name}.png").is_file()
+    assert "edge ties" in capsys.readouterr().out
+    monkeypatch.chdir(tmp_path / "out")  # no scenes/ here: a clear error, not a traceback
+    assert cli.main([]) == 2
+    assert "scenes/default.toml not found" in capsys.readouterr().err

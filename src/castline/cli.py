@@ -116,14 +116,16 @@ def _plan(args):
 
 def main(argv=None):
     """Entry point of the ``castline`` console script; returns the exit status."""
-    args = _parser().parse_args(argv)
-    command = args.command or "render"
-    if args.command is None:
-        args = _parser().parse_args(["render", *(argv or sys.argv[1:])])
+    argv = sys.argv[1:] if argv is None else list(argv)
+    args = _parser().parse_args(argv or ["render"])  # bare `castline` renders the default comparison
     try:
-        {"render": _render, "plan": _plan}[command](args)
+        {"render": _render, "plan": _plan}[args.command](args)
     except CastlineError as error:
         print(f"castline: error: {error}", file=sys.stderr)
+        return 2
+    except MemoryError:
+        print("castline: error: not enough memory for this render (lower --width/--height or --spp)",
+              file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("castline: interrupted", file=sys.stderr)
