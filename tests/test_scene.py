@@ -164,3 +164,17 @@ def test_12_two_ambient_lights(write_scene):
     path = write_scene(camera_toml() + extra + extra + BODY)
     with pytest.raises(SceneError, match=r"lights\[1\]\.type.*at most one ambient"):
         load_scene(path)
+
+
+@pytest.mark.parametrize("suffix", [".obj", ".ply", ".stl", ".glb"])
+def test_13_mesh_files_load_through_trimesh(write_scene, tmp_path, suffix):
+    import trimesh
+
+    box = trimesh.creation.box(extents=[1.0, 2.0, 3.0])
+    box.export(tmp_path / f"box{suffix}")
+    path = write_scene(camera_toml() + _object(mesh=f'"box{suffix}"', transform="[{ translate = [1, 0, 0] }]"))
+    obj = load_scene(path).objects[0]
+    positions = obj.world_positions()
+    np.testing.assert_allclose(positions.min(axis=0), [0.5, -1.0, -1.5], atol=1e-6)
+    np.testing.assert_allclose(positions.max(axis=0), [1.5, 1.0, 1.5], atol=1e-6)
+    assert len(obj.mesh.faces) == 12

@@ -63,7 +63,8 @@ def build_plan(scene):
     closed = [o.name for o in scene.objects if o.closed]
     wanted = PIPELINE_STAGES[render.pipeline]
     raster_kind = "scan-line" if render.raster == "scanline" else "LEE"
-    streamed = render.pipeline == "raycast" and modes == {"phong"} and render.wireframe != "only"
+    shading = render.wireframe != "only"
+    streamed = "raycast" in wanted and modes == {"phong"} and shading
     stages = [
         Stage("raycast", "raycast" in wanted,
               "Embree primary rays from the inverted camera matrices" if "raycast" in wanted
@@ -76,15 +77,13 @@ def build_plan(scene):
         Stage("screen-linear weights", render.interpolation == "screen",
               "interpolation = 'screen' (classic Gouraud)" if render.interpolation == "screen"
               else "interpolation is perspective-correct: barycentrics used as they are"),
-        Stage("shading", render.wireframe != "only",
-              "classic model" if render.wireframe != "only" else "wireframe 'only': lines over the background"),
+        Stage("shading", shading, "classic model" if shading else "wireframe 'only': lines over the background"),
         Stage("streamed shading", streamed,
               "phong-only scene: each ray chunk is shaded on its worker thread beside Embree" if streamed
-              else ("flat or gouraud faces need all visible faces first" if "raycast" in wanted
-                    and modes - {"phong"} else "only the ray caster streams its samples")),
-        Stage("flat shading (per face)", "flat" in modes, _who(scene, "flat")),
-        Stage("gouraud shading (per corner)", "gouraud" in modes, _who(scene, "gouraud")),
-        Stage("phong shading (per sample)", "phong" in modes, _who(scene, "phong")),
+              else _why_not_streamed(wanted, modes, shading)),
+        Stage("flat shading (per face)", shading and "flat" in modes, _who(scene, "flat")),
+        Stage("gouraud shading (per corner)", shading and "gouraud" in modes, _who(scene, "gouraud")),
+        Stage("phong shading (per sample)", shading and "phong" in modes, _who(scene, "phong")),
         Stage("directional lights", bool(scene.lights),
               f"{len(scene.lights)} light(s), lighting in {render.lighting_space} space" if scene.lights
               else "the scene has no directional light"),
@@ -103,6 +102,14 @@ def build_plan(scene):
               else "only one pipeline runs"),
     ]
     return Plan(tuple(stages), scene.camera.width, scene.camera.height, pattern.count)
+
+
+def _why_not_streamed(wanted, modes, shading):
+    if "raycast" not in wanted:
+        return "only the ray caster streams its samples"
+    if not shading:
+        return "nothing is shaded"
+    return "flat or gouraud faces need all visible faces first"
 
 
 def _who(scene, mode):

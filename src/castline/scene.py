@@ -6,7 +6,7 @@ errors, so a typo never silently falls back to a default.
 
 import math
 import tomllib
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -134,21 +134,15 @@ class Scene:
                 pattern = make_pattern("centre" if spp == 1 else "grid", spp)
             except ValueError as error:
                 raise SceneError(self.source, "render.spp", str(error)) from None
-            render = _replace(render, pattern=pattern)
+            render = replace(render, pattern=pattern)
         if pipeline is not None:
-            render = _replace(render, pipeline=pipeline)
+            render = replace(render, pipeline=pipeline)
         if raster is not None:
-            render = _replace(render, raster=raster)
+            render = replace(render, raster=raster)
         if wireframe is not None:
-            render = _replace(render, wireframe=wireframe)
+            render = replace(render, wireframe=wireframe)
         return Scene(self.source, camera, settings, render, self.lights, self.ambient,
                      self.materials, self.objects)
-
-
-def _replace(obj, **changes):
-    from dataclasses import replace
-
-    return replace(obj, **changes)
 
 
 class _Table:
