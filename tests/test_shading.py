@@ -206,3 +206,28 @@ def test_11_streamed_shading_equals_shading_after_visibility(scene_from):
     np.testing.assert_array_equal(result.image.reshape(-1, 3), colors)
     flat = sphere_scene(scene_from, shading="flat", subdivisions=3)
     assert not build_plan(flat).runs("streamed shading")
+
+
+@pytest.mark.parametrize("scale, equal", [("1.7", True), ("[2.5, 1, 0.4]", False)])
+def test_12_hw4_normal_shortcut_is_right_only_for_uniform_scale(scene_from, scale, equal):
+    base = SPHERE.format(space="world", spec=10, shading="phong", eye="per_point", subdivisions=3,
+                         transform=f"[{{ rotate_z = 30 }}, {{ scale = {scale} }}]")
+    correct = scene_from(camera_toml(width=48, height=48, fov=40) + base)
+    hw4 = scene_from(camera_toml(width=48, height=48, fov=40) + base + 'normal_transform = "hw4"\n', name="hw4.toml")
+    a, b = correct.objects[0], hw4.objects[0]
+    # The correct normals stay perpendicular to the transformed surface: test against face edges.
+    p = a.world_positions()
+    faces = a.mesh.faces
+    edge = p[faces[:, 1]] - p[faces[:, 0]]
+    face_normal = np.cross(edge, p[faces[:, 2]] - p[faces[:, 0]])
+    face_normal /= np.linalg.norm(face_normal, axis=1, keepdims=True)
+    for obj, tolerance in ((a, 0.05), (b, 0.05)):
+        mean = obj.world_normals()[faces].mean(axis=1)
+        mean /= np.linalg.norm(mean, axis=1, keepdims=True)
+        error = np.degrees(np.arccos(np.clip(np.einsum("ij,ij->i", mean, face_normal), -1, 1))).max()
+        if obj is a or equal:
+            assert error < 5.0  # only tessellation: subdivision-3 faces span ~ 4.4 degrees
+        else:
+            assert error > 20.0  # the shortcut tilts normals under non-uniform scale
+    images = [render(s).image for s in (correct, hw4)]
+    assert np.allclose(images[0], images[1], atol=1e-6) == equal

@@ -60,6 +60,11 @@ class SceneObject:
     closed : bool
         Back-face culling is allowed only for closed objects.
     world_from_model : camera.Transform
+    normal_transform : str
+        ``"inverse_transpose"`` (correct: the note's ``Q = (M^-1)^T``) or
+        ``"hw4"``, the note's HW4 shortcut: normals take the matrix's linear
+        part itself (scale normalised away, translation dropped), which is
+        right for rotations and uniform scale and wrong under non-uniform scale.
     """
 
     name: str
@@ -67,16 +72,21 @@ class SceneObject:
     material: str
     closed: bool
     world_from_model: cam.Transform
+    normal_transform: str = "inverse_transpose"
 
     def world_positions(self):
         """(n, 3) float64 vertex positions in world space."""
         return self.world_from_model.apply_points(self.mesh.positions)
 
     def world_normals(self):
-        """(n, 3) float64 unit vertex normals in world space (inverse transpose), or None."""
+        """(n, 3) float64 unit vertex normals in world space (per ``normal_transform``), or None."""
         if self.mesh.normals is None:
             return None
-        n = self.mesh.normals @ self.world_from_model.normal_matrix().T
+        if self.normal_transform == "hw4":
+            matrix = self.world_from_model.matrix[:3, :3]
+        else:
+            matrix = self.world_from_model.normal_matrix()
+        n = self.mesh.normals @ matrix.T
         length = np.linalg.norm(n, axis=1, keepdims=True)
         return np.divide(n, length, out=np.zeros_like(n), where=length > 0)
 
@@ -451,6 +461,7 @@ def _read_objects(root, path, materials):
         t.used.add("transform")
         world_from_model = _read_transform(t, "transform", entry.get("transform", []))
         closed = t.get("closed", "bool", False)
+        normal_transform = t.get("normal_transform", "str", "inverse_transpose", choices=("inverse_transpose", "hw4"))
         t.finish()
-        objects.append(SceneObject(name, mesh, material, closed, world_from_model))
+        objects.append(SceneObject(name, mesh, material, closed, world_from_model, normal_transform))
     return objects
