@@ -190,6 +190,14 @@ def mark_faces(object_id, prim_id, object_mode, face_offset, mode, marked):
 
 
 @parallel_kernel
+def attribute_weight_rows(bary, face, faces, w_vertex, screen, out):
+    """``vertex_weights`` for (n,) samples: (n, 3) barycentrics -> (n, 3) attribute weights."""
+    for s in prange(face.shape[0]):
+        out[s, 0], out[s, 1], out[s, 2] = vertex_weights(bary[s, 0], bary[s, 1], bary[s, 2], face[s], faces,
+                                                         w_vertex, screen)
+
+
+@parallel_kernel
 def interpolate_rows(values, faces, face, weights, out):
     """out[s] = sum_i weights[s, i] * values[faces[face[s], i]] for (n,) samples."""
     for s in prange(face.shape[0]):

@@ -36,10 +36,12 @@ def attribute_weights(bary, face, world, camera, interpolation):
     -------
     (n, 3) float64
     """
-    if interpolation == "perspective":
-        return np.asarray(bary, dtype=np.float64)
-    weighted = bary * clip_w(world, camera)[world.faces[face]]
-    return weighted / weighted.sum(axis=1, keepdims=True)
+    screen = interpolation == "screen"
+    w_vertex = clip_w(world, camera) if screen else np.ones(1)
+    out = np.empty((len(face), 3))
+    _kernels.attribute_weight_rows(np.ascontiguousarray(bary, np.float64), np.ascontiguousarray(face, np.int64),
+                                   world.faces, w_vertex, screen, out)
+    return out
 
 
 def interpolate(values, faces, face, weights):

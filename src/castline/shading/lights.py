@@ -39,15 +39,6 @@ class LightingFrame:
     eye_point: np.ndarray
     eye_direction: np.ndarray
 
-    def points(self, world_points):
-        return world_points if self.space_from_world is IDENTITY else self.space_from_world.apply_points(world_points)
-
-    def normals(self, world_normals):
-        if self.space_from_world is IDENTITY:
-            return world_normals
-        n = world_normals @ self.space_from_world.normal_matrix().T
-        return n / np.linalg.norm(n, axis=1, keepdims=True)
-
 
 def _unit(v):
     return v / np.linalg.norm(v, axis=-1, keepdims=True)
