@@ -67,9 +67,9 @@ def main():
           f"{first.samples.hit.mean():.0%} of samples hit")
     camera = scene.camera
     positions = sample_positions(scene.render.pattern, camera.width, camera.height, camera.pixel_center)
-    origins, directions = camera_rays(camera, positions.reshape(-1, 2))
+    embree = EmbreeWorld(world, camera, prepared.closed)
+    origins, directions = camera_rays(camera, positions.reshape(-1, 2), frame=embree.origin)
     origins, directions = origins.astype(np.float32), directions.astype(np.float32)
-    embree = EmbreeWorld(world)
     frame, variant = mitsuba_frame(scene, world)
     start = time.perf_counter()
     frame()

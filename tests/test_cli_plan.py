@@ -114,7 +114,8 @@ def test_10_bare_castline_renders_the_default_comparison(tmp_path, monkeypatch, 
     assert cli.main([]) == 0
     for name in ("raycast", "scanline", "diff", "sheet"):
         assert (tmp_path / "out" / f"default-{name}.png").is_file()
-    assert "edge ties" in capsys.readouterr().out
+    out = capsys.readouterr().out
+    assert "samples differ in visibility" in out and "0 unexplained)" in out
     monkeypatch.chdir(tmp_path / "out")  # no scenes/ here: a clear error, not a traceback
     assert cli.main([]) == 2
     assert "scenes/default.toml not found" in capsys.readouterr().err

@@ -103,4 +103,4 @@ def test_04_cli_both_writes_three_images_and_reports(write_scene, tmp_path, caps
     text = capsys.readouterr().out
     for name in ("pair-raycast.png", "pair-scanline.png", "pair-diff.png", "pair-sheet.png"):
         assert (tmp_path / name).is_file()
-    assert "samples differ in visibility" in text and "edge ties" in text and "max difference" in text
+    assert "samples differ in visibility" in text and "0 unexplained)" in text and "max difference" in text

@@ -4,13 +4,18 @@ import numpy as np
 import pytest
 
 from castline import render
-from castline.compare import TIE_PIXELS, edge_distance
+from castline.compare import edge_distance
 from castline.reference.mitsuba import load_mitsuba, render_mitsuba
 from castline.render import Prepared
 from castline.sampling import sample_positions
 from conftest import camera_toml
 
 pytestmark = pytest.mark.slow
+
+# Mitsuba intersects float32 rays with float32 *world-space* vertices and has its own sample and edge
+# arithmetic, so a sample this close to an edge (1/256 px: many float32 ulps at this scene's scale,
+# and far below any half-pixel or one-pixel mistake) may go to either neighbouring triangle.
+MITSUBA_TIE_PIXELS = 1.0 / 256.0
 
 SCENE = """
 [render]
@@ -67,7 +72,7 @@ def test_01_primitive_ids_match_mitsuba_except_edge_ties(scene_from, mi, project
     positions = sample_positions(scene.render.pattern, 80, 60, pixel_center).reshape(-1, 2)[differ]
     distance = edge_distance(world, scene.camera, ours_face[differ], positions)
     assert mask.sum() > 1500
-    assert (distance <= TIE_PIXELS).all(), np.sort(distance)[-5:]
+    assert (distance <= MITSUBA_TIE_PIXELS).all(), np.sort(distance)[-5:]
 
 
 def test_02_diffuse_image_matches_mitsuba(scene_from, mi):

@@ -6,7 +6,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from castline import camera as cam
-from castline.compare import TIE_PIXELS, compare_pipelines, edge_distance
+from castline.compare import compare_pipelines, edge_distance
 from castline.raster.clip import ScreenTriangles, vertex_stage
 from castline.raster.pipeline import traverse
 from castline.render import Prepared, render
@@ -40,7 +40,7 @@ def coverage(scene, algorithm="lee"):
 
 
 def inside_silhouette(scene):
-    """Samples whose ray hits the mesh, away from the silhouette by more than TIE_PIXELS."""
+    """Samples whose ray hits the mesh."""
     result = render(scene)
     return result.samples.hit.reshape(result.samples.shape)
 
@@ -64,7 +64,7 @@ def test_02_edges_through_sample_positions_follow_the_top_left_rule():
     area = lambda t: (t[1, 0] - t[0, 0]) * (t[2, 1] - t[0, 1]) - (t[1, 1] - t[0, 1]) * (t[2, 0] - t[0, 0])
     assert all(area(t) < 0 for t in xy)  # screen-clockwise corners: drawn since not culled
     tris = ScreenTriangles(xy=xy, z=np.full((2, 3), 1e9), inv_w=np.ones((2, 3)), clip_slot=np.full(2, -1),
-                           clip_bary=np.zeros((0, 3, 3)), face=np.arange(2), cull=np.zeros(2, bool))
+                           clip_bary=np.zeros((0, 3, 3)), face=np.arange(2))
     for algorithm in ("lee", "scanline"):
         counts, _ = traverse(tris, camera, make_pattern("centre"), algorithm=algorithm, count=True)
         counts = counts[0]
@@ -95,15 +95,15 @@ triangle = st.lists(st.tuples(st.integers(-40, 300), st.integers(-40, 300)), min
 
 @settings(max_examples=40, deadline=None)
 @given(st.lists(triangle, min_size=1, max_size=25), st.sampled_from(["integer", "half"]),
-       st.sampled_from([1, 4]), st.booleans())
-def test_04_lee_and_scanline_agree_on_random_triangle_soups(soup, pixel_center, spp, cull):
+       st.sampled_from([1, 4]))
+def test_04_lee_and_scanline_agree_on_random_triangle_soups(soup, pixel_center, spp):
     camera = cam.make_camera([0, 0, -10], [0, 0, 0], [0, 1, 0], 40, 37, 29, pixel_center=pixel_center)
     # Quarter-pixel coordinates: many corners and edges pass exactly through sample positions.
     xy = np.array(soup, dtype=np.float64) / 8.0
     n = len(xy)
     rng = np.random.default_rng(len(soup))
     tris = ScreenTriangles(xy=xy, z=rng.uniform(1e8, 2e9, (n, 3)), inv_w=np.ones((n, 3)), clip_slot=np.full(n, -1),
-                           clip_bary=np.zeros((0, 3, 3)), face=np.arange(n), cull=np.full(n, cull))
+                           clip_bary=np.zeros((0, 3, 3)), face=np.arange(n))
     pattern = make_pattern("grid", spp)
     for count in (True, False):
         lee, z_lee = traverse(tris, camera, pattern, algorithm="lee", count=count)
@@ -183,7 +183,8 @@ def test_06_primitive_ids_depth_and_barycentrics_agree_with_embree(scene_from, p
     # the rasterizer's come from float64 plane equations.  Agreement to about 1e-4.
     assert np.abs(a.bary[same] - b.bary[same]).max() < 1e-4
     # Depth: both floor the same screen z.  Embree's hit lies on a float32 ray, so its point is off by a
-    # few float32 ulps of the scene's coordinates (|dp| <= 8 eps32 max|p|); screen z moves by
+    # few float32 ulps of the scene's coordinates (|dp| <= 8 eps32 max|p|) across the ray, which the
+    # surface turns into |dp| / |cos| along it at incidence cos = |n . d|; screen z moves by
     # |grad z| |dp| with grad z = (m2 - z m3) / (m3 . p + m33).  Plus one unit for the floor.
     m = scene.camera.screen_from_world.matrix
     p = a.world_position[same]
@@ -191,7 +192,10 @@ def test_06_primitive_ids_depth_and_barycentrics_agree_with_embree(scene_from, p
     z = (p @ m[2, :3] + m[2, 3]) / w
     grad = np.linalg.norm((m[2, :3][None] - z[:, None] * m[3, :3][None]) / w[:, None], axis=1)
     scale = max(np.abs(p).max(), np.abs(scene.camera.eye_world).max())
-    tolerance = 1 + grad * 8 * np.finfo(np.float32).eps * scale
+    face = Prepared(scene).world.global_face(a.object_id[same], a.prim_id[same])
+    view = p - scene.camera.eye_world
+    cos = np.abs(np.einsum("ij,ij->i", Prepared(scene).world.face_normals[face], view)) / np.linalg.norm(view, axis=1)
+    tolerance = 1 + grad * 8 * np.finfo(np.float32).eps * scale / cos
     dz = np.abs(a.screen_z[same].astype(np.float64) - b.screen_z[same])
     assert (dz <= tolerance).all(), (dz / tolerance).max()
 
@@ -253,11 +257,12 @@ def test_10_edge_distance_measures_pixels():
     # A right triangle on the world z = 0 plane; its edge p0-p1 is horizontal on the screen.
     p = np.array([[0.0, 0, 0], [0.5, 0, 0], [0, 0.5, 0]])
     world = WorldMesh(p, np.array([[0, 1, 2]], np.int32), np.zeros((3, 3)), np.zeros((1, 3)),
-                      np.zeros(1, np.int32), np.array([0, 1]), np.array([0, 3]), np.array([False]))
+                      np.zeros(1, np.int32), np.array([0, 1]), np.array([0, 3]), np.array([False]),
+                      np.zeros(1, bool))
     screen = camera.screen_from_world.apply_points(p)[:, :2]
     on_edge = (screen[0] + screen[1]) / 2 + [0, 0.001]
     d = edge_distance(world, camera, np.array([0, 0, -1]), np.array([on_edge, screen.mean(0), on_edge]))
-    assert abs(d[0] - 0.001) < 1e-9 and d[0] < TIE_PIXELS  # 0.001 px below the horizontal edge
+    assert abs(d[0] - 0.001) < 1e-9  # 0.001 px below the horizontal edge
     legs = np.linalg.norm(screen[1] - screen[0])  # isosceles right: centroid is height/3 from the hypotenuse
     assert abs(d[1] - legs / np.sqrt(2) / 3) < 1e-9
     assert np.isinf(d[2])

@@ -2,12 +2,15 @@
 
 ``cache=True`` (the cache does not see edits in other files: kernels take
 their constants as arguments), fastmath off (ray and shading code rely on inf
-and NaN semantics), ``nogil`` so kernels can run beside Embree threads.
+and NaN semantics), numpy's error model (a float division by zero gives inf
+or NaN as IEEE 754 says, where Python's model would raise ZeroDivisionError
+from inside a kernel; the callers guard every division whose inf would
+matter), ``nogil`` so kernels can run beside Embree threads.
 """
 
 import numba
 
-KERNEL = dict(cache=True, nogil=True, fastmath=False)
+KERNEL = dict(cache=True, nogil=True, fastmath=False, error_model="numpy")
 
 
 def kernel(function):

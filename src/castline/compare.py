@@ -1,22 +1,41 @@
 """Both pipelines on one scene: images, a difference image, and where and why they differ.
 
-A sample where the two visibility results disagree (hit or primitive) is an
-*edge tie* when its position lies within :data:`TIE_PIXELS` of an edge of
-either candidate triangle: the rasterizer snaps corners to 1/256 pixel (so
-its edges move by up to 1/512 pixel) and Embree has no fill rule, so such
-samples may legitimately go either way.
+Every sample whose visibility differs (hit, object or primitive) gets one
+cause, the first that applies, each decided exactly rather than by a band:
+
+``fill rule``
+    the sample lies exactly on a snapped edge (fixed-point edge value 0) of
+    either candidate triangle, where only the rasterizer's top-left rule decides;
+``snapping``
+    the rasterizer's 1/256-pixel snapping moved an edge across the sample:
+    its fixed-point test and the exact float64 test of the same triangle disagree;
+``float32``
+    the sample lies within Embree's float32 error bound of an exact edge of
+    either candidate (:func:`embree_error_pixels`);
+``depth tie``
+    both triangles cover the sample in both senses and their depths there
+    are equal in the z-buffer's resolution or within Embree's float32 error;
+``unexplained``
+    everything else: a real disagreement, which a correct castline never shows.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
+from castline.raster import _kernels as raster_kernels
 from castline.render import Prepared, render
-from castline.sampling import sample_positions
+from castline.sampling import pattern_offsets
 
-TIE_PIXELS = 1.0 / 256.0
+CAUSES = ("fill rule", "snapping", "float32", "depth tie", "unexplained")
 # A pixel "differs" when it would differ in an 8-bit image: by more than half a step.
 PIXEL_THRESHOLD = 0.5 / 255.0
+# Embree's float32 ray-triangle test (ray and camera-relative vertices rounded to float32, then a few
+# products): its edge decisions and hit distances are exact to within this many float32 unit roundoffs
+# of the coordinates' magnitude.  Embree's robust mode documents no constant; 32 bounds the
+# rounding of the inputs (2), the edge cross products (about 4 each) and the division, with margin.
+EMBREE_ROUNDOFFS = 32
+FLOAT32_ROUNDOFF = 2.0**-24
 
 
 @dataclass
@@ -30,8 +49,12 @@ class Comparison:
         ``|raster - raycast|`` per pixel.
     differing_samples : int
         Samples whose hit or (object, primitive) differ.
-    tie_samples : int
-        Of those, samples within TIE_PIXELS of an edge of either triangle.
+    causes : dict of str -> int
+        Differing samples per cause (keys :data:`CAUSES`).
+    cause_of : (differing_samples,) int8
+        Index into CAUSES of each differing sample, in sample order.
+    differing_index : (differing_samples,) int64
+        Flat indices of the differing samples.
     differing_pixels : int
         Pixels whose difference exceeds PIXEL_THRESHOLD in some channel.
     max_difference : float
@@ -41,9 +64,20 @@ class Comparison:
     raster: object
     difference: np.ndarray
     differing_samples: int
-    tie_samples: int
     differing_pixels: int
     max_difference: float
+    causes: dict = field(default_factory=dict)
+    cause_of: np.ndarray = None
+    differing_index: np.ndarray = None
+
+    @property
+    def tie_samples(self):
+        """Differing samples that the conventions explain (every cause but 'unexplained')."""
+        return self.differing_samples - self.causes.get("unexplained", 0)
+
+    @property
+    def unexplained_samples(self):
+        return self.causes.get("unexplained", 0)
 
     @property
     def tie_share(self):
@@ -51,9 +85,44 @@ class Comparison:
 
     def summary(self):
         total = self.raycast.samples.count
+        explained = ", ".join(f"{self.causes[c]} {c}" for c in CAUSES[:-1] if self.causes.get(c))
         return (f"{self.differing_samples} of {total} samples differ in visibility "
-                f"({self.tie_samples} edge ties, {self.tie_share:.0%}); "
-                f"{self.differing_pixels} pixels differ by more than half an 8-bit step, max difference {self.max_difference:.4g}")
+                f"({explained + ', ' if explained else ''}{self.unexplained_samples} unexplained)"
+                f"; {self.differing_pixels} pixels differ by more than half an 8-bit step, "
+                  f"max difference {self.max_difference:.4g}")
+
+
+def embree_error_pixels(world, camera, embree_origin, faces):
+    """Embree's float32 error bound for each face, in screen pixels and in screen z.
+
+    Embree sees camera-relative float32 corners of size up to ``R = max |v -
+    origin|``; its decisions are exact to ``EMBREE_ROUNDOFFS * 2^-24 * R`` in
+    world units, which the screen Jacobian at the corners turns into pixels
+    (and screen-z units).
+
+    Parameters
+    ----------
+    faces : (m,) int64 global faces
+
+    Returns
+    -------
+    pixels, depth : (m,) float64
+        inf for faces with a corner behind the eye.
+    """
+    corners = world.positions[world.faces[faces]]                           # (m, 3, 3)
+    reach = np.linalg.norm(corners - embree_origin, axis=2).max(axis=1)
+    reach = np.maximum(reach, np.linalg.norm(camera.eye_world - embree_origin))
+    m = camera.screen_from_world.matrix
+    w = corners @ m[3, :3] + m[3, 3]                                          # (m, 3)
+    safe_w = np.where(w > 0, w, 1.0)
+    screen = (corners @ m[:3, :3].T + m[:3, 3]) / safe_w[..., None]          # (m, 3, 3)
+    # d(screen_r)/d(world) = (m_r - screen_r m_3) / w for rows r = x, y, z
+    jac = (m[None, None, :3, :3] - screen[..., None] * m[3, :3][None, None, None]) / safe_w[..., None, None]
+    px = np.linalg.norm(jac[:, :, :2, :], axis=(2, 3)).max(axis=1)
+    pz = np.linalg.norm(jac[:, :, 2, :], axis=2).max(axis=1)
+    world_error = EMBREE_ROUNDOFFS * FLOAT32_ROUNDOFF * reach
+    behind = ~(w > 0).all(axis=1)
+    return np.where(behind, np.inf, world_error * px), np.where(behind, np.inf, world_error * pz)
 
 
 def edge_distance(world, camera, face, positions):
@@ -86,6 +155,70 @@ def edge_distance(world, camera, face, positions):
     return out
 
 
+def classify_disagreements(prepared, camera, pattern, index, ray_face, raster_face):
+    """The cause (index into :data:`CAUSES`) of each differing sample.
+
+    Parameters
+    ----------
+    prepared : Prepared
+    index : (m,) int64 flat sample indices, ordered (k, row, col)
+    ray_face, raster_face : (m,) int64 global faces (-1: miss)
+
+    Returns
+    -------
+    (m,) int8
+    """
+    tris, world = prepared.triangles, prepared.world
+    k_index, rest = np.divmod(index, camera.width * camera.height)
+    row, col = np.divmod(rest, camera.width)
+    order = np.argsort(tris.face, kind="stable")
+    first = np.searchsorted(tris.face[order], np.arange(len(world.faces) + 1))
+    # (sample, side, piece) triples for every piece of both candidate faces
+    owner, side, tri = [], [], []
+    for s_side, faces in enumerate((raster_face, ray_face)):
+        valid = np.flatnonzero(faces >= 0)
+        counts = first[faces[valid] + 1] - first[faces[valid]]
+        owner.append(np.repeat(valid, counts))
+        side.append(np.full(counts.sum(), s_side))
+        starts = np.repeat(first[faces[valid]], counts)
+        within = np.arange(counts.sum()) - np.repeat(np.cumsum(counts) - counts, counts)
+        tri.append(order[starts + within])
+    owner, side, tri = (np.concatenate(a).astype(np.int64) for a in (owner, side, tri))
+    q = len(tri)
+    inside_snapped, on_edge, inside_exact = (np.zeros(q, np.bool_) for _ in range(3))
+    gap, plane_z = np.empty(q), np.empty(q)
+    raster_kernels.sample_edge_tests(tris.xy, tris.z, pattern_offsets(pattern, camera.pixel_center), tri,
+                                     k_index[owner], col[owner], row[owner], inside_snapped, on_edge,
+                                     inside_exact, gap, plane_z)
+    m = len(index)
+    embree_origin = prepared.embree.origin
+    tol_px, tol_z = embree_error_pixels(world, camera, embree_origin, tris.face[tri])
+
+    def per_sample(values, s_side, reduce=np.logical_or, start=False):
+        out = np.full(m, start, dtype=np.asarray(values).dtype)
+        pick = side == s_side
+        reduce.at(out, owner[pick], values[pick])
+        return out
+
+    snapped = [per_sample(inside_snapped, s) for s in (0, 1)]
+    exact = [per_sample(inside_exact, s) for s in (0, 1)]
+    fill = per_sample(on_edge, 0) | per_sample(on_edge, 1)
+    snapping = (snapped[0] & ~exact[0]) | (exact[1] & ~snapped[1])
+    near = np.zeros(m, bool)
+    np.logical_or.at(near, owner, gap <= tol_px)
+    depth = [per_sample(np.where(inside_exact, plane_z, np.inf), s, np.minimum, np.inf) for s in (0, 1)]
+    z_tol = [per_sample(tol_z, s, np.maximum, 0.0) for s in (0, 1)]
+    both = snapped[0] & snapped[1] & exact[0] & exact[1]  # both depths finite
+    gap_z = np.abs(np.where(both, depth[0], 0.0) - np.where(both, depth[1], 0.0))
+    same_z = np.floor(depth[0]) == np.floor(depth[1]) if camera.depth == "int" else depth[0] == depth[1]
+    depth_tie = both & (same_z | (gap_z <= z_tol[0] + z_tol[1] + 1.0))
+    cause = np.full(m, CAUSES.index("unexplained"), np.int8)
+    for name, mask in reversed((("fill rule", fill), ("snapping", snapping), ("float32", near),
+                                ("depth tie", depth_tie))):
+        cause[mask] = CAUSES.index(name)
+    return cause
+
+
 def compare_pipelines(scene, *, progress=None):
     """Render ``scene`` with the ray caster and a rasterizer and measure the difference.
 
@@ -105,12 +238,10 @@ def compare_pipelines(scene, *, progress=None):
     world = prepared.world
     differ = (a.hit != b.hit) | (a.object_id != b.object_id) | (a.prim_id != b.prim_id)
     index = np.flatnonzero(differ)
-    camera = scene.camera
-    positions = sample_positions(scene.render.pattern, camera.width, camera.height,
-                                 camera.pixel_center).reshape(-1, 2)[index]
-    near_edge = np.minimum(
-        edge_distance(world, camera, world.global_face(a.object_id[index], a.prim_id[index]), positions),
-        edge_distance(world, camera, world.global_face(b.object_id[index], b.prim_id[index]), positions))
+    cause = classify_disagreements(prepared, scene.camera, scene.render.pattern, index,
+                                   world.global_face(a.object_id[index], a.prim_id[index]),
+                                   world.global_face(b.object_id[index], b.prim_id[index]))
+    causes = {name: int((cause == k).sum()) for k, name in enumerate(CAUSES)}
     difference = np.abs(ras.image - ray.image)
-    return Comparison(ray, ras, difference, int(differ.sum()), int((near_edge <= TIE_PIXELS).sum()),
-                      int((difference.max(axis=2) > PIXEL_THRESHOLD).sum()), float(difference.max()))
+    return Comparison(ray, ras, difference, len(index), int((difference.max(axis=2) > PIXEL_THRESHOLD).sum()),
+                      float(difference.max()), causes, cause, index)

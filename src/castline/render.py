@@ -43,6 +43,7 @@ class Prepared:
     def __init__(self, scene, *, world=None):
         self.scene = scene
         self.world = world if world is not None else build_world(scene)
+        self.closed = np.array([o.closed for o in scene.objects], dtype=bool)
         self._embree = None
         self._triangles = None
 
@@ -52,16 +53,16 @@ class Prepared:
         if self._triangles is None:
             from castline.raster.clip import vertex_stage
 
-            closed = np.array([o.closed for o in self.scene.objects])
-            self._triangles = vertex_stage(self.world, self.scene.camera, closed)
+            self._triangles = vertex_stage(self.world, self.scene.camera, self.closed)
         return self._triangles
 
     @property
     def embree(self):
+        """The Embree scene of the world as the camera sees it (back faces of closed objects culled)."""
         if self._embree is None:
             from castline.raycast.embree import EmbreeWorld
 
-            self._embree = EmbreeWorld(self.world)
+            self._embree = EmbreeWorld(self.world, self.scene.camera, self.closed)
         return self._embree
 
 
@@ -77,12 +78,13 @@ def visibility(scene, prepared, pipeline, *, progress=None, on_chunk=None):
     if pipeline == "raycast":
         from castline.raycast import trace_primary
 
-        return trace_primary(prepared.world, camera, pattern, shape, threads=scene.render.threads,
+        return trace_primary(prepared.world, camera, pattern, shape, closed=prepared.closed,
+                             threads=scene.render.threads,
                              progress=progress, embree=prepared.embree, on_chunk=on_chunk)
     if pipeline == "scanline":
         from castline.raster import rasterize
 
-        return rasterize(prepared.world, camera, pattern, None, algorithm=scene.render.raster,
+        return rasterize(prepared.world, camera, pattern, prepared.closed, algorithm=scene.render.raster,
                          triangles=prepared.triangles)
     raise CastlineError(f"pipeline {pipeline!r} is not available")
 

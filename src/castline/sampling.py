@@ -84,17 +84,26 @@ def make_pattern(name, spp=None, *, seed=0):
     return SamplePattern(name, offsets, np.full(spp, 1.0 / spp))
 
 
+def pixel_centre_offset(pixel_center):
+    """Where pixel (i, j)'s centre lies: at screen ``(i, j) + offset`` in x and y.
+
+    The one statement of the pixel-centre rule: ``"integer"`` (GzRender)
+    puts it at the integer coordinates, ``"half"`` half a pixel further.
+    """
+    return 0.5 if pixel_center == "half" else 0.0
+
+
 def pattern_offsets(pattern, pixel_center):
     """(k, 2) position of each sample relative to the integer pixel grid: centre rule + pattern offset.
 
     Sample ``s`` of pixel (i, j) is at ``(i, j) + pattern_offsets(...)[s]``.
     """
-    return pattern.offsets + (0.5 if pixel_center == "half" else 0.0)
+    return pattern.offsets + pixel_centre_offset(pixel_center)
 
 
 def pixel_centres(width, height, pixel_center):
     """Screen positions of the pixel centres: (height, width, 2) float64 (x, y)."""
-    shift = 0.5 if pixel_center == "half" else 0.0
+    shift = pixel_centre_offset(pixel_center)
     x, y = np.meshgrid(np.arange(width) + shift, np.arange(height) + shift)
     return np.stack([x, y], axis=-1)
 

@@ -3,11 +3,29 @@
 Both pipelines read this: Embree builds its meshes from it, the rasterizer
 projects it, shading interpolates its attributes.  A global face index is
 ``face_offset[object_id] + prim_id``.
+
+Two conventions both pipelines take from here, so they cannot drift apart:
+
+* Winding: the front side of a face is where ``cross(p1 - p0, p2 - p0)`` of
+  its *world* corners points.  A mirroring transform (det < 0) would turn a
+  closed mesh inside out, so its faces are stored with corners 1 and 2
+  swapped: front stays outside.
+* Dropped faces (:func:`dropped_faces`): a face with no area, and a back face
+  of a closed object (the eye on the back side of its plane), are removed
+  before either pipeline sees them.  Seen from one centre of projection a
+  face's side is the same for every ray, so this per-face test is exactly
+  back-face culling, in world space and in float64, shared by the Embree
+  scene and the rasterizer's vertex stage.  With the eye inside a closed
+  object, both pipelines therefore see none of its faces.
 """
 
 from dataclasses import dataclass
 
 import numpy as np
+
+# A face whose doubled area is below this fraction of its longest edge squared has no area: its
+# corners are collinear up to float64 rounding (aspect ratio beyond 1e12).
+DEGENERATE_AREA = 1e-12
 
 
 @dataclass(frozen=True)
@@ -24,6 +42,8 @@ class WorldMesh:
         code falls back to the geometric normal).
     face_normals : (F, 3) float64
         Unit geometric normals ``cross(p1 - p0, p2 - p0)``; zero for degenerate faces.
+    degenerate : (F,) bool
+        Faces with no area (see ``DEGENERATE_AREA``).
     face_object : (F,) int32
         Object index of each face.
     face_offset : (O + 1,) int64
@@ -41,6 +61,7 @@ class WorldMesh:
     face_offset: np.ndarray
     vertex_offset: np.ndarray
     has_normals: np.ndarray
+    degenerate: np.ndarray
 
     def object_faces(self, k):
         """(m, 3) int32 faces of object ``k`` with *local* vertex indices."""
@@ -66,7 +87,10 @@ def build_world(scene):
         positions.append(p)
         normals.append(np.zeros_like(p) if n is None else n)
         has_normals.append(n is not None)
-        faces.append(obj.mesh.faces.astype(np.int64) + vertex_offset[-1])
+        local = obj.mesh.faces.astype(np.int64)
+        if np.linalg.det(obj.world_from_model.matrix[:3, :3]) < 0:  # a mirror: keep the front outside
+            local = local[:, [0, 2, 1]]
+        faces.append(local + vertex_offset[-1])
         face_object.append(np.full(len(obj.mesh.faces), k, dtype=np.int32))
         vertex_offset.append(vertex_offset[-1] + len(p))
         face_offset.append(face_offset[-1] + len(obj.mesh.faces))
@@ -75,7 +99,30 @@ def build_world(scene):
     v0, v1, v2 = (positions[faces[:, i]] for i in range(3))
     cross = np.cross(v1 - v0, v2 - v0)
     length = np.linalg.norm(cross, axis=1, keepdims=True)
-    face_normals = np.divide(cross, length, out=np.zeros_like(cross), where=length > 0)
+    longest = np.max([np.einsum("ij,ij->i", a - b, a - b) for a, b in ((v1, v0), (v2, v1), (v0, v2))], axis=0)
+    degenerate = ~(length[:, 0] > DEGENERATE_AREA * longest)
+    face_normals = np.divide(cross, length, out=np.zeros_like(cross), where=~degenerate[:, None])
     return WorldMesh(positions, faces, np.concatenate(normals), face_normals,
                      np.concatenate(face_object), np.array(face_offset), np.array(vertex_offset),
-                     np.array(has_normals))
+                     np.array(has_normals), degenerate)
+
+
+def dropped_faces(world, camera, closed):
+    """Faces neither pipeline draws: no area, or a back face of a closed object.
+
+    Parameters
+    ----------
+    world : WorldMesh
+    camera : CameraModel
+        Its centre of projection decides which side of each face is seen.
+    closed : (O,) bool
+        Objects whose back faces are culled.
+
+    Returns
+    -------
+    (F,) bool
+    """
+    p0 = world.positions[world.faces[:, 0]]
+    # the eye is behind (or in) the plane of the face: every ray sees its back
+    back = np.einsum("ij,ij->i", world.face_normals, camera.eye_world - p0) <= 0.0
+    return world.degenerate | (np.asarray(closed, bool)[world.face_object] & back)

@@ -89,7 +89,7 @@ def _depth_test(s, j, i, z, int_depth, zbuf_i, zbuf_f, tri_buf, t, count):
 
 
 @parallel_kernel
-def raster_tiles(cull, xy, zcorner, centres, tile_order, bin_start, bin_items, tiles_x, tile,
+def raster_tiles(xy, zcorner, centres, tile_order, bin_start, bin_items, tiles_x, tile,
                  width, height, scanline, int_depth, count, zbuf_i, zbuf_f, tri_buf):
     """Traverse every tile's triangles in submission order; tiles run in parallel.
 
@@ -120,9 +120,11 @@ def raster_tiles(cull, xy, zcorner, centres, tile_order, bin_start, bin_items, t
             dx1, dy1 = xy[t, 1, 0] - x0, xy[t, 1, 1] - y0
             dx2, dy2 = xy[t, 2, 0] - x0, xy[t, 2, 1] - y0
             det = dx1 * dy2 - dy1 * dx2
+            if not det != 0.0:
+                continue  # no area on screen (edge-on, or collapsed by float rounding): covers nothing
             dz1, dz2 = zcorner[t, 1] - zcorner[t, 0], zcorner[t, 2] - zcorner[t, 0]
-            gx = (dz1 * dy2 - dz2 * dy1) / det if det != 0.0 else 0.0
-            gy = (dx1 * dz2 - dx2 * dz1) / det if det != 0.0 else 0.0
+            gx = (dz1 * dy2 - dz2 * dy1) / det
+            gy = (dx1 * dz2 - dx2 * dz1) / det
             for s in range(centres.shape[0]):
                 cx, cy = centres[s, 0], centres[s, 1]
                 # shifting the geometry by -centre puts this offset's samples on the integer grid
@@ -132,9 +134,7 @@ def raster_tiles(cull, xy, zcorner, centres, tile_order, bin_start, bin_items, t
                 area = (X1 - X0) * (Y2 - Y0) - (Y1 - Y0) * (X2 - X0)
                 if area == 0:
                     continue  # degenerate after snapping: covers nothing
-                if area < 0:  # screen-clockwise = back-facing (see clip.py)
-                    if cull[t]:
-                        continue
+                if area < 0:  # screen-clockwise: seen from the back (culled faces never get here)
                     X1, Y1, X2, Y2 = X2, Y2, X1, Y1
                 i0 = max(_ceil_div(min(X0, X1, X2), SUBPIXEL), tx0)
                 i1 = min(max(X0, X1, X2) // SUBPIXEL, tx1)
@@ -199,7 +199,11 @@ def rebuild_samples(tri_buf, xy, inv_w, clip_slot, clip_bary, face, face_object,
 
     Screen-linear weights l come from the float corners; ``b ~ l_i / w_i``
     normalised gives the perspective-correct blend of the corners'
-    source barycentrics.
+    source barycentrics.  A covered sample lies inside the *snapped* corners,
+    so it may sit up to 1/512 pixel outside the float triangle; its
+    screen-linear weights are clamped to [0, 1] first (moving it onto the
+    triangle, where Embree's hits lie too), so a sliver never extrapolates.
+    The clamped weights sum to at least 1, so the normalisation is finite.
     """
     k, height, width = tri_buf.shape
     for r in prange(k * height):
@@ -219,11 +223,12 @@ def rebuild_samples(tri_buf, xy, inv_w, clip_slot, clip_bary, face, face_object,
             xa, ya = xy[t, 0, 0] - px, xy[t, 0, 1] - py
             xb, yb = xy[t, 1, 0] - px, xy[t, 1, 1] - py
             xc, yc = xy[t, 2, 0] - px, xy[t, 2, 1] - py
-            l0 = (xb * yc - yb * xc) * inv_w[t, 0]
-            l1 = (xc * ya - yc * xa) * inv_w[t, 1]
-            l2 = (xa * yb - ya * xb) * inv_w[t, 2]
-            total = l0 + l1 + l2
-            inv_total = 1.0 / total
+            e0, e1, e2 = xb * yc - yb * xc, xc * ya - yc * xa, xa * yb - ya * xb
+            area = e0 + e1 + e2  # never 0: the tile kernel draws no triangle without float area
+            l0 = min(max(e0 / area, 0.0), 1.0) * inv_w[t, 0]
+            l1 = min(max(e1 / area, 0.0), 1.0) * inv_w[t, 1]
+            l2 = min(max(e2 / area, 0.0), 1.0) * inv_w[t, 2]
+            inv_total = 1.0 / (l0 + l1 + l2)
             l0, l1, l2 = l0 * inv_total, l1 * inv_total, l2 * inv_total
             f = face[t]
             q = clip_slot[t]
@@ -238,6 +243,21 @@ def rebuild_samples(tri_buf, xy, inv_w, clip_slot, clip_bary, face, face_object,
             o = face_object[f]
             object_id[n] = o
             prim_id[n] = f - face_offset[o]
+
+
+@inline_kernel
+def screen_point(screen, x, y, zc, w):
+    """X_sp after the divide: clip (x, y, z, w) with w > 0 -> screen (x, y, z)."""
+    return (screen[0, 0] * (x / w) + screen[0, 3], screen[1, 1] * (y / w) + screen[1, 3],
+            screen[2, 2] * (zc / w) + screen[2, 3])
+
+
+@kernel
+def project_clip_points(clip, screen, xy, z, inv_w):
+    """Screen position, z and 1/w of (n, 4) clip points (w > 0), into (n, 2), (n,), (n,)."""
+    for v in range(clip.shape[0]):
+        xy[v, 0], xy[v, 1], z[v] = screen_point(screen, clip[v, 0], clip[v, 1], clip[v, 2], clip[v, 3])
+        inv_w[v] = 1.0 / clip[v, 3]
 
 
 # Outcodes of a vertex: beyond a frustum plane (sides, near z < 0, far z > w), or beyond the guard band.
@@ -274,39 +294,26 @@ def project_vertices(positions, ndc_from_world, screen, side_x, side_y, guard_x,
             code |= OUT_GUARD
         outcode[v] = code
         if zc >= 0.0:  # w > 0 here: safe to divide
-            xy[v, 0] = screen[0, 0] * x / w + screen[0, 3]
-            xy[v, 1] = screen[1, 1] * y / w + screen[1, 3]
-            z[v] = screen[2, 2] * zc / w
+            xy[v, 0], xy[v, 1], z[v] = screen_point(screen, x, y, zc, w)
         else:
             xy[v, 0] = xy[v, 1] = z[v] = np.nan  # never read: such faces are clipped first
 
 
 @parallel_kernel
-def classify_faces(faces, outcode, xy, cull_face, status):
+def classify_faces(faces, outcode, dropped, status):
     """Vertex stage, per face: 0 dropped, 1 drawn as is, -1 needs homogeneous clipping.
 
-    Dropped: all corners beyond one frustum plane (the AND of their
-    outcodes), or clearly back-facing on a closed object (screen area below
-    minus the largest change 1/256-pixel snapping could make; the tile kernel
-    culls the rest exactly).
+    Dropped: faces of ``world.dropped_faces`` (no area, or culled back faces),
+    and faces with all corners beyond one frustum plane (the AND of their outcodes).
     """
     for f in prange(faces.shape[0]):
         a, b, c = faces[f, 0], faces[f, 1], faces[f, 2]
-        if outcode[a] & outcode[b] & outcode[c] & OUT_FRUSTUM:
+        if dropped[f] or outcode[a] & outcode[b] & outcode[c] & OUT_FRUSTUM:
             status[f] = 0
-            continue
-        if (outcode[a] | outcode[b] | outcode[c]) & (OUT_NEAR | OUT_GUARD):
+        elif (outcode[a] | outcode[b] | outcode[c]) & (OUT_NEAR | OUT_GUARD):
             status[f] = -1
-            continue
-        if cull_face[f]:
-            x0, y0, x1, y1, x2, y2 = xy[a, 0], xy[a, 1], xy[b, 0], xy[b, 1], xy[c, 0], xy[c, 1]
-            area = (x1 - x0) * (y2 - y0) - (y1 - y0) * (x2 - x0)
-            perimeter = (abs(x1 - x0) + abs(y1 - y0) + abs(x2 - x1) + abs(y2 - y1)
-                         + abs(x0 - x2) + abs(y0 - y2))
-            if area < -(perimeter / 64.0 + 1e-3):  # screen-clockwise = back-facing (see clip.py)
-                status[f] = 0
-                continue
-        status[f] = 1
+        else:
+            status[f] = 1
 
 
 @parallel_kernel
@@ -323,3 +330,58 @@ def emit_faces(faces, clip, vertex_xy, vertex_z, status, slot, xy, z, inv_w, fac
             inv_w[t, k] = 1.0 / clip[v, 3]
             xy[t, k, 0], xy[t, k, 1] = vertex_xy[v, 0], vertex_xy[v, 1]
             z[t, k] = vertex_z[v]
+
+
+@kernel
+def sample_edge_tests(xy, zcorner, centres, tri, sample, col, row, inside_snapped, on_snapped_edge,
+                      inside_exact, edge_gap, plane_z):
+    """Why a triangle covers a sample or not: the tile kernel's fixed-point test beside the exact one.
+
+    For each (triangle ``tri[q]``, sample ``sample[q]`` of pixel (``col[q]``, ``row[q]``)):
+    ``inside_snapped`` is the tile kernel's coverage (snapped corners, top-left
+    rule); ``on_snapped_edge`` marks a sample exactly on a snapped edge (the
+    fill rule decided); ``inside_exact`` is coverage by the unsnapped float64
+    corners; ``edge_gap`` the distance in pixels to the nearest unsnapped edge;
+    ``plane_z`` the screen z of the triangle's plane there (inf without area).
+    """
+    for q in range(tri.shape[0]):
+        t, s, i, j = tri[q], sample[q], col[q], row[q]
+        cx, cy = centres[s, 0], centres[s, 1]
+        X0, Y0 = _snap(xy[t, 0, 0], cx), _snap(xy[t, 0, 1], cy)
+        X1, Y1 = _snap(xy[t, 1, 0], cx), _snap(xy[t, 1, 1], cy)
+        X2, Y2 = _snap(xy[t, 2, 0], cx), _snap(xy[t, 2, 1], cy)
+        area = (X1 - X0) * (Y2 - Y0) - (Y1 - Y0) * (X2 - X0)
+        if area < 0:
+            X1, Y1, X2, Y2 = X2, Y2, X1, Y1
+        a0, b0, c0, k0 = _edge(X1, Y1, X2, Y2)
+        a1, b1, c1, k1 = _edge(X2, Y2, X0, Y0)
+        a2, b2, c2, k2 = _edge(X0, Y0, X1, Y1)
+        px, py = SUBPIXEL * i, SUBPIXEL * j
+        e0, e1, e2 = a0 * px + b0 * py + c0, a1 * px + b1 * py + c1, a2 * px + b2 * py + c2
+        inside_snapped[q] = area != 0 and e0 + k0 >= 0 and e1 + k1 >= 0 and e2 + k2 >= 0
+        on_snapped_edge[q] = area != 0 and min(e0, e1, e2) == 0
+        # the same sample against the float corners
+        x, y = i + cx, j + cy
+        det = (xy[t, 1, 0] - xy[t, 0, 0]) * (xy[t, 2, 1] - xy[t, 0, 1]) - \
+              (xy[t, 1, 1] - xy[t, 0, 1]) * (xy[t, 2, 0] - xy[t, 0, 0])
+        sign = 1.0 if det >= 0.0 else -1.0
+        inside = det != 0.0
+        gap = np.inf
+        for e in range(3):
+            ax, ay = xy[t, (e + 1) % 3, 0], xy[t, (e + 1) % 3, 1]
+            bx, by = xy[t, (e + 2) % 3, 0], xy[t, (e + 2) % 3, 1]
+            value = sign * ((bx - ax) * (y - ay) - (by - ay) * (x - ax))
+            inside = inside and value >= 0.0
+            length = np.sqrt((bx - ax) ** 2 + (by - ay) ** 2)
+            if length > 0.0:
+                gap = min(gap, abs(value) / length)
+        inside_exact[q] = inside
+        edge_gap[q] = gap
+        if det != 0.0:
+            dx1, dy1 = xy[t, 1, 0] - xy[t, 0, 0], xy[t, 1, 1] - xy[t, 0, 1]
+            dx2, dy2 = xy[t, 2, 0] - xy[t, 0, 0], xy[t, 2, 1] - xy[t, 0, 1]
+            dz1, dz2 = zcorner[t, 1] - zcorner[t, 0], zcorner[t, 2] - zcorner[t, 0]
+            plane_z[q] = (zcorner[t, 0] + (dz1 * dy2 - dz2 * dy1) / det * (x - xy[t, 0, 0])
+                          + (dx1 * dz2 - dx2 * dz1) / det * (y - xy[t, 0, 1]))
+        else:
+            plane_z[q] = np.inf

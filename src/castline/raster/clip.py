@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from castline.raster import _kernels
+from castline.world import dropped_faces
 
 # Guard band: 2**20 pixels in screen space (fixed-point products stay < 2**62).
 GUARD_PIXELS = 2.0**20
@@ -37,9 +38,9 @@ class ScreenTriangles:
     clip_bary : (C, 3, 3) float64
         Barycentrics of each corner of a clipped piece in its source triangle.
     face : (T,) int64
-        Global source face.
-    cull : (T,) bool
-        Drop the triangle when it faces away (closed objects only).
+        Global source face.  Culled back faces and faces without area are
+        never here (``world.dropped_faces``); the others are drawn whichever
+        way they wind on screen.
     """
 
     xy: np.ndarray
@@ -48,7 +49,6 @@ class ScreenTriangles:
     clip_slot: np.ndarray
     clip_bary: np.ndarray
     face: np.ndarray
-    cull: np.ndarray
 
 
 def clip_planes(guard_x, guard_y):
@@ -101,7 +101,7 @@ def vertex_stage(world, camera, closed):
     world : WorldMesh
     camera : CameraModel
     closed : (O,) bool
-        Objects declared closed (back-face culling allowed).
+        Objects declared closed (their back faces are culled).
 
     Returns
     -------
@@ -118,9 +118,8 @@ def vertex_stage(world, camera, closed):
     vertex_z, outcode = np.empty(n_vertices), np.empty(n_vertices, np.uint8)
     _kernels.project_vertices(world.positions, camera.ndc_from_world.matrix, screen, side_x, side_y,
                               guard_x, guard_y, camera.projection == "pinhole", clip, vertex_xy, vertex_z, outcode)
-    cull_face = np.asarray(closed, bool)[world.face_object]
     status = np.empty(len(world.faces), np.int8)
-    _kernels.classify_faces(world.faces, outcode, vertex_xy, cull_face, status)
+    _kernels.classify_faces(world.faces, outcode, dropped_faces(world, camera, closed), status)
     planes = clip_planes(guard_x, guard_y)
     pieces = {}
     for f in np.flatnonzero(status < 0):  # few faces: a plain loop is clear and cheap
@@ -140,14 +139,9 @@ def vertex_stage(world, camera, closed):
     for f, triangles in pieces.items():
         for k, (points, bary) in enumerate(triangles):
             t = slot[f] + k
-            h = np.array(points)
-            inv_w[t] = 1.0 / h[:, 3]
-            xy[t, :, 0] = screen[0, 0] * h[:, 0] * inv_w[t] + screen[0, 3]
-            xy[t, :, 1] = screen[1, 1] * h[:, 1] * inv_w[t] + screen[1, 3]
-            z[t] = screen[2, 2] * h[:, 2] * inv_w[t]
+            _kernels.project_clip_points(np.array(points), screen, xy[t], z[t], inv_w[t])
             face[t] = f
             clip_slot[t] = len(clip_bary)
             clip_bary.append(bary)
     return ScreenTriangles(xy=xy, z=z, inv_w=inv_w, clip_slot=clip_slot,
-                           clip_bary=np.array(clip_bary, dtype=np.float64).reshape(-1, 3, 3),
-                           face=face, cull=cull_face[face])
+                           clip_bary=np.array(clip_bary, dtype=np.float64).reshape(-1, 3, 3), face=face)

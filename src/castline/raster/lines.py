@@ -10,6 +10,7 @@ import numpy as np
 
 from castline._numba import kernel
 from castline.camera import MAXINT
+from castline.sampling import pixel_centre_offset
 
 
 @kernel
@@ -99,20 +100,15 @@ def draw_wireframe(image, tris, depth, camera, *, offset, color):
     ----------
     image : (h, w, 3) float32
     tris : ScreenTriangles
-        Back faces of closed objects are left out, like the surfaces.
+        Culled back faces are not in it, so their edges are not drawn.
     depth : (h, w) float64
         Screen z of sample 0 per pixel (MAXINT where empty).
     offset : float
         Depth offset as a fraction of MAXINT.
     color : (3,) float
     """
-    xy = tris.xy
-    area = (xy[:, 1, 0] - xy[:, 0, 0]) * (xy[:, 2, 1] - xy[:, 0, 1]) - \
-           (xy[:, 1, 1] - xy[:, 0, 1]) * (xy[:, 2, 0] - xy[:, 0, 0])
-    keep = ~(tris.cull & (area < 0))  # screen-clockwise = back-facing
-    shift = 0.5 if camera.pixel_center == "half" else 0.0  # pixel i is sampled at i + shift
-    corners = xy[keep] - shift
-    zs = tris.z[keep]
+    corners = tris.xy - pixel_centre_offset(camera.pixel_center)  # pixel i is sampled at i + offset
+    zs = tris.z
     segments = np.concatenate([corners[:, [0, 1]], corners[:, [1, 2]], corners[:, [2, 0]]])
     z = np.concatenate([zs[:, [0, 1]], zs[:, [1, 2]], zs[:, [2, 0]]])
     draw_wire(np.ascontiguousarray(segments), np.ascontiguousarray(z), np.ascontiguousarray(depth, np.float64),

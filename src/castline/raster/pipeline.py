@@ -49,7 +49,7 @@ def traverse(tris, camera, pattern, *, algorithm="lee", count=False):
     previous = numba.get_parallel_chunksize()
     numba.set_parallel_chunksize(1)  # tiles are handed out one at a time
     try:
-        _kernels.raster_tiles(tris.cull, tris.xy, tris.z, centres, tile_order, bin_start, items,
+        _kernels.raster_tiles(tris.xy, tris.z, centres, tile_order, bin_start, items,
                               tiles_x, TILE, width, height, algorithm == "scanline", int_depth, count,
                               zbuf_i, zbuf_f, tri_buf)
     finally:
@@ -66,7 +66,7 @@ def rasterize(world, camera, pattern, closed, *, algorithm="lee", triangles=None
     camera : CameraModel
     pattern : SamplePattern
     closed : (O,) bool
-        Objects whose back faces may be culled.
+        Objects whose back faces are culled.
     algorithm : {"lee", "scanline"}
     triangles : ScreenTriangles, optional
         A vertex-stage result to reuse.

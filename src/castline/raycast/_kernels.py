@@ -11,8 +11,11 @@ from castline._numba import inline_kernel, kernel
 
 
 @inline_kernel
-def _ray(x, y, m, z_far, origins, directions, row):
-    """The ray through screen (x, y): from its preimage at z = 0 (near plane) towards z = ``z_far``."""
+def _ray(x, y, m, z_far, frame, origins, directions, row):
+    """The ray through screen (x, y): from its preimage at z = 0 (near plane) towards z = ``z_far``.
+
+    The origin is written relative to the point ``frame`` (3,) (float64 subtraction, then float32).
+    """
     w0 = m[3, 0] * x + m[3, 1] * y + m[3, 3]
     w1 = w0 + m[3, 2] * z_far
     bx = m[0, 0] * x + m[0, 1] * y + m[0, 3]
@@ -23,25 +26,25 @@ def _ray(x, y, m, z_far, origins, directions, row):
     dy = (by + m[1, 2] * z_far) / w1 - oy
     dz = (bz + m[2, 2] * z_far) / w1 - oz
     length = np.sqrt(dx * dx + dy * dy + dz * dz)
-    origins[row, 0], origins[row, 1], origins[row, 2] = ox, oy, oz
+    origins[row, 0], origins[row, 1], origins[row, 2] = ox - frame[0], oy - frame[1], oz - frame[2]
     directions[row, 0], directions[row, 1], directions[row, 2] = dx / length, dy / length, dz / length
 
 
 @kernel
-def generate_rays(positions, world_from_screen, z_far, origins, directions):
-    """Rays through (n, 2) screen positions into (n, 3) float32 origins and unit directions."""
+def generate_rays(positions, world_from_screen, z_far, frame, origins, directions):
+    """Rays through (n, 2) screen positions into (n, 3) origins (relative to ``frame``) and unit directions."""
     for s in range(positions.shape[0]):
-        _ray(positions[s, 0], positions[s, 1], world_from_screen, z_far, origins, directions, s)
+        _ray(positions[s, 0], positions[s, 1], world_from_screen, z_far, frame, origins, directions, s)
 
 
 @kernel
-def generate_grid_rays(lo, width, height, offsets, world_from_screen, z_far, origins, directions):
+def generate_grid_rays(lo, width, height, offsets, world_from_screen, z_far, frame, origins, directions):
     """Rays of samples ``lo, lo + 1, ...`` ordered (k, row, col): pixel (i, j) + ``offsets[k]``."""
     for r in range(origins.shape[0]):
         n = lo + r
         s, rest = n // (width * height), n % (width * height)
         j, i = rest // width, rest % width
-        _ray(i + offsets[s, 0], j + offsets[s, 1], world_from_screen, z_far, origins, directions, r)
+        _ray(i + offsets[s, 0], j + offsets[s, 1], world_from_screen, z_far, frame, origins, directions, r)
 
 
 @kernel

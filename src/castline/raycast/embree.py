@@ -6,25 +6,37 @@ from concurrent.futures import ThreadPoolExecutor
 import numpy as np
 from embreex import mesh_construction, rtcore_scene
 
+from castline.world import dropped_faces
+
 
 class EmbreeWorld:
-    """One Embree scene holding every object of a :class:`~castline.world.WorldMesh`.
+    """One Embree scene holding every object of a :class:`~castline.world.WorldMesh`, as one camera sees it.
 
-    Geometry ids equal object indices (added in order).  The scene is
-    committed on the main thread at construction, so worker threads only read.
+    Geometry ids equal object indices (added in order), primitive ids the
+    object's face indices.  Vertices are stored in float32 *relative to*
+    ``origin`` (the camera position), so their rounding error scales with the
+    distance from the camera, not from the world origin; rays are given in the
+    same frame.  Faces that :func:`~castline.world.dropped_faces` removes
+    are collapsed onto one corner (Embree never hits a zero-area triangle),
+    which keeps the primitive ids.  The scene is committed on the main
+    thread at construction, so worker threads only read.
     """
 
-    def __init__(self, world):
+    def __init__(self, world, camera, closed):
+        self.origin = camera.image_from_world.inverse[:3, 3].copy()
+        dropped = dropped_faces(world, camera, closed)
         self.scene = rtcore_scene.EmbreeScene(robust=True)
         for k in range(len(world.face_offset) - 1):
-            vertices = np.ascontiguousarray(world.object_positions(k), dtype=np.float32)
-            indices = np.ascontiguousarray(world.object_faces(k), dtype=np.int32)
+            vertices = np.ascontiguousarray(world.object_positions(k) - self.origin, dtype=np.float32)
+            indices = np.array(world.object_faces(k), dtype=np.int32)
+            gone = dropped[world.face_offset[k]:world.face_offset[k + 1]]
+            indices[gone] = indices[gone, :1]
             mesh_construction.TriangleMesh(self.scene, vertices, indices)
         # Commit now (embreex commits lazily on the first run).
         self.scene.run(np.zeros((1, 3), np.float32), np.array([[0, 0, 1]], np.float32), output=1)
 
     def intersect(self, origins, directions):
-        """First hits of (n, 3) float32 rays on the calling thread.
+        """First hits of (n, 3) float32 rays (origins relative to ``origin``) on the calling thread.
 
         Returns
         -------

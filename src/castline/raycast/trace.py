@@ -12,7 +12,7 @@ from castline.surface import SurfaceSamples
 AIM_DEPTH = MAXINT / 2.0
 
 
-def camera_rays(camera, positions, *, dtype=np.float64):
+def camera_rays(camera, positions, *, dtype=np.float64, frame=None):
     """World-space rays through screen positions.
 
     Each ray runs from the screen point's preimage on the near plane
@@ -24,6 +24,8 @@ def camera_rays(camera, positions, *, dtype=np.float64):
     camera : CameraModel
     positions : (n, 2) float64
         Screen (x, y) of each sample.
+    frame : (3,) float64, optional
+        Origins are returned relative to this point (default: the world origin).
 
     Returns
     -------
@@ -35,11 +37,13 @@ def camera_rays(camera, positions, *, dtype=np.float64):
     positions = np.ascontiguousarray(positions, dtype=np.float64)
     origins = np.empty((len(positions), 3), dtype)
     directions = np.empty((len(positions), 3), dtype)
-    _kernels.generate_rays(positions, camera.screen_from_world.inverse, AIM_DEPTH, origins, directions)
+    frame = np.zeros(3) if frame is None else np.asarray(frame, np.float64)
+    _kernels.generate_rays(positions, camera.screen_from_world.inverse, AIM_DEPTH, frame, origins, directions)
     return origins, directions
 
 
-def trace_primary(world, camera, samples, shape, *, threads=0, progress=None, embree=None, on_chunk=None):
+def trace_primary(world, camera, samples, shape, *, closed=None, threads=0, progress=None, embree=None,
+                  on_chunk=None):
     """Visibility by ray casting: the :class:`SurfaceSamples` of every sample.
 
     Parameters
@@ -50,6 +54,8 @@ def trace_primary(world, camera, samples, shape, *, threads=0, progress=None, em
         Screen positions ordered like ``shape`` = (k, height, width), or the
         pattern whose samples of every pixel are traced (positions are then
         generated inside the ray kernel).
+    closed : (O,) bool, optional
+        Objects whose back faces are culled (as in the rasterizer); default none.
     threads : int
         Python threads (0 = one per core); the result does not depend on it.
     progress : callable(int) or None
@@ -59,7 +65,9 @@ def trace_primary(world, camera, samples, shape, *, threads=0, progress=None, em
         Called on the worker thread as soon as samples ``lo:hi`` are final
         (streamed shading); it must touch only that range.
     """
-    embree = embree or EmbreeWorld(world)
+    if embree is None:
+        closed = np.zeros(len(world.face_offset) - 1, bool) if closed is None else closed
+        embree = EmbreeWorld(world, camera, closed)
     if isinstance(samples, SamplePattern):
         positions = None
         offsets = pattern_offsets(samples, camera.pixel_center)
@@ -84,9 +92,10 @@ def trace_primary(world, camera, samples, shape, *, threads=0, progress=None, em
         directions = np.empty((hi - lo, 3), np.float32)
         if positions is None:
             _kernels.generate_grid_rays(lo, camera.width, camera.height, offsets, world_from_screen, AIM_DEPTH,
-                                        origins, directions)
+                                        embree.origin, origins, directions)
         else:
-            _kernels.generate_rays(positions[lo:hi], world_from_screen, AIM_DEPTH, origins, directions)
+            _kernels.generate_rays(positions[lo:hi], world_from_screen, AIM_DEPTH, embree.origin, origins,
+                                   directions)
         geom, prim, u, v = embree.intersect(origins, directions)
         _kernels.rebuild_hits(geom, prim, u, v, world.face_offset, world.faces, world.positions,
                               screen_from_world, MAXINT, int_depth, object_id[lo:hi], prim_id[lo:hi],

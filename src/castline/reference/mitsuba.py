@@ -10,6 +10,8 @@ import os
 
 import numpy as np
 
+from castline.sampling import pixel_centre_offset
+
 LLVM_CANDIDATES = ("/usr/lib/x86_64-linux-gnu/libLLVM-19.so", "/usr/lib/aarch64-linux-gnu/libLLVM-19.so",
                    "/usr/lib/llvm-19/lib/libLLVM-19.so")
 
@@ -75,9 +77,10 @@ def sensor_dict(mi, scene):
         "film": {"type": "hdrfilm", "width": camera.width, "height": camera.height, "rfilter": {"type": "box"},
                  "pixel_format": "rgb"},
     }
-    if camera.pixel_center == "integer":  # signs for the column-flipped image
-        sensor["principal_point_offset_x"] = 0.5 / camera.width
-        sensor["principal_point_offset_y"] = -0.5 / camera.height
+    shift = 0.5 - pixel_centre_offset(camera.pixel_center)  # Mitsuba samples pixel centres at +0.5
+    if shift:  # signs for the column-flipped image
+        sensor["principal_point_offset_x"] = shift / camera.width
+        sensor["principal_point_offset_y"] = -shift / camera.height
     return sensor
 
 

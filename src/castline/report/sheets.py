@@ -22,8 +22,10 @@ def comparison_sheet(path, comparison, *, title):
     differ = ((ray.samples.prim_id != ras.samples.prim_id) | (ray.samples.object_id != ras.samples.object_id))
     differ_pixels = differ.reshape(k, height, width).any(axis=0)
     fig, axes = plt.subplots(1, 4, figsize=(16, 4.6), constrained_layout=True)
-    for ax, image, label in ((axes[0], ray.image, f"ray cast ({ray.timings['visibility'] * 1e3:.0f} ms visibility)"),
-                             (axes[1], ras.image, f"rasterized ({ras.timings['visibility'] * 1e3:.0f} ms visibility)")):
+    for ax, result, name in ((axes[0], ray, "ray cast"), (axes[1], ras, "rasterized")):
+        image = result.image
+        stage, seconds = next(item for item in result.timings.items() if item[0].startswith("visibility"))
+        label = f"{name} ({seconds * 1e3:.0f} ms {stage})"
         ax.imshow(np.clip(image, 0, 1), interpolation="nearest")
         ax.set_title(label)
     heat = axes[2].imshow(comparison.difference.max(axis=2), cmap="magma", interpolation="nearest")
@@ -31,7 +33,7 @@ def comparison_sheet(path, comparison, *, title):
     fig.colorbar(heat, ax=axes[2], shrink=0.8)
     axes[3].imshow(differ_pixels, cmap="gray_r", interpolation="nearest")
     axes[3].set_title(f"visibility differs: {comparison.differing_samples} samples,\n"
-                      f"{comparison.tie_share:.0%} edge ties")
+                      f"{comparison.unexplained_samples} unexplained")
     for ax in axes:
         ax.set_xticks([])
         ax.set_yticks([])
