@@ -4,6 +4,7 @@ Errors are one line on stderr and exit status 2; no tracebacks.
 """
 
 import argparse
+import os
 import sys
 from pathlib import Path
 
@@ -39,10 +40,6 @@ def _load(args):
         raise CastlineError(f"no scene given and {DEFAULT_SCENE} not found here: run from the castline "
                             "repository root or name a scene file")
     scene = load_scene(args.scene or DEFAULT_SCENE)
-    for flag in ("width", "height", "spp"):
-        value = getattr(args, flag, None)
-        if value is not None and value < 1:
-            raise CastlineError(f"--{flag}: must be a positive integer, got {value}")
     return scene.with_overrides(width=getattr(args, "width", None), height=getattr(args, "height", None),
                                 spp=getattr(args, "spp", None), pipeline=getattr(args, "pipeline", None),
                                 raster=getattr(args, "raster", None),
@@ -56,19 +53,51 @@ def _progress_bar(total, enabled):
                 mininterval=0.25, file=sys.stderr)
 
 
+def _output_paths(scene, output):
+    """Every file a render writes, by role: ``image`` (one pipeline) or the images and sheet of ``both``."""
+    stem = Path(scene.source).stem
+    pipeline = scene.render.pipeline
+    if pipeline != "both":
+        return {"image": Path(output) if output else Path("out") / f"{stem}-{pipeline}.png"}
+    base = Path(output) if output else Path("out") / f"{stem}.png"
+    paths = {name: base.with_name(f"{base.stem}-{name}{base.suffix}")
+             for name in ("raycast", scene.render.raster, "diff")}
+    paths["sheet"] = base.with_name(f"{base.stem}-sheet.png")
+    return paths
+
+
+def _check_output(path, output):
+    """Fail before rendering unless ``path`` can be written: a known suffix, in a creatable directory."""
+    from castline.film import WRITERS
+
+    label = f"-o {output}" if output else "output"
+    if path.suffix.lower() not in WRITERS:
+        raise CastlineError(f"{label}: unsupported image format {path.suffix.lower()!r} (use {', '.join(WRITERS)})")
+    if path.is_dir():
+        raise CastlineError(f"{label}: cannot write {path}: it is a directory")
+    if path.exists() and not os.access(path, os.W_OK):
+        raise CastlineError(f"{label}: cannot overwrite {path}: permission denied")
+    folder = path.absolute().parent
+    while not folder.exists():  # the nearest existing folder; write_image creates the rest
+        folder = folder.parent
+    if not folder.is_dir():
+        raise CastlineError(f"{label}: cannot write {path}: {folder} is not a directory")
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise CastlineError(f"{label}: cannot write {path}: no permission to create files in {folder}")
+
+
 def _render(args):
     from castline.film import write_image
     from castline.render import render
 
-    from castline.film import WRITERS
-
-    if args.output and Path(args.output).suffix.lower() not in WRITERS:
-        raise CastlineError(f"-o {args.output}: unsupported image format (use {', '.join(WRITERS)})")
     scene = _load(args)
+    paths = _output_paths(scene, args.output)
+    for path in paths.values():
+        _check_output(path, args.output)
     pipeline = scene.render.pipeline
     if pipeline == "both":
-        return _render_both(scene, args)
-    output = Path(args.output) if args.output else Path("out") / f"{Path(scene.source).stem}-{pipeline}.png"
+        return _render_both(scene, paths, args)
+    output = paths["image"]
     total = scene.render.pattern.count * scene.camera.width * scene.camera.height
     with _progress_bar(total, not args.no_progress) as bar:
         result = render(scene, pipeline=pipeline, progress=bar.update)
@@ -80,28 +109,25 @@ def _render(args):
           + ", ".join(f"{k} {v * 1e3:.1f} ms" for k, v in t.items()))
 
 
-def _render_both(scene, args):
-    """Both pipelines: three images (ray cast, rasterized, difference) and the statistics."""
+def _render_both(scene, paths, args):
+    """Both pipelines: three images (ray cast, rasterized, difference), the sheet and the statistics."""
     from castline.compare import compare_pipelines
     from castline.film import write_image
+    from castline.report.sheets import comparison_sheet
 
-    base = Path(args.output) if args.output else Path("out") / f"{Path(scene.source).stem}.png"
     total = scene.render.pattern.count * scene.camera.width * scene.camera.height
     with _progress_bar(total, not args.no_progress) as bar:
         comparison = compare_pipelines(scene, progress=bar.update)
     raster = scene.render.raster
-    paths = {name: base.with_name(f"{base.stem}-{name}{base.suffix}") for name in ("raycast", raster, "diff")}
     write_image(paths["raycast"], comparison.raycast.image)
     write_image(paths[raster], comparison.raster.image)
     # The difference image is scaled so its largest difference is white.
     scale = 1.0 / comparison.max_difference if comparison.max_difference > 0 else 1.0
     write_image(paths["diff"], comparison.difference * scale)
-    from castline.report.sheets import comparison_sheet
-
-    sheet = base.with_name(f"{base.stem}-sheet.png")
-    comparison_sheet(sheet, comparison, title=f"{scene.source}: {scene.camera.width}x{scene.camera.height}, "
-                                              f"{scene.render.pattern.count} spp, raster traversal {raster}")
-    print(", ".join(str(p) for p in (*paths.values(), sheet)))
+    comparison_sheet(paths["sheet"], comparison,
+                     title=f"{scene.source}: {scene.camera.width}x{scene.camera.height}, "
+                           f"{scene.render.pattern.count} spp, raster traversal {raster}")
+    print(", ".join(str(p) for p in paths.values()))
     print(comparison.summary())
 
 
@@ -114,6 +140,11 @@ def _plan(args):
     print(build_plan(scene).format())
 
 
+def _one_line(error):
+    """The error's text on one line (library messages may hold line breaks)."""
+    return " ".join(str(error).splitlines())
+
+
 def main(argv=None):
     """Entry point of the ``castline`` console script; returns the exit status."""
     argv = sys.argv[1:] if argv is None else list(argv)
@@ -121,7 +152,10 @@ def main(argv=None):
     try:
         {"render": _render, "plan": _plan}[args.command](args)
     except CastlineError as error:
-        print(f"castline: error: {error}", file=sys.stderr)
+        print(f"castline: error: {_one_line(error)}", file=sys.stderr)
+        return 2
+    except OSError as error:  # the file system refused (a race with the checks above, a full disk, ...)
+        print(f"castline: error: {_one_line(error)}", file=sys.stderr)
         return 2
     except MemoryError:
         print("castline: error: not enough memory for this render (lower --width/--height or --spp)",

@@ -1,14 +1,28 @@
 """Triangle meshes: files through trimesh, trimesh primitives, GzRender ``.asc``.
 
 A :class:`Mesh` is in model space; the scene places it with its transform stack.
+Every unreadable, empty, truncated or non-finite file ends in a one-line
+:class:`SceneError` naming the file and the field.
 """
 
+import logging
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from castline.errors import SceneError
+
+MAX_COORDINATE = 1e12
+"""Largest coordinate magnitude castline accepts (model and world space, camera vectors).
+
+Products of two coordinates stay far inside float32, the precision of Embree's geometry.
+"""
+
+# trimesh logs recoverable problems (a missing optional module, a fallback) with tracebacks through
+# logging; without a handler Python prints them on stderr.  castline reports problems as SceneErrors, so
+# keep them off the terminal unless the application configures logging itself.
+logging.getLogger("trimesh").addHandler(logging.NullHandler())
 
 
 @dataclass(frozen=True)
@@ -47,6 +61,10 @@ def checked_mesh(positions, faces, normals, uvs, *, source, field):
     if bad.any():
         index = int(np.flatnonzero(bad)[0])
         raise SceneError(source, field, f"vertex {index} is not finite: {positions[index].tolist()}")
+    bad = (np.abs(positions) > MAX_COORDINATE).any(axis=1)
+    if bad.any():
+        index = int(np.flatnonzero(bad)[0])
+        raise SceneError(source, field, f"vertex {index} is beyond +-{MAX_COORDINATE:g}: {positions[index].tolist()}")
     if faces.min() < 0 or faces.max() >= len(positions):
         raise SceneError(source, field, f"face index {int(faces.max())} out of range for {len(positions)} vertices")
     if normals is not None:
@@ -76,20 +94,26 @@ def read_asc(path, *, field="mesh"):
     k = 0
     while k < len(lines):
         if lines[k][0].lower() != "triangle":
-            raise SceneError(path, field, f"line {k + 1}: expected 'triangle', found {' '.join(lines[k])!r}")
+            raise SceneError(path, field, f"line {k + 1}: expected 'triangle', found {_quote(lines[k])}")
         for vertex in lines[k + 1:k + 4]:
             if len(vertex) != 8:
-                raise SceneError(path, field, f"vertex line {' '.join(vertex)!r} needs 8 numbers (x y z nx ny nz u v)")
+                raise SceneError(path, field, f"vertex line {_quote(vertex)} needs 8 numbers (x y z nx ny nz u v)")
             try:
                 rows.append([float(value) for value in vertex])
-            except ValueError as error:
-                raise SceneError(path, field, f"vertex line {' '.join(vertex)!r}: {error}") from None
+            except ValueError:
+                raise SceneError(path, field, f"vertex line {_quote(vertex)} is not 8 numbers") from None
         if len(lines[k + 1:k + 4]) != 3:
             raise SceneError(path, field, "file ends inside a triangle")
         k += 4
     data = np.array(rows, dtype=np.float64).reshape(-1, 8)
     faces = np.arange(len(data)).reshape(-1, 3)
     return checked_mesh(data[:, :3], faces, data[:, 3:6], data[:, 6:8], source=path, field=field)
+
+
+def _quote(tokens, limit=60):
+    """``repr`` of a line's tokens, cut to ``limit`` characters (garbage lines can be long)."""
+    text = repr(" ".join(tokens))
+    return text if len(text) <= limit else text[:limit] + "..."
 
 
 def read_mesh_file(path, *, field="mesh"):
@@ -104,7 +128,8 @@ def read_mesh_file(path, *, field="mesh"):
     try:
         loaded = trimesh.load(str(path), force="mesh", process=False)
     except Exception as error:  # trimesh raises many types for unreadable files
-        raise SceneError(path, field, f"cannot read mesh: {error}") from None
+        detail = " ".join(str(error).split())[:200]
+        raise SceneError(path, field, f"cannot read mesh ({type(error).__name__}: {detail})") from None
     return from_trimesh(loaded, source=path, field=field)
 
 
@@ -113,8 +138,11 @@ def from_trimesh(mesh, *, source, field, smooth=True):
     uvs = getattr(mesh.visual, "uv", None)
     if uvs is not None and len(uvs) != len(mesh.vertices):
         uvs = None
-    normals = np.asarray(mesh.vertex_normals) if smooth and len(mesh.faces) else None
-    return checked_mesh(mesh.vertices, mesh.faces, normals, uvs, source=source, field=field)
+    flat = checked_mesh(mesh.vertices, mesh.faces, None, uvs, source=source, field=field)
+    if not smooth:
+        return flat
+    # Normals only from checked positions: trimesh's arithmetic on non-finite ones warns.
+    return checked_mesh(flat.positions, flat.faces, mesh.vertex_normals, flat.uvs, source=source, field=field)
 
 
 PRIMITIVE_PARAMETERS = {
@@ -127,6 +155,9 @@ PRIMITIVE_PARAMETERS = {
     "plane": {"size": [2.0, 2.0], "segments": 1},
     "quad": {"size": [2.0, 2.0], "segments": 1},
 }
+
+PRIMITIVE_LIMITS = {"subdivisions": (0, 8), "sections": (3, 65536), "segments": (1, 1024)}
+"""Integer resolution parameters and their ranges: at most about 2 M triangles per primitive."""
 
 
 def _grid(size, segments, *, normal_axis):
@@ -154,11 +185,11 @@ def make_primitive(name, parameters, *, source, field):
 
     p = {**PRIMITIVE_PARAMETERS[name], **parameters}
     if name in ("plane", "quad"):
-        positions, faces, normals, uvs = _grid(p["size"], int(p["segments"]),
+        positions, faces, normals, uvs = _grid(p["size"], p["segments"],
                                                normal_axis="+y" if name == "plane" else "-z")
         return checked_mesh(positions, faces, normals, uvs, source=source, field=field)
     if name == "sphere":
-        mesh = trimesh.creation.icosphere(subdivisions=int(p["subdivisions"]), radius=p["radius"])
+        mesh = trimesh.creation.icosphere(subdivisions=p["subdivisions"], radius=p["radius"])
         # Exact sphere normals, not face averages.
         return checked_mesh(mesh.vertices, mesh.faces, mesh.vertices / p["radius"], None,
                             source=source, field=field)
@@ -167,9 +198,9 @@ def make_primitive(name, parameters, *, source, field):
         mesh.unmerge_vertices()  # one vertex per face corner: flat faces, sharp edges
         return checked_mesh(mesh.vertices, mesh.faces, mesh.vertex_normals, None, source=source, field=field)
     if name == "cylinder":
-        mesh = trimesh.creation.cylinder(radius=p["radius"], height=p["height"], sections=int(p["sections"]))
+        mesh = trimesh.creation.cylinder(radius=p["radius"], height=p["height"], sections=p["sections"])
     elif name == "cone":
-        mesh = trimesh.creation.cone(radius=p["radius"], height=p["height"], sections=int(p["sections"]))
+        mesh = trimesh.creation.cone(radius=p["radius"], height=p["height"], sections=p["sections"])
     elif name == "capsule":
         mesh = trimesh.creation.capsule(radius=p["radius"], height=p["height"])
     else:

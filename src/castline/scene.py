@@ -2,6 +2,23 @@
 
 Every error names the file, the dotted field and the value.  Unknown keys are
 errors, so a typo never silently falls back to a default.
+
+Caps keep every render finite and bounded in time and memory (each error
+message states its cap):
+
+* coordinates (camera vectors, world-space vertices, primitive sizes, pinhole
+  ``far``) within ``meshes.MAX_COORDINATE`` = 1e12 and pinhole ``near >=
+  1e-12``: float32 (Embree) and the rasterizer's products of two coordinates
+  stay far from overflow;
+* pinhole ``far / near <= 1e6``: one step of the 31-bit int z-buffer at the far
+  plane is ``far * (far / near) / MAXINT``, at most ``far / 2000``;
+* ``fov`` in [0.01, 179] degrees: ``1 / tan(fov / 2)`` stays within [0.009, 11459];
+* image sides <= 32768 pixels, ``spp <= 4096`` (a 64 x 64 grid) and
+  ``width * height * spp <= 2**26`` samples (about 160 bytes per sample with
+  pipeline ``"both"``: 11 GB at the cap), checked before anything is allocated;
+* ``threads <= 1024``; colours within [0, 1e6] (sums over lights stay finite in float32);
+* primitive resolution: ``subdivisions`` 0..8 (20 * 4**8 = 1.3 M triangles),
+  ``sections`` 3..65536, ``segments`` 1..1024 (2 M triangles).
 """
 
 import math
@@ -13,11 +30,21 @@ import numpy as np
 
 from castline import camera as cam
 from castline.errors import SceneError
-from castline.meshes import PRIMITIVE_PARAMETERS, Mesh, make_primitive, read_mesh_file
+from castline.meshes import (MAX_COORDINATE, PRIMITIVE_LIMITS, PRIMITIVE_PARAMETERS, Mesh, make_primitive,
+                             read_mesh_file)
 from castline.sampling import SamplePattern, make_pattern
 
 PIPELINES = ("raycast", "scanline", "both")
 RASTERS = ("scanline", "lee")
+WIREFRAMES = ("off", "overlay", "only")
+MAX_IMAGE_SIZE = 32768
+MAX_SPP = 4096
+MAX_SAMPLES = 2**26
+MAX_THREADS = 1024
+MAX_COLOR = 1e6
+MIN_NEAR = 1e-12
+MAX_FAR_OVER_NEAR = 1e6
+FOV_RANGE = (0.01, 179.0)
 
 
 @dataclass(frozen=True)
@@ -93,6 +120,8 @@ class SceneObject:
 
 @dataclass(frozen=True)
 class RenderSettings:
+    """The ``[render]`` table, validated; ``seed`` is kept so ``--spp`` can rebuild a jitter pattern."""
+
     pipeline: str = "raycast"
     raster: str = "scanline"
     pattern: SamplePattern = None
@@ -103,6 +132,7 @@ class RenderSettings:
     wireframe: str = "off"
     wire_color: np.ndarray = field(default_factory=lambda: np.ones(3))
     line_depth_offset: float = 1e-3
+    seed: int = 0
 
 
 @dataclass(frozen=True)
@@ -133,26 +163,81 @@ class Scene:
     objects: list
 
     def with_overrides(self, *, width=None, height=None, spp=None, pipeline=None, raster=None, wireframe=None):
-        """A copy with another resolution, sample count or pipeline (CLI flags)."""
+        """A copy with another resolution, sample count, pipeline, traversal or wireframe mode (the CLI flags).
+
+        Overrides are validated like the file's values, and errors name the
+        flag (``--width``, ...).  ``spp`` keeps the scene's pattern where it
+        fits: grid and jitter (with the scene's seed) take the new square
+        count, ``centre`` becomes ``grid`` above one sample, ``gz6`` accepts
+        only 6.
+
+        Raises
+        ------
+        SceneError
+            For an invalid override, or a sample count over the cap.
+        """
         settings = dict(self.camera_settings)
-        settings["width"] = width or settings["width"]
-        settings["height"] = height or settings["height"]
+        for flag, value in (("width", width), ("height", height)):
+            if value is not None:
+                _check(_size_problem(value), self.source, f"--{flag}")
+                settings[flag] = value
         camera = _camera_from_settings(settings, self.source)
         render = self.render
         if spp is not None:
+            _check(_count_problem(spp, MAX_SPP, "samples per pixel"), self.source, "--spp")
+            name = self.render.pattern.name
             try:
-                pattern = make_pattern("centre" if spp == 1 else "grid", spp)
+                pattern = make_pattern("grid" if name == "centre" and spp > 1 else name, spp, seed=render.seed)
             except ValueError as error:
-                raise SceneError(self.source, "render.spp", str(error)) from None
+                raise SceneError(self.source, "--spp", f"{error} (the scene's pattern is {name!r})") from None
             render = replace(render, pattern=pattern)
-        if pipeline is not None:
-            render = replace(render, pipeline=pipeline)
-        if raster is not None:
-            render = replace(render, raster=raster)
-        if wireframe is not None:
-            render = replace(render, wireframe=wireframe)
+        for flag, value, choices in (("pipeline", pipeline, PIPELINES), ("raster", raster, RASTERS),
+                                     ("wireframe", wireframe, WIREFRAMES)):
+            if value is not None:
+                _check(None if value in choices else _choice_problem(value, choices), self.source, f"--{flag}")
+                render = replace(render, **{flag: value})
+        _check(_samples_problem(camera, render.pattern), self.source, "--width x --height x --spp")
         return Scene(self.source, camera, settings, render, self.lights, self.ambient,
                      self.materials, self.objects)
+
+
+def _check(problem, source, field):
+    """Raise ``SceneError(source, field, problem)`` unless ``problem`` is None."""
+    if problem is not None:
+        raise SceneError(source, field, problem)
+
+
+def _choice_problem(value, choices):
+    return f"{value!r} is not one of {', '.join(map(repr, choices))}"
+
+
+def _count_problem(value, cap, unit):
+    """An integer in 1..cap, or what is wrong with it."""
+    if isinstance(value, bool) or not isinstance(value, int):
+        return f"expected an integer, got {value!r}"
+    if not 1 <= value <= cap:
+        return f"must be in 1..{cap} {unit}, got {value}"
+    return None
+
+
+def _size_problem(value):
+    return _count_problem(value, MAX_IMAGE_SIZE, "pixels")
+
+
+def _samples_problem(camera, pattern):
+    """Samples per frame within :data:`MAX_SAMPLES`, or what is wrong (checked before allocating)."""
+    width, height, spp = camera.width, camera.height, pattern.count
+    if width * height * spp <= MAX_SAMPLES:
+        return None
+    return (f"{width} x {height} x {spp} = {width * height * spp} samples per frame is over the cap of "
+            f"{MAX_SAMPLES} (about 160 bytes each with pipeline 'both'); lower the resolution or spp")
+
+
+def _vector_problem(value, bound=MAX_COORDINATE):
+    """Every component within ``+-bound``, or what is wrong."""
+    if np.abs(value).max() > bound:
+        return f"components must be within +-{bound:g}, got {value.tolist()}"
+    return None
 
 
 class _Table:
@@ -178,8 +263,8 @@ class _Table:
         if kind == "number":
             if isinstance(value, bool) or not isinstance(value, (int, float)):
                 self.fail(key, f"expected a number, got {value!r}")
-            if not math.isfinite(value):
-                self.fail(key, f"expected a finite number, got {value!r}")
+            if not _is_finite_float(value):
+                self.fail(key, f"expected a finite number, got {_short(value)}")
             return float(value)
         if kind == "int":
             if isinstance(value, bool) or not isinstance(value, int):
@@ -203,10 +288,9 @@ class _Table:
         if (not isinstance(value, list) or len(value) != n
                 or any(isinstance(v, bool) or not isinstance(v, (int, float)) for v in value)):
             self.fail(key, f"expected a list of {n} numbers, got {value!r}")
-        array = np.array(value, dtype=np.float64)
-        if not np.isfinite(array).all():
-            self.fail(key, f"expected finite numbers, got {value!r}")
-        return array
+        if not all(_is_finite_float(v) for v in value):
+            self.fail(key, f"expected finite numbers, got [{', '.join(map(_short, value))}]")
+        return np.array(value, dtype=np.float64)
 
     def table(self, key, default=...):
         self.used.add(key)
@@ -222,6 +306,20 @@ class _Table:
         if unknown:
             known = ", ".join(sorted(self.used))
             self.fail(unknown[0], f"unknown key (known keys here: {known})")
+
+
+def _is_finite_float(value):
+    """True when ``value`` (an int or float) is a finite float64; TOML integers may be arbitrarily long."""
+    try:
+        return math.isfinite(float(value))
+    except OverflowError:
+        return False
+
+
+def _short(value):
+    """``repr(value)``, with integers too long to read abbreviated."""
+    text = repr(value)
+    return text if len(text) <= 40 else f"{text[:12]}...({len(text)} digits)"
 
 
 def load_scene(path):
@@ -256,6 +354,7 @@ def load_scene(path):
     materials = _read_materials(root.table("materials"))
     objects = _read_objects(root, path, materials)
     root.finish()
+    _check(_samples_problem(camera, render.pattern), path, "camera.width x camera.height x render.spp")
     return Scene(path, camera, camera_settings, render, lights, ambient, materials, objects)
 
 
@@ -273,16 +372,21 @@ def _read_camera(t):
         "near": t.get("near", "number", None),
         "far": t.get("far", "number", None),
     }
-    if not 0.0 < s["fov"] < 180.0:
-        t.fail("fov", f"must be in (0, 180) degrees, got {s['fov']}")
+    for key in ("position", "look_at", "up"):
+        _check(_vector_problem(s[key]), t.source, t.where(key))
+    low, high = FOV_RANGE
+    if not low <= s["fov"] <= high:
+        t.fail("fov", f"must be in [{low}, {high}] degrees (1/tan(fov/2) stays usable), got {s['fov']}")
     for key in ("width", "height"):
-        if not 0 < s[key] <= 32768:
-            t.fail(key, f"must be in 1..32768 pixels, got {s[key]}")
+        _check(_size_problem(s[key]), t.source, t.where(key))
     if s["projection"] == "pinhole":
         if s["near"] is None or s["far"] is None:
             t.fail("near" if s["near"] is None else "far", "projection 'pinhole' needs near and far")
-        if not 0.0 < s["near"] < s["far"]:
-            t.fail("near", f"need 0 < near < far, got near={s['near']}, far={s['far']}")
+        near, far = s["near"], s["far"]
+        if not (MIN_NEAR <= near < far <= MAX_COORDINATE and far <= MAX_FAR_OVER_NEAR * near):
+            t.fail("near", f"need {MIN_NEAR:g} <= near < far <= {MAX_COORDINATE:g} and far/near <= "
+                           f"{MAX_FAR_OVER_NEAR:g} (one int z-buffer step at the far plane stays below far/2000), "
+                           f"got near={near:g}, far={far:g}")
     elif s["near"] is not None or s["far"] is not None:
         t.fail("near" if s["near"] is not None else "far",
                "only projection 'pinhole' takes near/far (gz puts the near plane through the camera position)")
@@ -304,15 +408,19 @@ def _camera_from_settings(s, source):
 def _read_render(t):
     pipeline = t.get("pipeline", "str", "raycast", choices=PIPELINES)
     spp = t.get("spp", "int", None)
+    if spp is not None:
+        _check(_count_problem(spp, MAX_SPP, "samples per pixel"), t.source, t.where("spp"))
     pattern_name = t.get("pattern", "str", None, choices=("centre", "grid", "jitter", "gz6"))
     seed = t.get("seed", "int", 0)
+    if not 0 <= seed < 2**63:
+        t.fail("seed", f"must be in 0..2**63 - 1, got {_short(seed)}")
     if pattern_name is None:
         pattern_name = "centre" if spp in (None, 1) else "grid"
     try:
         pattern = make_pattern(pattern_name, spp, seed=seed)
-    except ValueError as error:
+    except ValueError as error:  # the seed is valid, so the sample count does not fit the pattern
         t.fail("spp", str(error))
-    background = t.get("background", "vec3", np.zeros(3))
+    background = _color(t, "background", np.zeros(3))
     settings = RenderSettings(
         pipeline=pipeline,
         raster=t.get("raster", "str", "scanline", choices=RASTERS),
@@ -321,16 +429,25 @@ def _read_render(t):
         interpolation=t.get("interpolation", "str", "perspective", choices=("perspective", "screen")),
         lighting_space=t.get("lighting_space", "str", "image", choices=("image", "world", "model")),
         threads=t.get("threads", "int", 0),
-        wireframe=t.get("wireframe", "str", "off", choices=("off", "overlay", "only")),
-        wire_color=t.get("wire_color", "vec3", np.ones(3)),
+        wireframe=t.get("wireframe", "str", "off", choices=WIREFRAMES),
+        wire_color=_color(t, "wire_color", np.ones(3)),
         line_depth_offset=t.get("line_depth_offset", "number", 1e-3),
+        seed=seed,
     )
     if not 0.0 <= settings.line_depth_offset < 1.0:
         t.fail("line_depth_offset", f"must be in [0, 1) (a fraction of the depth range), got {settings.line_depth_offset}")
-    if settings.threads < 0:
-        t.fail("threads", f"must be >= 0 (0 = all cores), got {settings.threads}")
+    if not 0 <= settings.threads <= MAX_THREADS:
+        t.fail("threads", f"must be in 0..{MAX_THREADS} (0 = one per core), got {_short(settings.threads)}")
     t.finish()
     return settings
+
+
+def _color(t, key, default=...):
+    """An RGB triple with components in [0, MAX_COLOR]."""
+    color = t.get(key, "vec3", default)
+    if not ((color >= 0) & (color <= MAX_COLOR)).all():
+        t.fail(key, f"components must be in [0, {MAX_COLOR:g}], got {color.tolist()}")
+    return color
 
 
 def _read_lights(root, camera):
@@ -345,20 +462,19 @@ def _read_lights(root, camera):
             root.fail(f"lights[{k}]", f"expected a table, got {entry!r}")
         t = _Table(entry, root.source, f"lights[{k}]")
         kind = t.get("type", "str", choices=("directional", "ambient"))
-        color = t.get("color", "vec3")
-        if (color < 0).any():
-            t.fail("color", f"must be non-negative, got {color.tolist()}")
+        color = _color(t, "color")
         if kind == "ambient":
             if ambient is not None:
                 t.fail("type", "at most one ambient light is allowed")
             ambient = color
         else:
             direction = t.get("direction", "vec3")
-            length = np.linalg.norm(direction)
-            if length == 0.0:
+            largest = np.abs(direction).max()
+            if largest == 0.0:
                 t.fail("direction", "must not be the zero vector")
             space = t.get("space", "str", "image", choices=("image", "world"))
-            direction = direction / length
+            direction = direction / largest  # first, so the length neither overflows nor underflows
+            direction = direction / np.linalg.norm(direction)
             if space == "image":  # the course lights in image space: rotate into the world
                 direction = world_from_image.apply_vectors(direction[None])[0]
             lights.append(DirectionalLight(direction, color, space))
@@ -372,9 +488,9 @@ def _read_materials(t):
         m = t.table(name)
         model = m.get("model", "str", "classic", choices=("classic",))
         material = ClassicMaterial(
-            ka=m.get("ka", "vec3", np.full(3, 0.1)),
-            kd=m.get("kd", "vec3", np.full(3, 0.7)),
-            ks=m.get("ks", "vec3", np.full(3, 0.3)),
+            ka=_color(m, "ka", np.full(3, 0.1)),
+            kd=_color(m, "kd", np.full(3, 0.7)),
+            ks=_color(m, "ks", np.full(3, 0.3)),
             spec=m.get("spec", "number", 32.0),
             shading=m.get("shading", "str", "phong", choices=("flat", "gouraud", "phong")),
             eye=m.get("eye", "str", "per_point", choices=("per_point", "constant")),
@@ -382,9 +498,6 @@ def _read_materials(t):
         )
         if material.spec < 0:
             m.fail("spec", f"must be >= 0, got {material.spec}")
-        for key in ("ka", "kd", "ks"):
-            if (getattr(material, key) < 0).any():
-                m.fail(key, f"must be non-negative, got {getattr(material, key).tolist()}")
         m.finish()
         materials[name] = material
     return materials
@@ -417,12 +530,30 @@ def _read_transform(t, key, entries):
             if rows is None:
                 e.fail(op, f"expected 4 rows of 4 numbers, got {value!r}")
             m = np.stack([e.vector(f"{op}[{r}]", row, 4) for r, row in enumerate(rows)])
+            if (m[3] != [0.0, 0.0, 0.0, 1.0]).any():
+                e.fail(op, f"the last row must be [0, 0, 0, 1] (transforms are affine), got {m[3].tolist()}")
+            _check(_vector_problem(m[:3].ravel()), t.source, e.where(op))
             if abs(np.linalg.det(m)) < 1e-12:
                 e.fail(op, f"matrix is singular: {m.tolist()}")
             stack.append(cam.Transform.from_matrix(m))
         else:
             e.fail(op, "unknown transform (use scale, rotate_x, rotate_y, rotate_z, translate or matrix)")
-    return cam.compose_stack(stack)
+    with np.errstate(over="ignore", invalid="ignore"):
+        transform = cam.compose_stack(stack)
+    if not (np.isfinite(transform.matrix).all() and np.isfinite(transform.inverse).all()):
+        t.fail(key, "the composed transform or its inverse is not finite in float64 (scales overflow or underflow)")
+    return transform
+
+
+def _check_world_positions(t, obj):
+    """World-space vertices within +-MAX_COORDINATE (the composed transform is finite)."""
+    with np.errstate(over="ignore", invalid="ignore"):
+        positions = obj.world_positions()
+    outside = ~(np.abs(positions) <= MAX_COORDINATE).all(axis=1)
+    if outside.any():
+        index = int(np.flatnonzero(outside)[0])
+        t.fail("transform", f"vertex {index} lands at {positions[index].tolist()} in world space, "
+                            f"beyond +-{MAX_COORDINATE:g}")
 
 
 def _read_objects(root, path, materials):
@@ -447,21 +578,30 @@ def _read_objects(root, path, materials):
         if mesh_file is not None:
             mesh = read_mesh_file(path.parent / mesh_file, field=t.where("mesh"))
         else:
-            params = {}
-            for key, default in PRIMITIVE_PARAMETERS[primitive].items():
-                if key in entry:
-                    if isinstance(default, list):
-                        params[key] = t.vector(key, entry[key], len(default)).tolist()
-                    else:
-                        params[key] = t.get(key, "number")
-                    t.used.add(key)
-                    if np.any(np.asarray(params[key]) <= 0):
-                        t.fail(key, f"must be positive, got {entry[key]!r}")
+            params = {key: _primitive_parameter(t, key, default)
+                      for key, default in PRIMITIVE_PARAMETERS[primitive].items() if key in entry}
             mesh = make_primitive(primitive, params, source=path, field=t.where("primitive"))
         t.used.add("transform")
         world_from_model = _read_transform(t, "transform", entry.get("transform", []))
         closed = t.get("closed", "bool", False)
         normal_transform = t.get("normal_transform", "str", "inverse_transpose", choices=("inverse_transpose", "hw4"))
         t.finish()
-        objects.append(SceneObject(name, mesh, material, closed, world_from_model, normal_transform))
+        obj = SceneObject(name, mesh, material, closed, world_from_model, normal_transform)
+        _check_world_positions(t, obj)
+        objects.append(obj)
     return objects
+
+
+def _primitive_parameter(t, key, default):
+    """A size (positive, within +-MAX_COORDINATE) or a resolution count (an integer within PRIMITIVE_LIMITS)."""
+    if key in PRIMITIVE_LIMITS:
+        value = t.get(key, "int")
+        low, high = PRIMITIVE_LIMITS[key]
+        if not low <= value <= high:
+            t.fail(key, f"must be in {low}..{high}, got {_short(value)}")
+        return value
+    t.used.add(key)
+    value = t.vector(key, t.data[key], len(default)) if isinstance(default, list) else t.get(key, "number")
+    if not ((np.asarray(value) > 0) & (np.asarray(value) <= MAX_COORDINATE)).all():
+        t.fail(key, f"must be positive and at most {MAX_COORDINATE:g}, got {np.asarray(value).tolist()}")
+    return value.tolist() if isinstance(value, np.ndarray) else value
