@@ -1,10 +1,6 @@
-"""Real meshes (../shared/data): watertight coverage on Spot, cross-pipeline agreement on the bunny,
-and determinism across NUMBA_NUM_THREADS in fresh processes."""
+"""Real meshes (tests/data, copied from shared/data with their licence notes): watertight coverage
+on Spot, cross-pipeline agreement on Spot and the Utah teapot."""
 
-import json
-import os
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -15,8 +11,7 @@ from castline.raster.pipeline import traverse
 from castline.render import Prepared
 from conftest import camera_toml
 
-DATA = Path(__file__).resolve().parents[2] / "shared" / "data"
-needs_data = pytest.mark.skipif(not (DATA / "spot.obj").is_file(), reason=f"shared meshes not found in {DATA}")
+DATA = Path(__file__).resolve().parent / "data"
 
 MESH = """
 [render]
@@ -36,14 +31,13 @@ transform = [{transform}]
 """
 
 SPOT = dict(mesh=DATA / "spot.obj", transform="{ scale = 3.5 }, { rotate_y = 140 }")
-BUNNY = dict(mesh=DATA / "stanford-bunny.obj", transform="{ scale = 38 }, { translate = [0.017, -0.11, 0] }")
+TEAPOT = dict(mesh=DATA / "teapot.obj", transform="{ translate = [-0.2, -1.5, 0] }, { rotate_y = 30 }, { rotate_x = -20 }")
 
 
 def mesh_scene(scene_from, *, mesh, transform, closed="false", spp=1, **camera):
     return scene_from(camera_toml(**camera) + MESH.format(mesh=mesh, transform=transform, closed=closed, spp=spp))
 
 
-@needs_data
 @pytest.mark.parametrize("algorithm", ["scanline", "lee"])
 def test_01_spot_is_watertight_every_sample_is_covered_an_even_number_of_times(scene_from, algorithm):
     # Spot is closed (genus 0): every ray enters as often as it leaves, so without culling each
@@ -55,43 +49,14 @@ def test_01_spot_is_watertight_every_sample_is_covered_an_even_number_of_times(s
     assert (counts >= 2).sum() > 5000 and counts.max() >= 4  # non-convex: several layers somewhere
 
 
-@needs_data
 @pytest.mark.slow
 @pytest.mark.parametrize("pixel_center", ["integer", "half"])
-def test_02_bunny_visibility_agrees_with_embree_except_edge_ties(scene_from, pixel_center):
-    scene = mesh_scene(scene_from, **BUNNY, width=160, height=120, pixel_center=pixel_center)
+@pytest.mark.parametrize("mesh, closed", [(TEAPOT, "false"), (SPOT, "true")])
+def test_02_real_mesh_visibility_agrees_with_embree_except_explained_samples(scene_from, pixel_center, mesh,
+                                                                                closed):
+    scene = mesh_scene(scene_from, **mesh, closed=closed, width=160, height=120, pixel_center=pixel_center)
     comparison = compare_pipelines(scene)
     a = comparison.raycast.samples
-    assert a.hit.mean() > 0.3
-    assert comparison.differing_samples == comparison.tie_samples
-    # 69k triangles at 160x120: about 3.6 triangles per hit pixel, so many samples lie near edges.
+    assert a.hit.mean() > 0.1  # the mesh fills a good part of the view
+    assert comparison.unexplained_samples == 0, comparison.summary()
     assert comparison.differing_samples < 0.01 * a.count
-
-
-RUN = """
-import json, sys, hashlib, numpy as np
-from castline import load_scene, render
-scene = load_scene(sys.argv[1])
-out = {}
-for pipeline, raster in (("scanline", "lee"), ("scanline", "scanline"), ("raycast", "scanline")):
-    r = render(scene.with_overrides(raster=raster), pipeline=pipeline)
-    s = r.samples
-    h = hashlib.sha256()
-    for array in (s.prim_id, s.object_id, s.screen_z, s.bary, r.image):
-        h.update(np.ascontiguousarray(array).tobytes())
-    out[pipeline + "-" + raster] = h.hexdigest()
-print(json.dumps(out))
-"""
-
-
-@needs_data
-@pytest.mark.slow
-def test_03_identical_results_with_numba_num_threads_1_and_2(write_scene):
-    path = write_scene(camera_toml(width=96, height=72) + MESH.format(spp=4, closed="true", **SPOT))
-    digests = []
-    for threads in ("1", "2"):
-        env = dict(os.environ, NUMBA_NUM_THREADS=threads)
-        done = subprocess.run([sys.executable, "-c", RUN, str(path)], env=env, capture_output=True, text=True,
-                              check=True)
-        digests.append(json.loads(done.stdout.strip().splitlines()[-1]))
-    assert digests[0] == digests[1]

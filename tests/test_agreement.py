@@ -1,0 +1,225 @@
+"""Where the two pipelines used to disagree: culling, mirrors, far coordinates, degenerate faces, causes.
+
+Each test failed before the fix it guards (issue 6); the numbers in the
+comments are what the old code gave.
+"""
+
+import numpy as np
+import pytest
+
+from castline import cli, render
+from castline.compare import CAUSES, classify_disagreements, compare_pipelines
+from castline.raster.pipeline import traverse
+from castline.render import Prepared
+from castline.sampling import make_pattern
+from conftest import camera_toml
+
+LIT = """
+[render]
+lighting_space = "world"
+[[lights]]
+type = "directional"
+direction = [-0.4, 0.6, -0.7]
+color = [0.8, 0.8, 0.8]
+space = "world"
+[[lights]]
+type = "ambient"
+color = [0.2, 0.2, 0.2]
+[materials.m]
+shading = "phong"
+[materials.n]
+kd = [0.2, 0.7, 0.3]
+shading = "phong"
+"""
+
+
+def agree(comparison):
+    """Visibility differs only where a convention explains it."""
+    assert comparison.unexplained_samples == 0, comparison.summary()
+
+
+@pytest.mark.parametrize("projection, radius", [("pinhole", 3.0), ("gz", 12.0)])
+@pytest.mark.parametrize("closed", ["true", "false"])
+def test_01_eye_inside_a_closed_sphere_both_pipelines_cull_the_same_faces(scene_from, projection, radius, closed):
+    # (old: the rasterizer culled the whole sphere, Embree drew its inside: 91 % of pixels differed)
+    extra = 'near = 0.05\nfar = 100.0' if projection == "pinhole" else ""
+    scene = scene_from(camera_toml(position="[0.2, 0.1, -0.3]", look_at="[1, 0.6, 3]", width=64, height=48,
+                                   projection=projection, extra=extra) + LIT + f"""
+    [[objects]]
+    primitive = "sphere"
+    radius = {radius}
+    subdivisions = 3
+    material = "m"
+    closed = {closed}
+    [[objects]]
+    primitive = "quad"
+    size = [60, 60]
+    material = "n"
+    transform = [{{ translate = [0, 0, {2 * radius}] }}]
+    """)
+    comparison = compare_pipelines(scene)
+    agree(comparison)
+    for samples in (comparison.raycast.samples, comparison.raster.samples):
+        sphere = (samples.object_id == 0).mean()
+        if closed == "true":  # the eye sees only back faces of the sphere: all culled, the wall shows
+            assert sphere == 0.0 and (samples.object_id == 1).mean() > 0.9
+        else:
+            assert sphere == 1.0
+    np.testing.assert_allclose(comparison.raycast.image, comparison.raster.image, atol=1e-4)
+
+
+MIRROR = """
+[[objects]]
+primitive = "box"
+extents = [2, 3, 1.5]
+material = "m"
+closed = true
+transform = [{{ rotate_x = 20 }}, {{ rotate_y = 30 }}, {{ scale = [{sx}, 1, 1] }}]
+"""
+
+
+def test_02_a_mirroring_transform_keeps_a_closed_box_outside_out(scene_from):
+    # (old: scale = [-1, 1, 1] turned the winding, so the rasterizer culled the front faces: ~4 % differed)
+    camera = camera_toml(position="[3, 4, -8]", look_at="[0, 0.2, 0]", width=64, height=48)
+    plain = scene_from(camera + LIT + MIRROR.format(sx=1), name="plain.toml")
+    mirrored = scene_from(camera + LIT + MIRROR.format(sx=-1), name="mirrored.toml")
+    comparison = compare_pipelines(mirrored)
+    agree(comparison)
+    # The box is symmetric under x -> -x: the mirror is the same solid, so it renders the same image
+    # wherever both see it (Phong with per-face normals does not depend on the triangulation).
+    for pipeline in ("raycast", "scanline"):
+        a, b = render(plain, pipeline=pipeline), render(mirrored, pipeline=pipeline)
+        both = (a.samples.hit & b.samples.hit).reshape(48, 64)
+        assert both.sum() > 300 and (a.samples.hit != b.samples.hit).mean() < 0.01
+        np.testing.assert_allclose(a.image[both], b.image[both], atol=1e-5)
+
+
+FAR = """
+[[objects]]
+primitive = "torus"
+major_radius = 1.5
+minor_radius = 0.5
+material = "m"
+transform = [{{ translate = {t} }}, {{ rotate_x = 70 }}]  # the last acts first
+[[objects]]
+primitive = "plane"
+size = [12, 12]
+segments = 4
+material = "n"
+transform = [{{ translate = [0, -1, 0] }}, {{ translate = {t} }}]
+"""
+
+
+@pytest.mark.parametrize("offset", [1e5, 1e6])
+def test_03_a_scene_far_from_the_origin_renders_as_at_the_origin(scene_from, offset):
+    # (old: Embree's absolute float32 coordinates changed 1.3 % of the pixels at 1e6, barycentrics by 0.47 at 1e5)
+    def scene(t, name):
+        c = np.array([2.0, 3.0, -9.0]) + t
+        look = np.array([0.0, 0.0, 0.0]) + t
+        return scene_from(camera_toml(position=f"{c.tolist()}", look_at=f"{look.tolist()}", width=80, height=60)
+                          + LIT + FAR.format(t=f"{(np.zeros(3) + t).tolist()}"), name=name)
+
+    near, far = scene(0.0, "near.toml"), scene(offset, "far.toml")
+    a = render(near, pipeline="raycast").samples
+    b = render(far, pipeline="raycast").samples
+    same = a.hit & b.hit & (a.prim_id == b.prim_id) & (a.object_id == b.object_id)
+    # Camera-relative float32: both see the same float32 geometry up to the float64 rounding of the offset
+    # (offset * 2^-53, far below a float32 ulp of the camera-relative coordinates), so ids agree except for
+    # samples within a few float32 ulps of an edge.
+    assert same.sum() >= 0.999 * a.hit.sum() and a.hit.sum() > 1500
+    assert np.abs(a.bary[same] - b.bary[same]).max() < 1e-5
+    agree(compare_pipelines(far))
+
+
+def test_04_collinear_triangles_are_dropped_by_both_pipelines(write_scene, tmp_path):
+    # 3000 triangles with collinear corners (random lines through the view), in front of a wall.
+    # (old: 146 rasterizer samples with barycentrics up to +-inf, where the ray caster found 1)
+    rng = np.random.default_rng(6)
+    a, b = rng.uniform(-3, 3, (3000, 3)), rng.uniform(-3, 3, (3000, 3))
+    c = a + rng.uniform(-2, 3, (3000, 1)) * (b - a)  # on the line through a and b
+    lines = [f"v {x:.17g} {y:.17g} {z:.17g}" for x, y, z in np.concatenate([a, b, c])]
+    lines += [f"f {k + 1} {k + 3001} {k + 6001}" for k in range(3000)]
+    (tmp_path / "collinear.obj").write_text("\n".join(lines) + "\n")
+    path = write_scene(camera_toml(position="[1, 2, -12]", look_at="[0, 0, 0]", width=96, height=72) + LIT + """
+    [[objects]]
+    mesh = "collinear.obj"
+    material = "m"
+    [[objects]]
+    primitive = "quad"
+    size = [30, 30]
+    material = "n"
+    transform = [{ translate = [0, 0, 5] }]
+    """)
+    from castline import load_scene
+
+    scene = load_scene(path)
+    assert Prepared(scene).world.degenerate[:3000].all()
+    comparison = compare_pipelines(scene)
+    agree(comparison)
+    for samples in (comparison.raycast.samples, comparison.raster.samples):
+        assert (samples.object_id == 0).sum() == 0
+        assert np.isfinite(samples.bary).all()
+
+
+def test_05_raster_barycentrics_of_slivers_are_finite_and_on_the_triangle(scene_from):
+    # A floor seen almost edge-on: thousands of sub-pixel slivers, many covered only thanks to snapping.
+    scene = scene_from(camera_toml(position="[0.3, 0.05, -10]", look_at="[0, 0.0, 0]", width=96, height=72)
+                       + LIT + """
+    [[objects]]
+    primitive = "plane"
+    size = [300, 300]
+    segments = 60
+    material = "m"
+    transform = [{ rotate_y = 17 }]
+    """)
+    s = render(scene, pipeline="scanline").samples
+    bary = s.bary[s.hit]
+    assert len(bary) > 200
+    assert np.isfinite(bary).all() and (bary >= 0).all() and (bary <= 1).all()
+    np.testing.assert_allclose(bary.sum(axis=1), 1.0, atol=1e-12)
+
+
+QUAD = LIT + """
+[[objects]]
+primitive = "quad"
+size = [1, 1]
+material = "m"
+transform = [{ rotate_z = 31 }, { rotate_y = 20 }]
+"""
+
+
+def test_06_a_sample_on_a_shared_snapped_edge_is_a_fill_rule_tie_and_a_shifted_raster_is_unexplained(scene_from):
+    scene = scene_from(camera_toml(position="[0.4, 0.5, -3]", look_at="[0, 0, 0]", width=64, height=48) + QUAD)
+    prepared = Prepared(scene)
+    pattern = make_pattern("centre")
+    tris = prepared.triangles
+    ids, _ = traverse(tris, scene.camera, pattern)
+    ray = render(scene, pipeline="raycast", prepared=prepared).samples
+    # Pretend the ray caster took the other triangle everywhere the raster drew: only samples
+    # exactly on the snapped shared diagonal are fill-rule ties; the rest are unexplained.
+    drawn = np.flatnonzero(ids.ravel() >= 0)
+    raster_face = tris.face[ids.ravel()[drawn]]
+    other = 1 - raster_face
+    cause = classify_disagreements(prepared, scene.camera, pattern, drawn, other, raster_face)
+    assert (cause == CAUSES.index("unexplained")).sum() > 0.9 * len(drawn)
+    # The same with the ray caster's own answer shifted by half a pixel: real disagreement, found.
+    shifted = render(scene.with_overrides(), pipeline="scanline").samples
+    index = np.flatnonzero(ray.hit)
+    moved = np.roll(ray.prim_id.reshape(48, 64), 1, axis=1).ravel()[index]
+    cause = classify_disagreements(prepared, scene.camera, pattern, index, moved.astype(np.int64),
+                                   shifted.prim_id[index].astype(np.int64))
+    differ = moved != shifted.prim_id[index]
+    assert differ.sum() > 5
+    assert (cause[differ] == CAUSES.index("unexplained")).any()
+
+
+def test_07_pipeline_both_on_a_phong_only_scene_writes_its_sheet(write_scene, tmp_path, capsys):
+    # (old: KeyError 'visibility': the streamed ray caster times 'visibility+shading')
+    path = write_scene(camera_toml(position="[1, 2, -6]", width=48, height=36) + LIT + """
+    [[objects]]
+    primitive = "sphere"
+    material = "m"
+    """)
+    assert cli.main(["render", str(path), "--pipeline", "both", "-o", str(tmp_path / "p.png"), "--no-progress"]) == 0
+    assert (tmp_path / "p-sheet.png").is_file()
+    assert "0 unexplained" in capsys.readouterr().out
