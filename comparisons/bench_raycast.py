@@ -71,6 +71,10 @@ def main():
     origins, directions = camera_rays(camera, positions.reshape(-1, 2), frame=embree.origin)
     origins, directions = origins.astype(np.float32), directions.astype(np.float32)
     frame, variant = mitsuba_frame(scene, world)
+    from castline.reference.mitsuba import translation_notes
+
+    for note in translation_notes(scene):
+        print(f"(b) mitsuba reference: {note}")
     start = time.perf_counter()
     frame()
     print(f"(b) mitsuba {variant} first call (kernel compile): {time.perf_counter() - start:.3f} s")

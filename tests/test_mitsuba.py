@@ -5,12 +5,13 @@ import pytest
 
 from castline import render
 from castline.compare import edge_distance
-from castline.reference.mitsuba import load_mitsuba, render_mitsuba
+from castline.reference.mitsuba import load_mitsuba, render_mitsuba, sensor_dict, translation_notes
 from castline.render import Prepared
 from castline.sampling import sample_positions
 from conftest import camera_toml
 
-pytestmark = pytest.mark.slow
+# One camera check (gz, integer pixel centres) stays in the fast subset; the rest are slow.
+slow = pytest.mark.slow
 
 # Mitsuba intersects float32 rays with float32 *world-space* vertices and has its own sample and edge
 # arithmetic, so a sample this close to an edge (1/256 px: many float32 ulps at this scene's scale,
@@ -51,8 +52,8 @@ def mi():
     return module
 
 
-@pytest.mark.parametrize("projection", ["gz", "pinhole"])
-@pytest.mark.parametrize("pixel_center", ["integer", "half"])
+@pytest.mark.parametrize("projection", ["gz", pytest.param("pinhole", marks=slow)])
+@pytest.mark.parametrize("pixel_center", ["integer", pytest.param("half", marks=slow)])
 def test_01_primitive_ids_match_mitsuba_except_edge_ties(scene_from, mi, projection, pixel_center):
     extra = "near = 1.0\nfar = 50.0" if projection == "pinhole" else ""
     scene = scene_from(camera_toml(width=80, height=60, projection=projection, pixel_center=pixel_center,
@@ -75,6 +76,7 @@ def test_01_primitive_ids_match_mitsuba_except_edge_ties(scene_from, mi, project
     assert (distance <= MITSUBA_TIE_PIXELS).all(), np.sort(distance)[-5:]
 
 
+@slow
 def test_02_diffuse_image_matches_mitsuba(scene_from, mi):
     scene = scene_from(camera_toml(width=80, height=60) + SCENE)
     prepared = Prepared(scene)
@@ -93,3 +95,28 @@ def test_02_diffuse_image_matches_mitsuba(scene_from, mi):
     close = np.abs(ours - theirs.reshape(-1, 3)).max(axis=1) < 2e-5  # float32 radiance in Mitsuba
     assert away.sum() > 1500
     assert close[away].all(), f"{close[away].mean():.4f} of samples within 2e-5 of Mitsuba"
+
+
+@pytest.mark.parametrize("pattern, spp, grid", [("gz6", 6, 2), ("jitter", 4, 2), ("grid", 9, 3)])
+def test_03_the_translator_says_what_it_approximates(scene_from, pattern, spp, grid):
+    text = SCENE.replace('lighting_space = "world"', f'lighting_space = "world"\npattern = "{pattern}"\nspp = {spp}')
+    exact = translation_notes(scene_from(camera_toml() + text))
+    if pattern == "grid":
+        assert exact == []  # diffuse only, no ambient, a regular grid: nothing is approximated
+    else:
+        assert len(exact) == 1 and f"{grid}x{grid} grid" in exact[0] and repr(pattern) in exact[0]
+    classic = text.replace("ka = [0, 0, 0]", "ka = [0.1, 0.1, 0.1]").replace("ks = [0, 0, 0]", "ks = [0.3, 0.3, 0.3]")
+    classic += '[[lights]]\ntype = "ambient"\ncolor = [0.2, 0.2, 0.2]\n'
+    notes = translation_notes(scene_from(camera_toml() + classic, name="classic.toml"))
+    assert any("materials.m.ks" in n for n in notes) and any("materials.m.ka" in n for n in notes)
+
+
+def test_04_the_sensor_samples_the_grid_the_notes_name(scene_from):
+    class Fake:  # sensor_dict needs only mi.ScalarTransform4f().look_at
+        class ScalarTransform4f:
+            def look_at(self, **kw):
+                return kw
+
+    text = SCENE.replace('lighting_space = "world"', 'lighting_space = "world"\npattern = "gz6"')
+    sensor = sensor_dict(Fake, scene_from(camera_toml() + text))
+    assert sensor["sampler"]["sample_count"] == 4

@@ -69,7 +69,7 @@ def sensor_dict(mi, scene):
     camera = scene.camera
     near = -camera.eye_image[2] if camera.projection == "gz" else scene.camera_settings["near"]
     far = scene.camera_settings["far"] if camera.projection == "pinhole" else 1e7
-    k = int(round(np.sqrt(scene.render.pattern.count)))
+    k = sampler_grid(scene)
     sensor = {
         "type": "perspective", "fov": float(scene.camera_settings["fov"]), "fov_axis": "x",
         "near_clip": float(near), "far_clip": float(far), "to_world": _look_at(mi, camera),
@@ -82,6 +82,30 @@ def sensor_dict(mi, scene):
         sensor["principal_point_offset_x"] = shift / camera.width
         sensor["principal_point_offset_y"] = -shift / camera.height
     return sensor
+
+
+def sampler_grid(scene):
+    """Side k of the k x k stratified grid Mitsuba renders for the scene's pattern."""
+    return max(1, int(round(np.sqrt(scene.render.pattern.count))))
+
+
+def translation_notes(scene):
+    """What the translated Mitsuba scene leaves out or approximates, one sentence each.
+
+    Every caller that shows a Mitsuba reference prints these: nothing is
+    approximated silently.
+    """
+    notes = []
+    pattern, k = scene.render.pattern, sampler_grid(scene)
+    if pattern.name in ("gz6", "jitter") or k * k != pattern.count:
+        notes.append(f"render.pattern {pattern.name!r} ({pattern.count} samples per pixel) is rendered as "
+                     f"Mitsuba's regular {k}x{k} grid ({k * k} samples): other sample positions")
+    for name, material in scene.materials.items():
+        if (material.ks > 0).any():
+            notes.append(f"materials.{name}.ks: the classic specular term is not in the reference (diffuse Kd only)")
+        if (material.ka > 0).any() and scene.ambient is not None:
+            notes.append(f"materials.{name}.ka: the ambient term Ka La is not in the reference")
+    return notes
 
 
 def mesh_objects(mi, world, scene):
