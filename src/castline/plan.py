@@ -72,8 +72,9 @@ def build_plan(scene):
         Stage("rasterize", "rasterize" in wanted,
               f"{raster_kind} traversal, fixed-point edges, top-left rule, z-buffer" if "rasterize" in wanted
               else f"pipeline is {render.pipeline!r}"),
-        Stage("back-face culling", "rasterize" in wanted and bool(closed),
-              f"closed objects: {', '.join(closed)}" if closed else "no object is declared closed"),
+        Stage("back-face culling", bool(closed),
+              f"closed objects: {', '.join(closed)} (faces with the eye behind their plane, in every pipeline)"
+              if closed else "no object is declared closed"),
         Stage("screen-linear weights", render.interpolation == "screen",
               "interpolation = 'screen' (classic Gouraud)" if render.interpolation == "screen"
               else "interpolation is perspective-correct: barycentrics used as they are"),
