@@ -1,0 +1,314 @@
+"""Mutation check: apply one convention mistake at a time to a copy of castline and run the suite.
+
+    python tests/mutations.py             # every mutation; exit status 1 if any survives
+    python tests/mutations.py --list      # names, files and expected killers
+    python tests/mutations.py --check     # only check that every pattern still matches exactly once
+    python tests/mutations.py --only NAME [--only NAME ...]
+    python tests/mutations.py --killer-only   # run only each mutation's expected killer (no baseline)
+
+For each mutation the repository's ``src/`` and ``tests/`` (plus ``pyproject.toml``
+and ``scenes/``) are copied with their modification times, so numba's on-disk
+cache in ``__pycache__`` (keyed by source mtime and size) still serves every
+unmutated file and only the mutated one recompiles.  The one edit is applied
+(the old text must occur exactly once, else "pattern not found"), then
+
+    python -m pytest -q -x -m "not slow" -p no:cacheprovider
+
+runs in the copy with ``PYTHONPATH=<copy>/src``; a first probe checks that
+this really imports the copy's castline, and an unmutated baseline run must
+pass first (else every mutation would look killed).  A mutation is *killed*
+when the suite fails; the first failing test is reported, and when it is not
+the expected killer, the expected killer is also run alone to confirm that it
+kills the mutation too.
+
+Not collected by pytest (the file name does not start with ``test``).
+
+To add a mutation, append a dict to MUTATIONS: ``name`` (unique), ``file``
+(relative to ``src/castline``), ``old`` (exact text, present once), ``new``,
+``killer`` (the pytest node id expected to fail; a file or a ``-k`` free node
+prefix is fine) and ``why`` (the convention it breaks).
+"""
+
+import argparse
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+MUTATIONS = [
+    # --- the nine mistakes issue 6 found surviving the suite -------------------------------------
+    dict(name="z-ties-keep-last", file="raster/_kernels.py",
+         old="if zi < zbuf_i[s, j, i]:", new="if zi <= zbuf_i[s, j, i]:",
+         killer="tests/test_conventions.py::test_01_z_ties_keep_the_first_submitted_triangle",
+         why="a sample is written only if Z_pix < Z_buffer: ties keep the first"),
+    dict(name="gz6-offset-sign", file="sampling.py",
+         old='SamplePattern("gz6", -GZ6_TABLE[:, :2].copy(), weights)',
+         new='SamplePattern("gz6", GZ6_TABLE[:, :2].copy(), weights)',
+         killer="tests/test_conventions.py::test_04_gz6_weighted_coverage_of_an_oblique_edge_is_the_table_answer",
+         why="HW6 shifts the geometry by (dx, dy): the sample is at (i - dx, j - dy)"),
+    dict(name="raycast-ignores-far-plane", file="raycast/_kernels.py",
+         old="if zs < maxint:", new="if zs == zs:",
+         killer="tests/test_conventions.py::test_02_nothing_beyond_the_pinhole_far_plane_is_visible",
+         why="a sample is visible only below MAXINT, which removes geometry beyond a pinhole's far plane"),
+    dict(name="screen-weights-inverted", file="shading/_kernels.py",
+         old="    a0 = b0 * w_vertex[faces[f, 0]]\n    a1 = b1 * w_vertex[faces[f, 1]]\n"
+             "    a2 = b2 * w_vertex[faces[f, 2]]\n",
+         new="    a0 = b0 / w_vertex[faces[f, 0]]\n    a1 = b1 / w_vertex[faces[f, 1]]\n"
+             "    a2 = b2 / w_vertex[faces[f, 2]]\n",
+         killer="tests/test_conventions.py::test_05_screen_linear_weights_are_the_2d_screen_barycentrics",
+         why="screen-linear weights are l_i = b_i w_i / sum b_j w_j (undo the perspective division)"),
+    dict(name="int-depth-rounded", file="raster/_kernels.py",
+         old="zi = np.int32(np.floor(z)) if z < 2147483647.0",
+         new="zi = np.int32(np.floor(z + 0.5)) if z < 2147483647.0",
+         killer="tests/test_conventions.py::test_03_int_depth_is_the_floor_of_the_screen_z_plane",
+         why='depth = "int" stores floor(z_screen)'),
+    dict(name="image-lights-rotated-wrong-way", file="scene.py",
+         old="direction = world_from_image.apply_vectors(direction[None])[0]",
+         new="direction = camera.image_from_world.apply_vectors(direction[None])[0]",
+         killer="tests/test_conventions.py::test_06_image_space_lights_turn_with_the_camera",
+         why='space = "image" light directions are rotated into the world by the inverse of X_iw'),
+    dict(name="constant-eye-sign", file="shading/lights.py",
+         old="eye_direction = -camera.view_direction_world", new="eye_direction = camera.view_direction_world",
+         killer="tests/test_conventions.py::test_07_constant_eye_is_minus_z_of_image_space",
+         why='eye = "constant" is E = (0, 0, -1) in image space'),
+    dict(name="flat-shaded-at-a-corner", file="shading/classic.py",
+         old="world.positions[corners].mean(axis=1)", new="world.positions[corners][:, 0]",
+         killer="tests/test_conventions.py::test_08_flat_shading_is_the_colour_at_the_face_centroid",
+         why="flat shading: one colour per face at its centroid"),
+    dict(name="no-guard-band-clipping", file="raster/_kernels.py",
+         old="& (OUT_NEAR | OUT_GUARD):", new="& OUT_NEAR:",
+         killer="tests/test_conventions.py::test_09_triangles_a_billion_pixels_wide_cover_what_their_edges_say",
+         why="triangles are clipped to a guard band so fixed-point edge functions stay inside int64"),
+    # --- mistakes the suite already caught -------------------------------------------------------
+    dict(name="top-left-bias-inverted", file="raster/_kernels.py",
+         old="return a, b, c, 0 if top_left else -1", new="return a, b, c, -1 if top_left else 0",
+         killer="tests/test_raster.py::test_02_edges_through_sample_positions_follow_the_top_left_rule",
+         why="top-left fill rule: samples on top and left edges are in"),
+    dict(name="screen-y-not-flipped", file="camera.py",
+         old="[0, -height / 2.0, 0, height / 2.0],", new="[0, height / 2.0, 0, height / 2.0],",
+         killer="tests/test_camera.py::test_07_screen_from_ndc_matrix",
+         why="screen space has its origin at the upper left, y down"),
+    dict(name="half-pixel-centre-sign", file="sampling.py",
+         old='return 0.5 if pixel_center == "half" else 0.0', new='return -0.5 if pixel_center == "half" else 0.0',
+         killer="tests/test_camera.py::test_12_ray_of_each_sample_crosses_the_near_plane_at_its_screen_position",
+         why='pixel_center = "half" samples pixel (i, j) at (i + 0.5, j + 0.5)'),
+    dict(name="near-plane-clip-sign", file="raster/clip.py",
+         old="return np.array([[0, 0, 1, 0], [-1, 0, 0, guard_x]",
+         new="return np.array([[0, 0, -1, 0], [-1, 0, 0, guard_x]",
+         killer="tests/test_raster.py::test_05_triangles_through_the_near_plane_match_the_ray_caster",
+         why="near-plane clipping keeps z_clip >= 0 (in front of the near plane)"),
+    dict(name="specular-diffuse-swapped", file="shading/_kernels.py",
+         old="r = mat[KS] * s_r + mat[KD] * d_r", new="r = mat[KD] * s_r + mat[KS] * d_r",
+         killer="tests/test_shading.py::test_01_phong_sphere_matches_the_formula_on_the_exact_sphere",
+         why="Color = Ks sum Le (R.E)^s + Kd sum Le (N.L) + Ka La"),
+    dict(name="reflection-sign", file="shading/_kernels.py",
+         old="re = min(2.0 * nl * (sign * ne) - (lx * ex", new="re = min(2.0 * nl * (sign * ne) + (lx * ex",
+         killer="tests/test_shading.py::test_02_kernel_equals_the_naive_formula_on_the_same_inputs",
+         why="R = 2 (N.L) N - L"),
+    dict(name="image-x-right-handed", file="camera.py",
+         old="x = np.cross(y, z)", new="x = np.cross(z, y)",
+         killer="tests/test_camera.py::test_02_image_from_world_hand_computed_side_camera",
+         why="image space is left-handed: X = Y x Z"),
+    dict(name="rotation-transposed", file="camera.py",
+         old="m[i, i], m[i, j], m[j, i], m[j, j] = c, -s, s, c", new="m[i, i], m[i, j], m[j, i], m[j, j] = c, s, -s, c",
+         killer="tests/test_camera.py::test_08_rotations_follow_the_note",
+         why="GzRotXMat/GzRotYMat/GzRotZMat rotate by the right-handed formula of the note"),
+    dict(name="stack-order-reversed", file="camera.py",
+         old="result = result @ transform", new="result = transform @ result",
+         killer="tests/test_camera.py::test_09_stack_order_is_gzpushmatrix",
+         why="GzPushMatrix order: the first pushed is leftmost"),
+    dict(name="normal-matrix-not-transposed", file="camera.py",
+         old="return self.inverse[:3, :3].T", new="return self.inverse[:3, :3]",
+         killer="tests/test_camera.py::test_10_normal_matrix_keeps_normals_perpendicular_under_nonuniform_scale",
+         why="normals use the inverse transpose Q = (M^-1)^T"),
+    dict(name="embree-u-v-swapped", file="raycast/_kernels.py",
+         old="b1 = np.float64(u[s])\n            b2 = np.float64(v[s])",
+         new="b1 = np.float64(v[s])\n            b2 = np.float64(u[s])",
+         killer="tests/test_camera.py::test_13_project_then_cast_hits_the_point_again",
+         why="Embree's barycentrics: p = (1 - u - v) v0 + u v1 + v v2"),
+    # --- mistakes only the repaired tests catch --------------------------------------------------
+    dict(name="culls-front-faces", file="world.py",
+         old="camera.eye_world - p0) <= 0.0", new="camera.eye_world - p0) > 0.0",
+         killer="tests/test_raster.py::test_03_closed_mesh_covers_each_sample_once_with_culling_and_twice_without",
+         why="back-face culling drops the faces whose back the eye sees, never the front"),
+    dict(name="raster-bary-screen-linear", file="raster/_kernels.py",
+         old="l0 = min(max(e0 / area, 0.0), 1.0) * inv_w[t, 0]\n"
+             "            l1 = min(max(e1 / area, 0.0), 1.0) * inv_w[t, 1]\n"
+             "            l2 = min(max(e2 / area, 0.0), 1.0) * inv_w[t, 2]",
+         new="l0 = min(max(e0 / area, 0.0), 1.0)\n"
+             "            l1 = min(max(e1 / area, 0.0), 1.0)\n"
+             "            l2 = min(max(e2 / area, 0.0), 1.0)",
+         killer="tests/test_raster.py::test_08_perspective_correct_barycentrics_are_the_ray_plane_intersection",
+         why="the rasterizer's barycentrics are perspective-correct (weights l_i / w_i)"),
+]
+
+REPO = Path(__file__).resolve().parents[1]
+COPIED = ("src", "tests", "scenes", "pyproject.toml")
+PYTEST = [sys.executable, "-m", "pytest", "-q", "-x", "-m", "not slow", "-p", "no:cacheprovider"]
+TIMEOUT = 900  # seconds for one suite run; a hang counts as killed ("timeout")
+
+
+def apply(root, mutation):
+    """Apply ``mutation`` inside the copy at ``root``; raise if the old text is not there exactly once."""
+    path = root / "src" / "castline" / mutation["file"]
+    text = path.read_text()
+    count = text.count(mutation["old"])
+    if count != 1:
+        where = "pattern not found" if count == 0 else f"pattern found {count} times"
+        raise SystemExit(f"{mutation['name']}: {where} in src/castline/{mutation['file']}: {mutation['old']!r}")
+    path.write_text(text.replace(mutation["old"], mutation["new"]))
+
+
+def check_patterns(mutations, root=REPO):
+    bad = []
+    for m in mutations:
+        path = root / "src" / "castline" / m["file"]
+        count = path.read_text().count(m["old"]) if path.is_file() else 0
+        if count != 1:
+            bad.append(f"{m['name']}: " + ("pattern not found" if count == 0 else f"pattern found {count} times")
+                       + f" in src/castline/{m['file']}")
+    return bad
+
+
+def copy_tree(source_root, target):
+    """Copy what the suite needs, keeping mtimes (numba's cache) and the ../shared sibling the tests may read."""
+    target.mkdir(parents=True)
+    for name in COPIED:
+        src = source_root / name
+        if src.is_dir():
+            shutil.copytree(src, target / name, copy_function=shutil.copy2, symlinks=True,
+                            ignore=shutil.ignore_patterns(".pytest_cache", "*.egg-info"))
+        elif src.is_file():
+            shutil.copy2(src, target / name)
+
+
+def environment(root):
+    env = dict(os.environ)
+    env["PYTHONPATH"] = str(root / "src")
+    env.pop("PYTEST_ADDOPTS", None)
+    return env
+
+
+def probe(root):
+    """Check that a process started like the suite imports the copy's castline."""
+    out = subprocess.run([sys.executable, "-c", "import castline; print(castline.__file__)"], cwd=root,
+                         env=environment(root), capture_output=True, text=True, check=True).stdout.strip()
+    if not Path(out).resolve().is_relative_to(root.resolve()):
+        raise SystemExit(f"the copy imports {out}, not its own castline under {root}: mutations would be invisible")
+
+
+FAILED = re.compile(r"^(?:FAILED|ERROR) (\S+)", re.MULTILINE)
+
+
+def run_suite(root, extra=()):
+    """Run the fast suite in the copy: (passed, first failing node id or reason, seconds).
+
+    ``passed`` is None when pytest could not run the tests at all (that kills nothing).
+    """
+    start = time.perf_counter()
+    try:
+        done = subprocess.run(PYTEST + list(extra), cwd=root, env=environment(root), capture_output=True,
+                              text=True, timeout=TIMEOUT)
+    except subprocess.TimeoutExpired:
+        return False, f"timeout after {TIMEOUT} s", time.perf_counter() - start
+    seconds = time.perf_counter() - start
+    if done.returncode == 0:
+        return True, "", seconds
+    if done.returncode in (3, 4, 5):  # internal error, usage error (unknown test id), nothing collected
+        tail = (done.stdout + done.stderr).strip().splitlines()[-2:]
+        return None, f"pytest could not run (exit {done.returncode}): " + " | ".join(tail), seconds
+    match = FAILED.search(done.stdout)
+    if match:
+        return False, match.group(1), seconds
+    tail = (done.stdout + done.stderr).strip().splitlines()[-3:]
+    return False, f"exit {done.returncode}: " + " | ".join(tail), seconds
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--list", action="store_true", help="list the mutations and exit")
+    parser.add_argument("--check", action="store_true", help="only check that every pattern matches once")
+    parser.add_argument("--only", action="append", metavar="NAME", help="run only this mutation (repeatable)")
+    parser.add_argument("--no-baseline", action="store_true", help="skip the unmutated baseline run")
+    parser.add_argument("--keep", action="store_true", help="keep the copies (printed) for inspection")
+    parser.add_argument("--killer-only", action="store_true",
+                        help="run only each mutation's expected killer (quick check while writing a test)")
+    args = parser.parse_args(argv)
+
+    names = [m["name"] for m in MUTATIONS]
+    duplicates = {n for n in names if names.count(n) > 1}
+    if duplicates:
+        raise SystemExit(f"duplicate mutation names: {', '.join(sorted(duplicates))}")
+    chosen = MUTATIONS
+    if args.only:
+        unknown = sorted(set(args.only) - set(names))
+        if unknown:
+            raise SystemExit(f"unknown mutation(s): {', '.join(unknown)} (see --list)")
+        chosen = [m for m in MUTATIONS if m["name"] in args.only]
+    if args.list:
+        for m in chosen:
+            print(f"{m['name']:<32} src/castline/{m['file']:<22} {m['killer']}\n{'':<32} {m['why']}")
+        return 0
+    bad = check_patterns(chosen)
+    if bad:
+        print("\n".join(bad), file=sys.stderr)
+        return 2
+    if args.check:
+        print(f"all {len(chosen)} patterns match exactly once")
+        return 0
+
+    work = Path(tempfile.mkdtemp(prefix="castline-mutations-"))
+    shared = REPO.parent / "shared"
+    if shared.is_dir():  # tests that read ../shared find it beside the copies as beside the repository
+        (work / "shared").symlink_to(shared, target_is_directory=True)
+    # One snapshot of the working tree, so every mutation sees the same sources even while others edit.
+    snapshot = work / "snapshot"
+    copy_tree(REPO, snapshot)
+    results = []
+    try:
+        baseline = work / "baseline"
+        copy_tree(snapshot, baseline)
+        probe(baseline)
+        if not args.no_baseline and not args.killer_only:
+            passed, reason, seconds = run_suite(baseline)
+            print(f"baseline (unmutated): {'passes' if passed else 'FAILS: ' + reason} ({seconds:.0f} s)", flush=True)
+            if not passed:
+                print("the unmutated suite must pass first", file=sys.stderr)
+                return 2
+        if not args.keep:
+            shutil.rmtree(baseline)
+        for m in chosen:
+            root = work / m["name"]
+            copy_tree(snapshot, root)
+            apply(root, m)
+            passed, failing, seconds = run_suite(root, [m["killer"]] if args.killer_only else [])
+            confirmed = ""
+            if passed is False and not failing.startswith("timeout") and not failing.startswith(m["killer"]):
+                alone, reason, _ = run_suite(root, [m["killer"]])
+                confirmed = {False: " (expected killer also fails)", True: f" (expected killer {m['killer']} PASSES)",
+                             None: f" (expected killer cannot run: {reason})"}[alone]
+            status = {True: "survived", False: "killed", None: "error"}[passed]
+            results.append((m, status, failing, confirmed))
+            print(f"{m['name']:<32} {status:<8} {failing}{confirmed} ({seconds:.0f} s)", flush=True)
+            if not args.keep:
+                shutil.rmtree(root)
+    finally:
+        if args.keep:
+            print(f"copies kept in {work}")
+        else:
+            shutil.rmtree(work, ignore_errors=True)
+    survivors = [m["name"] for m, status, _, _ in results if status == "survived"]
+    errors = [m["name"] for m, status, _, _ in results if status == "error"]
+    killed = len(results) - len(survivors) - len(errors)
+    print(f"\n{killed} of {len(results)} mutations killed"
+          + (f"; SURVIVED: {', '.join(survivors)}" if survivors else "")
+          + (f"; NOT RUN (pytest error): {', '.join(errors)}" if errors else ""))
+    return 1 if survivors or errors else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
