@@ -195,25 +195,49 @@ def test_06_a_sample_on_a_shared_snapped_edge_is_a_fill_rule_tie_and_a_shifted_r
     tris = prepared.triangles
     ids, _ = traverse(tris, scene.camera, pattern)
     ray = render(scene, pipeline="raycast", prepared=prepared).samples
-    # Pretend the ray caster took the other triangle everywhere the raster drew: only samples
-    # exactly on the snapped shared diagonal are fill-rule ties; the rest are unexplained.
+    # Pretend the ray caster took the other triangle everywhere the raster drew: only samples on
+    # the shared diagonal (fill rule, snapping, float32) are explained, the rest are unexplained.
     drawn = np.flatnonzero(ids.ravel() >= 0)
     raster_face = tris.face[ids.ravel()[drawn]]
     other = 1 - raster_face
     cause = classify_disagreements(prepared, scene.camera, pattern, drawn, other, raster_face)
     assert (cause == CAUSES.index("unexplained")).sum() > 0.9 * len(drawn)
-    # The same with the ray caster's own answer shifted by half a pixel: real disagreement, found.
-    shifted = render(scene.with_overrides(), pipeline="scanline").samples
+    # A ray caster one pixel off (its ids rolled right by one column) is a real disagreement, found.
+    raster = render(scene, pipeline="scanline", prepared=prepared).samples
     index = np.flatnonzero(ray.hit)
-    moved = np.roll(ray.prim_id.reshape(48, 64), 1, axis=1).ravel()[index]
-    cause = classify_disagreements(prepared, scene.camera, pattern, index, moved.astype(np.int64),
-                                   shifted.prim_id[index].astype(np.int64))
-    differ = moved != shifted.prim_id[index]
-    assert differ.sum() > 5
-    assert (cause[differ] == CAUSES.index("unexplained")).any()
+    moved = np.roll(ray.prim_id.reshape(48, 64), 1, axis=1).ravel()[index].astype(np.int64)
+    differ = moved != raster.prim_id[index]
+    cause = classify_disagreements(prepared, scene.camera, pattern, index[differ], moved[differ],
+                                   raster.prim_id[index][differ].astype(np.int64))
+    assert differ.sum() > 5 and (cause == CAUSES.index("unexplained")).any()
 
 
-def test_07_pipeline_both_on_a_phong_only_scene_writes_its_sheet(write_scene, tmp_path, capsys):
+def test_07_samples_exactly_on_a_shared_edge_are_fill_rule_ties(scene_from):
+    # gz camera at the origin, quad in its Z = 0 plane: screen x = 32 + 32 X, y = 32 - 32 Y exactly, so
+    # the corners (+-0.5) land on pixel centres 16 and 48 and the shared diagonal runs through pixel centres.
+    scene = scene_from(camera_toml(position="[0, 0, 0]", look_at="[0, 0, 1]", width=64, height=64) + LIT + """
+    [[objects]]
+    primitive = "quad"
+    size = [1, 1]
+    material = "m"
+    """)
+    prepared = Prepared(scene)
+    world = prepared.world
+    corners = scene.camera.screen_from_world.apply_points(world.positions)[:, :2]
+    np.testing.assert_array_equal(corners, np.round(corners))  # exactly on pixel centres
+    shared = np.intersect1d(world.faces[0], world.faces[1])
+    (x0, y0), (x1, y1) = corners[shared]
+    steps = int(abs(x1 - x0))
+    on_edge = [(int(y0 + (y1 - y0) * t / steps), int(x0 + (x1 - x0) * t / steps)) for t in range(1, steps)]
+    index = np.array([j * 64 + i for j, i in on_edge])
+    ids, _ = traverse(prepared.triangles, scene.camera, make_pattern("centre"))
+    raster_face = prepared.triangles.face[ids.ravel()[index]]
+    cause = classify_disagreements(prepared, scene.camera, make_pattern("centre"), index, 1 - raster_face,
+                                   raster_face)
+    assert len(index) == 31 and (cause == CAUSES.index("fill rule")).all()
+
+
+def test_08_pipeline_both_on_a_phong_only_scene_writes_its_sheet(write_scene, tmp_path, capsys):
     # (old: KeyError 'visibility': the streamed ray caster times 'visibility+shading')
     path = write_scene(camera_toml(position="[1, 2, -6]", width=48, height=36) + LIT + """
     [[objects]]
