@@ -204,6 +204,8 @@ def rebuild_samples(tri_buf, xy, inv_w, clip_slot, clip_bary, face, face_object,
     screen-linear weights are clamped to [0, 1] first (moving it onto the
     triangle, where Embree's hits lie too), so a sliver never extrapolates.
     The clamped weights sum to at least 1, so the normalisation is finite.
+    Where rounding at the sample cancels a sliver's area exactly, the corners
+    get equal screen weights.
     """
     k, height, width = tri_buf.shape
     for r in prange(k * height):
@@ -224,7 +226,9 @@ def rebuild_samples(tri_buf, xy, inv_w, clip_slot, clip_bary, face, face_object,
             xb, yb = xy[t, 1, 0] - px, xy[t, 1, 1] - py
             xc, yc = xy[t, 2, 0] - px, xy[t, 2, 1] - py
             e0, e1, e2 = xb * yc - yb * xc, xc * ya - yc * xa, xa * yb - ya * xb
-            area = e0 + e1 + e2  # never 0: the tile kernel draws no triangle without float area
+            area = e0 + e1 + e2  # the float area (the tile kernel draws no triangle without one)
+            if not area != 0.0:  # rounding at this sample cancelled a sliver's area: equal weights
+                e0 = e1 = e2 = area = 1.0
             l0 = min(max(e0 / area, 0.0), 1.0) * inv_w[t, 0]
             l1 = min(max(e1 / area, 0.0), 1.0) * inv_w[t, 1]
             l2 = min(max(e2 / area, 0.0), 1.0) * inv_w[t, 2]
