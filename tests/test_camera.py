@@ -113,7 +113,14 @@ def sphere_view(scene_from, projection, pixel_center):
 def test_12_ray_of_each_sample_crosses_the_near_plane_at_its_screen_position(scene_from, projection, pixel_center):
     scene = sphere_view(scene_from, projection, pixel_center)
     camera = scene.camera
-    positions = sample_positions(make_pattern("grid", 4), 40, 30, pixel_center).reshape(-1, 2)
+    # Sample positions written out from the conventions: pixel (i, j) at (i, j), or (i + 1/2, j + 1/2) for
+    # half centres, plus the 2 x 2 grid's offsets (+-1/4), ordered (sample, row, column).
+    shift = 0.5 if pixel_center == "half" else 0.0
+    j, i = np.mgrid[0:30, 0:40]
+    grid = [(-0.25, -0.25), (0.25, -0.25), (-0.25, 0.25), (0.25, 0.25)]
+    positions = np.stack([np.stack([i + shift + dx, j + shift + dy], axis=-1) for dx, dy in grid]).reshape(-1, 2)
+    np.testing.assert_array_equal(sample_positions(make_pattern("grid", 4), 40, 30, pixel_center).reshape(-1, 2),
+                                  positions)
     origins, directions = camera_rays(camera, positions)
     screen = camera.screen_from_world.apply_points(origins)
     np.testing.assert_allclose(screen[:, :2], positions, atol=1e-9)
@@ -142,8 +149,10 @@ def test_13_project_then_cast_hits_the_point_again(scene_from, projection, pixel
     scene = sphere_view(scene_from, projection, pixel_center)
     camera = scene.camera
     world = build_world(scene)
-    # Points on the visible side of the mesh: face centroids facing the eye.
-    centroids = world.positions[world.faces].mean(axis=1)
+    # Points on the visible side of the mesh, off-centre inside faces facing the eye (at the centroid a
+    # mix-up of the barycentric order would go unseen).
+    weights = np.array([0.2, 0.5, 0.3])
+    centroids = np.einsum("k,fkc->fc", weights, world.positions[world.faces])
     facing = np.einsum("ij,ij->i", world.face_normals, camera.eye_world - centroids) > 0.3
     points = centroids[facing][::7]
     screen = camera.screen_from_world.apply_points(points)
@@ -154,16 +163,35 @@ def test_13_project_then_cast_hits_the_point_again(scene_from, projection, pixel
     np.testing.assert_allclose(samples.world_position, points, atol=64 * np.finfo(np.float32).eps * scale)
     face = world.global_face(samples.object_id, samples.prim_id)
     facing_index = np.flatnonzero(facing)[::7]
-    np.testing.assert_array_equal(face, facing_index)  # centroids lie far from any edge
+    np.testing.assert_array_equal(face, facing_index)  # the points lie far from any edge
+    # p = b0 v0 + b1 v1 + b2 v2: Embree's (u, v) become (b1, b2); float32 rays give ~1e-6.
+    np.testing.assert_allclose(samples.bary, np.broadcast_to(weights, samples.bary.shape), atol=1e-4)
 
 
-def test_14_pattern_rays_equal_rays_through_the_sample_positions(scene_from):
-    scene = scene_from(camera_toml(width=24, height=18, pixel_center="half") + WALL)
+@pytest.mark.parametrize("pixel_center", ["integer", "half"])
+def test_14_gz6_rays_pass_through_the_table_positions(scene_from, pixel_center):
+    """HW6 shifts the geometry by (dx, dy): sample s of pixel (i, j) is at (i - dx, j - dy) (+ 1/2 for half
+    centres).  Each hit of the pattern's rays projects back onto that position (the table typed in again)."""
+    table = np.array([(-0.52, 0.38), (0.41, 0.56), (0.27, 0.08), (-0.17, -0.29), (0.58, -0.55), (-0.31, -0.71)])
+    scene = scene_from(camera_toml(width=24, height=18, pixel_center=pixel_center, position="[3, 2, -8]",
+                                   look_at="[0.2, -0.3, 0.4]") + WALL)
     world = build_world(scene)
-    pattern = make_pattern("gz6")
     shape = (6, 18, 24)
-    from_pattern = trace_primary(world, scene.camera, pattern, shape)
-    from_positions = trace_primary(world, scene.camera, sample_positions(pattern, 24, 18, "half").reshape(-1, 2), shape)
-    for name in ("hit", "object_id", "prim_id", "bary", "screen_z", "world_position"):
-        np.testing.assert_array_equal(getattr(from_pattern, name), getattr(from_positions, name))
-    assert from_pattern.hit.any()
+    samples = trace_primary(world, scene.camera, make_pattern("gz6"), shape)
+    shift = 0.5 if pixel_center == "half" else 0.0
+    j, i = np.mgrid[0:18, 0:24]
+    want = np.stack([np.stack([i + shift - dx, j + shift - dy], axis=-1) for dx, dy in table]).reshape(-1, 2)
+    assert samples.hit.mean() > 0.3
+    # Project the hits by the conventions' formulas: X = Y x Z, x_ndc = X / (Z/d + 1), y scaled by W/H.
+    c, look = np.array([3.0, 2, -8]), np.array([0.2, -0.3, 0.4])
+    z = (look - c) / np.linalg.norm(look - c)
+    y = np.array([0.0, 1, 0]) - z[1] * z
+    y /= np.linalg.norm(y)
+    q = (samples.world_position[samples.hit] - c) @ np.stack([np.cross(y, z), y, z]).T
+    w = q[:, 2] * np.tan(np.radians(20)) + 1
+    screen = np.stack([12 * (q[:, 0] / w + 1), 9 * (1 - (24 / 18) * q[:, 1] / w)], axis=1)
+    # Embree's float32 hit moves the point by a few float32 ulps: far below 1e-3 px at ~3 px per unit.
+    np.testing.assert_allclose(screen, want[samples.hit], atol=1e-3)
+    # The same through explicit positions (the path the tests and the CLI use for single rays).
+    from_positions = trace_primary(world, scene.camera, want, shape)
+    assert (from_positions.prim_id == samples.prim_id).mean() > 0.999  # rounding may flip an exact edge tie

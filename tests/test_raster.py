@@ -12,6 +12,17 @@ from castline.raster.pipeline import traverse
 from castline.render import Prepared, render
 from castline.sampling import make_pattern
 from conftest import camera_toml
+from test_conventions import HandCamera
+
+# An oblique camera for camera_toml (up stays +y): no camera axis parallel to a world axis.
+OBLIQUE = dict(position="[3.1, 2.3, -7.4]", look_at="[0.2, -0.3, 0.4]")
+
+
+def hand_camera(scene):
+    """The scene's camera rebuilt from CONVENTIONS.md by the tests (no castline matrices)."""
+    s = scene.camera_settings
+    return HandCamera(s["position"], s["look_at"], s["up"], s["fov"], s["width"], s["height"], s["projection"],
+                      s["near"], s["far"])
 
 GRID = """
 [render]
@@ -56,6 +67,75 @@ def test_01_grid_of_quads_covers_every_interior_sample_once(scene_from, algorith
     assert (counts[hit] == 1).mean() > 0.999 and hit.sum() > 2000
 
 
+def lattice_triangles(origin, unit, u, v, cells):
+    """A cells x cells lattice of quads spanned by integer vectors u, v (scaled by ``unit`` pixels) from
+    ``origin``, each split along alternating diagonals, every other triangle wound the other way."""
+    corner = lambda a, b: np.asarray(origin, float) + unit * (a * np.asarray(u) + b * np.asarray(v))
+    tris = []
+    for a in range(cells):
+        for b in range(cells):
+            p00, p10, p01, p11 = corner(a, b), corner(a + 1, b), corner(a, b + 1), corner(a + 1, b + 1)
+            pair = [(p00, p10, p11), (p00, p11, p01)] if (a + b) % 2 == 0 else [(p00, p10, p01), (p10, p11, p01)]
+            for k, tri in enumerate(pair):
+                tris.append(tri if (a + 2 * b + k) % 2 == 0 else tri[::-1])
+    return np.array(tris)
+
+
+def lattice_coordinates(origin, unit, u, v, points):
+    """Exact lattice coordinates (A, B, D): point = origin + unit (A u + B v) / D, in integers.
+
+    Every coordinate here is a multiple of 1/4 pixel, so scaling by 4 makes the arithmetic exact.
+    """
+    o = np.round(np.asarray(origin) * 4).astype(np.int64)
+    uu, vv = (np.round(np.asarray(w) * unit * 4).astype(np.int64) for w in (u, v))
+    q = np.round(points * 4).astype(np.int64) - o
+    assert np.array_equal(q + o, points * 4)  # the samples really are on the quarter-pixel lattice
+    d = uu[0] * vv[1] - uu[1] * vv[0]
+    a = q[..., 0] * vv[1] - q[..., 1] * vv[0]
+    b = uu[0] * q[..., 1] - uu[1] * q[..., 0]
+    return (a, b, d) if d > 0 else (-a, -b, -d)
+
+
+LATTICES = {
+    "slopes-1/2-and-2": ((4, 2), (-2, 4), 6, (14, 1)),  # every edge passes through a sample between its corners
+    "slopes-1-and-2": ((3, -3), (2, 4), 5, (6, 17)),
+}
+
+
+@pytest.mark.parametrize("lattice", LATTICES)
+@pytest.mark.parametrize("spp, pixel_center", [(1, "integer"), (1, "half"), (4, "integer"), (4, "half")])
+@pytest.mark.parametrize("algorithm", ["lee", "scanline"])
+def test_01_lattice_edges_through_samples_cover_each_interior_sample_exactly_once(lattice, spp, pixel_center,
+                                                                                  algorithm):
+    """Oblique edges exactly through sample positions (corners on samples too): the fill rule gives every
+    sample inside the union, on shared edges and at shared corners included, exactly one triangle."""
+    u, v, cells, origin = LATTICES[lattice]
+    camera = cam.make_camera([0, 0, -10], [0, 0, 0], [0, 1, 0], 40, 48, 48, pixel_center=pixel_center)
+    shift = 0.5 if pixel_center == "half" else 0.0
+    if spp == 1:  # samples on the integer lattice (+ 1/2): corners there too
+        pattern, unit, origin = make_pattern("centre"), 1.0, np.add(origin, shift)
+    else:  # the 2 x 2 grid's samples fill the lattice 1/4 + Z/2 for both centre rules: corners there
+        pattern, unit, origin = make_pattern("grid", 4), 0.5, np.add(origin, 0.25)
+    xy = lattice_triangles(origin, unit, u, v, cells)
+    n = len(xy)
+    tris = ScreenTriangles(xy=xy, z=np.full((n, 3), 1e9), inv_w=np.ones((n, 3)), clip_slot=np.full(n, -1),
+                           clip_bary=np.zeros((0, 3, 3)), face=np.arange(n))
+    counts, _ = traverse(tris, camera, pattern, algorithm=algorithm, count=True)
+    j, i = np.mgrid[0:48, 0:48]
+    offsets = {(1, "integer"): [(0, 0)], (1, "half"): [(0.5, 0.5)],
+               (4, "integer"): [(-0.25, -0.25), (0.25, -0.25), (-0.25, 0.25), (0.25, 0.25)],
+               (4, "half"): [(0.25, 0.25), (0.75, 0.25), (0.25, 0.75), (0.75, 0.75)]}[spp, pixel_center]
+    points = np.stack([np.stack([i + dx, j + dy], axis=-1) for dx, dy in offsets])
+    a, b, d = lattice_coordinates(origin, unit, u, v, points)
+    interior = (a > 0) & (a < cells * d) & (b > 0) & (b < cells * d)
+    outside = (a < 0) | (a > cells * d) | (b < 0) | (b > cells * d)
+    on_lines = interior & ((a % d == 0) | (b % d == 0))  # on an inner lattice edge or corner
+    assert on_lines.sum() >= 30 and interior.sum() > 200  # the layout does put samples on shared edges
+    np.testing.assert_array_equal(counts[interior], 1)
+    np.testing.assert_array_equal(counts[outside], 0)
+    assert counts.max() == 1  # the outer boundary: each sample at most once (top-left edges in)
+
+
 def test_02_edges_through_sample_positions_follow_the_top_left_rule():
     # Pixel centres at integers; a square split along its diagonal, corners on pixel centres.
     camera = cam.make_camera([0, 0, -10], [0, 0, 0], [0, 1, 0], 40, 16, 16)
@@ -88,6 +168,20 @@ def test_03_closed_mesh_covers_each_sample_once_with_culling_and_twice_without(s
     assert set(np.unique(culled)) == {0, 1}
     assert set(np.unique(both)) == {0, 2}  # a convex closed surface: in and out, never once
     np.testing.assert_array_equal(both, 2 * culled)
+    # Which side went: every face drawn with culling faces the eye (cross(p1 - p0, p2 - p0) points
+    # towards it), and the drawn faces are those the z-buffer picks without culling (the near side).
+    for camera in ({}, OBLIQUE):
+        closed = scene_with(scene_from, closed="true", **kwargs, **camera).with_overrides(raster=algorithm)
+        hand = hand_camera(closed)
+        front = render(closed, pipeline="scanline").samples
+        world = Prepared(closed).world
+        p = world.positions[world.faces[world.global_face(front.object_id[front.hit], front.prim_id[front.hit])]]
+        normal = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+        assert front.hit.sum() > 500
+        assert (np.einsum("ij,ij->i", normal, hand.eye - p[:, 0]) > 0).all()
+        nearest = render(scene_with(scene_from, closed="false", **kwargs, **camera).with_overrides(raster=algorithm),
+                         pipeline="scanline").samples
+        np.testing.assert_array_equal(front.prim_id, nearest.prim_id)
 
 
 triangle = st.lists(st.tuples(st.integers(-40, 300), st.integers(-40, 300)), min_size=3, max_size=3)
@@ -210,43 +304,76 @@ def test_07_float_depth_agrees_to_float32_precision(scene_from):
     np.testing.assert_allclose(a.screen_z[same], b.screen_z[same], rtol=2e-6, atol=256)
 
 
-def test_08_screen_linear_interpolation_has_a_measurable_error(scene_from):
+@pytest.mark.parametrize("projection", ["gz", "pinhole"])
+@pytest.mark.parametrize("pipeline", ["scanline", "raycast"])
+def test_08_perspective_correct_barycentrics_are_the_ray_plane_intersection(scene_from, projection, pipeline):
     from castline.shading.interpolate import attribute_weights, interpolate
 
-    # A plane tilted 60 degrees away from the camera: screen-linear weights misplace attributes.
+    # A plane tilted 60 degrees, seen obliquely: screen-linear weights misplace attributes.
+    extra = "near = 0.5\nfar = 40.0" if projection == "pinhole" else ""
     scene = scene_with(scene_from, params="size = [8, 8]\nsegments = 1", transform="[{ rotate_x = 60 }]",
-                       width=96, height=96)
-    result = render(scene, pipeline="scanline")
-    s = result.samples
+                       width=96, height=96, projection=projection, extra=extra, **OBLIQUE)
+    hand = hand_camera(scene)
+    s = render(scene, pipeline=pipeline).samples
     world = Prepared(scene).world
     face = world.global_face(s.object_id[s.hit], s.prim_id[s.hit])
-    true_position = s.world_position[s.hit]
+    corners = world.positions[world.faces[face]]
+    # The true hit: the ray from the centre of projection through the sample meets the face's plane;
+    # its barycentrics are ratios of sub-triangle areas (exact for a point in the plane).
+    j, i = divmod(np.flatnonzero(s.hit), 96)
+    rays = hand.rays(i.astype(float), j.astype(float))
+    normal = np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
+    t = np.einsum("ij,ij->i", corners[:, 0] - hand.eye, normal) / np.einsum("ij,ij->i", rays, normal)
+    point = hand.eye + t[:, None] * rays
+    area = lambda a, b, c: np.einsum("ij,ij->i", np.cross(b - a, c - a), normal)
+    true = np.stack([area(point, corners[:, 1], corners[:, 2]), area(corners[:, 0], point, corners[:, 2]),
+                     area(corners[:, 0], corners[:, 1], point)], axis=1) / np.einsum("ij,ij->i", normal, normal)[:, None]
+    inside = true.min(axis=1) > 1e-3  # away from edges (where the rasterizer's snapped coverage may clamp)
+    assert inside.sum() > 2000
+    # The rasterizer's barycentrics come from float64 plane equations; Embree's u, v are float32.
+    tolerance = 1e-9 if pipeline == "scanline" else 1e-4
+    np.testing.assert_allclose(s.bary[s.hit][inside], true[inside], atol=tolerance)
     errors = {}
     for mode in ("perspective", "screen"):
         w = attribute_weights(s.bary[s.hit], face, world, scene.camera, mode)
-        errors[mode] = np.linalg.norm(interpolate(world.positions, world.faces, face, w) - true_position, axis=1)
+        errors[mode] = np.linalg.norm(interpolate(world.positions, world.faces, face, w) - point, axis=1)[inside]
     print(f"position-as-attribute error on a plane tilted 60 deg (size 8): perspective "
           f"{errors['perspective'].max():.2e}, screen-linear {errors['screen'].max():.3f} max, "
           f"{errors['screen'].mean():.3f} mean")
-    assert errors["perspective"].max() < 1e-9
+    assert errors["perspective"].max() < 1e3 * tolerance
     assert errors["screen"].max() > 0.05  # > 0.6 % of the plane's size
 
 
 def test_09_results_do_not_depend_on_the_thread_count(scene_from):
+    """numba threads 1 vs 2 for the rasterizer; the ray caster's worker threads 1 vs 2 over several chunks."""
+    import dataclasses
+    import inspect
+
     import numba
+
+    from castline.raycast.embree import run_chunks
 
     scene = curved_scene(scene_from, "gz", "integer")
     results = []
     for threads in (1, 2):
         numba.set_num_threads(threads)
         try:
-            results.append([render(scene.with_overrides(raster=r), pipeline=p)
-                            for p, r in (("scanline", "lee"), ("scanline", "scanline"), ("raycast", None))])
+            results.append([render(scene.with_overrides(raster=r), pipeline="scanline") for r in ("lee", "scanline")])
         finally:
             numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+    # The ray caster splits the samples into chunks of run_chunks' size, shared among Python threads:
+    # a frame of at least 3 chunks (Phong only, so each chunk is also shaded on its thread).
+    chunk = inspect.signature(run_chunks).parameters["chunk"].default
+    big = scene.with_overrides(width=240, height=216)
+    assert 4 * 240 * 216 >= 3 * chunk
+    for threads in (1, 2):
+        threaded = dataclasses.replace(big, render=dataclasses.replace(big.render, threads=threads))
+        results[threads - 1].append(render(threaded, pipeline="raycast"))
+    assert "visibility+shading" in results[0][-1].timings  # shading really ran per chunk
     for one, two in zip(*results):
-        np.testing.assert_array_equal(one.samples.prim_id, two.samples.prim_id)
-        np.testing.assert_array_equal(one.samples.screen_z, two.samples.screen_z)
+        assert one.samples.hit.mean() > 0.1
+        for name in ("hit", "object_id", "prim_id", "bary", "screen_z", "world_position"):
+            np.testing.assert_array_equal(getattr(one.samples, name), getattr(two.samples, name))
         np.testing.assert_array_equal(one.image, two.image)
 
 

@@ -140,10 +140,12 @@ def test_04_sign_rule_skip_when_light_and_eye_are_on_opposite_sides(scene_from):
 TILTED = "[{ translate = [0.5, -0.3, 2] }, { rotate_y = 35 }, { rotate_x = -20 }, { scale = 1.7 }]"
 
 
+@pytest.mark.parametrize("camera", ["axis", "oblique"])
 @pytest.mark.parametrize("shading", ["flat", "gouraud", "phong"])
-def test_05_image_model_and_world_space_lighting_agree(scene_from, shading):
+def test_05_image_model_and_world_space_lighting_agree(scene_from, shading, camera):
+    view = {} if camera == "axis" else dict(position="[3.1, 2.3, -7.4]", look_at="[0.2, -0.3, 0.4]")
     images = [render(sphere_scene(scene_from, space=space, shading=shading, transform=TILTED,
-                                  subdivisions=3)).image for space in ("image", "model", "world")]
+                                  subdivisions=3, **view)).image for space in ("image", "model", "world")]
     for image in images[1:]:
         np.testing.assert_allclose(image, images[0], atol=1e-6)
     assert images[0].max() > 0.5
