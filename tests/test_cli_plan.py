@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from castline import build_plan, cli, render
+from castline import build_plan, cli, load_scene, render
 from castline.film import read_image, resolve, to_gz12
 from castline.sampling import make_pattern
 from conftest import camera_toml
@@ -56,32 +56,143 @@ def test_05_plan_prints_stages_and_frame_buffer_sizes(write_scene, capsys):
     path = write_scene(camera_toml(width=64, height=48) + SCENE)
     assert cli.main(["plan", str(path)]) == 0
     out = capsys.readouterr().out
-    assert "[skip] ambient term" in out and "no ambient light" in out
-    assert "[skip] phong shading" in out and "[run ] flat shading" in out
-    assert "[skip] textures" in out and "[skip] shadow rays" in out
+    # What the CLI prints is the plan: one line per stage with its mark and its reason.
+    plan = build_plan(load_scene(path))
+    lines = out.splitlines()
+    for stage in plan.stages:
+        mark = "[run ]" if stage.runs else "[skip]"
+        assert any(line.strip().startswith(mark) and stage.name in line and stage.why in line for line in lines), stage
+    # ... and it says what this scene needs: no ambient light, only flat faces, no supersampling.
+    assert not plan.runs("ambient term") and plan.runs("directional lights")
+    assert plan.runs("flat shading (per face)") and not plan.runs("phong shading (per sample)")
+    assert not plan.runs("resolve") and not plan.runs("textures") and not plan.runs("shadow rays")
     # 64 x 48 pixels: rgba8 + Z = 8 B, gz12 = 12 B, float RGB + Z = 16 B per pixel.
     for size in (64 * 48 * 8, 64 * 48 * 12, 64 * 48 * 16):
         assert f"{size:,} B" in out
 
 
-def test_06_a_stage_left_out_is_not_called(scene_from, monkeypatch):
-    import castline.film as film
+PLAN_SCENE = """
+[render]
+pipeline = "{pipeline}"
+{render}
+[[lights]]
+type = "directional"
+direction = [-0.3, 0.5, -0.8]
+color = [1, 1, 1]
+[materials.a]
+shading = "{first}"
+[materials.b]
+shading = "{second}"
+[[objects]]
+primitive = "box"
+material = "a"
+closed = {closed}
+transform = [{{ translate = [-0.8, 0, 0] }}, {{ rotate_y = 30 }}, {{ rotate_x = 20 }}]
+[[objects]]
+primitive = "sphere"
+subdivisions = 2
+radius = 0.7
+material = "b"
+transform = [{{ translate = [0.9, 0.2, 0.3] }}]
+"""
+
+PLAN_CASES = {
+    "flat-raycast": dict(pipeline="raycast", render="", first="flat", second="flat", closed="false"),
+    "phong-raycast-4spp-closed": dict(pipeline="raycast", render="spp = 4", first="phong", second="phong",
+                                      closed="true"),
+    "gouraud-flat-scanline-screen-gz6-overlay": dict(
+        pipeline="scanline", render='interpolation = "screen"\npattern = "gz6"\nwireframe = "overlay"',
+        first="gouraud", second="flat", closed="false"),
+    "phong-scanline-wireframe-only": dict(pipeline="scanline", render='wireframe = "only"', first="phong",
+                                          second="phong", closed="true"),
+    "both-phong-flat-closed": dict(pipeline="both", render="spp = 4", first="phong", second="flat", closed="true"),
+    "both-phong": dict(pipeline="both", render="", first="phong", second="phong", closed="false"),
+}
+
+
+@pytest.mark.parametrize("case", PLAN_CASES)
+def test_06_the_render_runs_exactly_the_stages_the_plan_runs(scene_from, monkeypatch, case):
+    """Every stage with a Python entry point is spied on: a stage the plan runs must be called, a stage it
+    leaves out is replaced by a function that raises."""
+    import importlib
+
+    import castline.raster
+    import castline.raycast
     import castline.shading.classic as classic
 
-    def forbidden(*args, **kwargs):
-        raise AssertionError("a stage the plan left out was called")
+    render_module = importlib.import_module("castline.render")  # castline.render is also the function
+    from castline.compare import compare_pipelines
 
-    flat = scene_from(camera_toml() + SCENE)
-    plan = build_plan(flat)
-    assert not plan.runs("phong shading (per sample)") and not plan.runs("resolve")
-    monkeypatch.setattr(film.np, "tensordot", forbidden)  # 1 spp: no resolve
-    assert render(flat).image.max() > 0
-    phong = scene_from(camera_toml() + SCENE.replace('"flat"', '"phong"'), name="phong.toml")
-    plan = build_plan(phong)
-    assert not plan.runs("flat shading (per face)") and not plan.runs("gouraud shading (per corner)")
-    monkeypatch.setattr(classic, "_visible_faces", forbidden)  # no per-face or per-corner shading
-    monkeypatch.setattr(classic, "_corner_colors", forbidden)
-    assert render(phong).image.max() > 0
+    scene = scene_from(camera_toml(width=40, height=30) + PLAN_SCENE.format(**PLAN_CASES[case]))
+    plan = build_plan(scene)
+    spies = {
+        "raycast": (castline.raycast, "trace_primary"),
+        "rasterize": (castline.raster, "rasterize"),
+        "screen-linear weights": (classic, "clip_w"),
+        "shading": (render_module, "ClassicShader"),
+        "streamed shading": (classic.ClassicShader, "shade_range"),
+        "flat shading (per face)": (classic, "_flat_colors"),
+        "gouraud shading (per corner)": (classic, "_corner_colors"),
+        "wireframe": (render_module, "overlay_wireframe"),
+    }
+    names = {stage.name for stage in plan.stages}
+    assert set(spies) | {"resolve", "back-face culling", "difference"} <= names  # a renamed stage fails here
+    calls = {name: 0 for name in spies}
+
+    def spy(name, original):
+        if not plan.runs(name):
+            def forbidden(*args, **kwargs):
+                raise AssertionError(f"stage {name!r} ran although the plan leaves it out")
+            return forbidden
+
+        def recorded(*args, **kwargs):
+            calls[name] += 1
+            return original(*args, **kwargs)
+        return recorded
+
+    for name, (owner, attribute) in spies.items():
+        monkeypatch.setattr(owner, attribute, spy(name, getattr(owner, attribute)))
+    shade_calls, resolved, closed_seen = [], [], []
+    original_shade, original_resolve = classic.ClassicShader.shade, render_module.resolve
+
+    def shade(self, *args, **kwargs):
+        shade_calls.append(1)
+        return original_shade(self, *args, **kwargs)
+
+    def resolve_spy(colors, pattern, shape):
+        resolved.append(shape[0])
+        return original_resolve(colors, pattern, shape)
+
+    monkeypatch.setattr(classic.ClassicShader, "shade", shade)
+    monkeypatch.setattr(render_module, "resolve", resolve_spy)
+    # Culling: which objects the pipelines are told to cull.
+    import castline.world as world_module
+
+    original_dropped = world_module.dropped_faces
+
+    def dropped(world, camera, closed):
+        closed_seen.append(np.asarray(closed, bool).copy())
+        return original_dropped(world, camera, closed)
+
+    for module in (world_module, castline.raster.clip, castline.raycast.embree):
+        if hasattr(module, "dropped_faces"):
+            monkeypatch.setattr(module, "dropped_faces", dropped)
+
+    if scene.render.pipeline == "both":
+        comparison = compare_pipelines(scene)
+        images = [comparison.raycast.image, comparison.raster.image]
+    else:
+        images = [render(scene).image]
+    for name in spies:
+        assert (calls[name] > 0) == plan.runs(name), (name, calls[name])
+    if plan.runs("streamed shading") and scene.render.pipeline != "both":
+        assert not shade_calls  # streamed: no second shading pass after visibility
+    if plan.runs("shading") and not plan.runs("streamed shading"):
+        assert shade_calls
+    assert resolved and all((k > 1) == plan.runs("resolve") for k in resolved)
+    assert closed_seen and all(c.any() == plan.runs("back-face culling") for c in closed_seen)
+    for image in images:
+        assert np.isfinite(image).all() and image.max() > 0
 
 
 def test_07_resolve_blends_weighted_samples():
