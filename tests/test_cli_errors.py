@@ -123,6 +123,16 @@ def test_06_garbage_mesh_files_are_one_line_errors(write_scene, tmp_path, capsys
     assert f"bad{suffix}" in err and "objects[0].mesh" in err
 
 
+def test_06b_face_index_beyond_the_vertices(write_scene, tmp_path, capsys):
+    # Found by the fuzz (a byte flipped in a binary PLY): trimesh's vertex normals raised IndexError.
+    (tmp_path / "bad.ply").write_text("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                                      "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+                                      "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 99\n")
+    path = write_scene(camera_toml() + BODY + '[[objects]]\nmesh = "bad.ply"\nmaterial = "m"\n')
+    err = render_error(capsys, path)
+    assert "bad.ply" in err and "objects[0].mesh" in err and "face index 99" in err
+
+
 def test_07_trimesh_log_records_do_not_reach_the_terminal():
     # Without scipy (a fresh install before it was a dependency) trimesh logged a traceback per mesh.
     code = ("import sys; sys.modules['scipy'] = None; from castline.cli import main; "
@@ -158,7 +168,7 @@ def test_10_overrides_are_validated_not_ignored(write_scene):
 def test_11_transform_overflow_is_rejected(write_scene, capsys):
     path = write_scene(camera_toml() + SPHERE + "transform = [{ scale = 1e300 }, { scale = 1e300 }]\n")
     err = render_error(capsys, path)
-    assert str(path) in err and "objects[0].transform" in err and "finite" in err
+    assert str(path) in err and "objects[0].transform" in err and "inf" in err and "1e+12" in err
 
 
 def test_12_world_positions_beyond_the_coordinate_bound_are_rejected(write_scene, capsys):
@@ -204,6 +214,11 @@ def test_17_spp_is_capped(write_scene, capsys):
     path = write_scene(camera_toml(width=1, height=1) + "[render]\nspp = 1000000\n" + SPHERE)
     err = cli_error(capsys, "plan", path)
     assert str(path) in err and "render.spp" in err and "1000000" in err and "4096" in err
+    # The flag: found by the fuzz, --spp 1000000 at 24 x 18 went to the kernel's OOM killer.
+    path = write_scene(camera_toml() + SPHERE, "flag.toml")
+    err = cli_error(capsys, "render", path, "--no-progress", "--width", 1, "--height", 1, "--spp", 1000000,
+                    "-o", path.with_suffix(".exr"))
+    assert "--spp" in err and "1000000" in err and "4096" in err
 
 
 def test_18_samples_per_frame_are_capped_before_allocating(write_scene, capsys):
@@ -252,8 +267,40 @@ def test_22_light_direction_with_huge_components_is_normalised_without_overflow(
     assert abs(direction[0] - 2**-0.5) < 1e-12 and abs(direction[1] - 2**-0.5) < 1e-12
 
 
+def test_22b_primitive_sizes_below_1e_12_are_rejected(write_scene, capsys):
+    # Found by the fuzz: trimesh's icosphere divides by a radius of 1e-300 (0/0).
+    path = write_scene(camera_toml() + SPHERE + "radius = 1e-300\n")
+    err = cli_error(capsys, "plan", path)
+    assert "objects[0].radius" in err and "1e-300" in err and "1e-12" in err
+
+
+def test_22c_asc_normals_with_huge_components_are_normalised_without_overflow(write_scene, tmp_path):
+    # Found by the fuzz: a normal of (1e308, 1e308, 0) overflowed while being normalised.
+    from castline import load_scene
+
+    (tmp_path / "n.asc").write_text("triangle\n0 0 0 1e308 1e308 0 0 0\n1 0 0 0 0 -1 1 0\n0 1 0 0 0 -1e-300 0 1\n")
+    path = write_scene(camera_toml() + BODY + '[[objects]]\nmesh = "n.asc"\nmaterial = "m"\n')
+    normals = load_scene(path).objects[0].mesh.normals
+    assert abs(normals[0, 0] - 2**-0.5) < 1e-12 and normals[2, 2] == -1.0
+
+
+def test_22d_tiny_overall_scale_is_rejected(write_scene, capsys):
+    # A scale of 1e-200 made the normal matrix 1e200 and the world normals overflow while shading.
+    path = write_scene(camera_toml() + SPHERE + "transform = [{ scale = 1e-200 }]\n")
+    err = render_error(capsys, path)
+    assert "objects[0].transform" in err and "1e+200" in err and "1e-12..1e12" in err
+
+
+@pytest.mark.parametrize("key", ["background", "wire_color"])
+def test_23_colours_that_overflow_float32_are_rejected(write_scene, capsys, key):
+    # The background and the wire colour reach the float32 image unshaded: 1e300 made it inf.
+    path = write_scene(camera_toml() + f'[render]\nwireframe = "overlay"\n{key} = [1e300, 0, 0]\n' + SPHERE)
+    err = render_error(capsys, path, "--pipeline", "scanline")
+    assert f"render.{key}" in err and "1e+300" in err and "1e+12" in err
+
+
 @pytest.mark.slow
-def test_23_default_render_prints_nothing_on_stderr(tmp_path):
+def test_24_default_render_prints_nothing_on_stderr(tmp_path):
     # From the repository root with the default scene, as the README says; stderr must be empty
     # (no traceback, no library warnings), both with scipy installed and without it.
     for block in ("", "sys.modules['scipy'] = None; "):

@@ -14,10 +14,12 @@ import numpy as np
 from castline.errors import SceneError
 
 MAX_COORDINATE = 1e12
-"""Largest coordinate magnitude castline accepts (model and world space, camera vectors).
+"""Largest coordinate magnitude castline accepts (model and world space, camera vectors, sizes, scales).
 
 Products of two coordinates stay far inside float32, the precision of Embree's geometry.
 """
+MIN_SIZE = 1e-12
+"""Smallest primitive size (radius, extents, ...): trimesh's own normalisations divide by it."""
 
 # trimesh logs recoverable problems (a missing optional module, a fallback) with tracebacks through
 # logging; without a handler Python prints them on stderr.  castline reports problems as SceneErrors, so
@@ -65,19 +67,32 @@ def checked_mesh(positions, faces, normals, uvs, *, source, field):
     if bad.any():
         index = int(np.flatnonzero(bad)[0])
         raise SceneError(source, field, f"vertex {index} is beyond +-{MAX_COORDINATE:g}: {positions[index].tolist()}")
-    if faces.min() < 0 or faces.max() >= len(positions):
-        raise SceneError(source, field, f"face index {int(faces.max())} out of range for {len(positions)} vertices")
+    bad = (faces < 0) | (faces >= len(positions))
+    if bad.any():
+        index = int(faces[bad][0])
+        raise SceneError(source, field, f"face index {index} out of range for {len(positions)} vertices")
     if normals is not None:
         normals = np.ascontiguousarray(normals, dtype=np.float64)
-        length = np.linalg.norm(normals, axis=1, keepdims=True)
         if not np.isfinite(normals).all():
             raise SceneError(source, field, "vertex normals contain non-finite values")
-        normals = np.divide(normals, length, out=np.zeros_like(normals), where=length > 0)
+        normals = unit_rows(normals)
     if uvs is not None:
         uvs = np.ascontiguousarray(uvs, dtype=np.float64)
         if not np.isfinite(uvs).all():
             raise SceneError(source, field, "texture coordinates contain non-finite values")
     return Mesh(positions, faces.astype(np.int32), normals, uvs, str(source))
+
+
+def unit_rows(vectors):
+    """Each row of (n, 3) finite ``vectors`` scaled to unit length; zero rows stay zero.
+
+    Rows are divided by their largest component first, so the length neither
+    overflows nor underflows.
+    """
+    largest = np.abs(vectors).max(axis=1, keepdims=True)
+    scaled = np.divide(vectors, largest, out=np.zeros_like(vectors), where=largest > 0)
+    length = np.linalg.norm(scaled, axis=1, keepdims=True)
+    return np.divide(scaled, length, out=np.zeros_like(scaled), where=length > 0)
 
 
 def read_asc(path, *, field="mesh"):

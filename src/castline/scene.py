@@ -7,16 +7,18 @@ Caps keep every render finite and bounded in time and memory (each error
 message states its cap):
 
 * coordinates (camera vectors, world-space vertices, primitive sizes, pinhole
-  ``far``) within ``meshes.MAX_COORDINATE`` = 1e12 and pinhole ``near >=
-  1e-12``: float32 (Embree) and the rasterizer's products of two coordinates
-  stay far from overflow;
+  ``far``, the composed object transform and its inverse) within
+  ``meshes.MAX_COORDINATE`` = 1e12, primitive sizes and pinhole ``near`` at
+  least 1e-12: float32 (Embree) and the products of two coordinates stay far
+  from overflow;
 * pinhole ``far / near <= 1e6``: one step of the 31-bit int z-buffer at the far
   plane is ``far * (far / near) / MAXINT``, at most ``far / 2000``;
 * ``fov`` in [0.01, 179] degrees: ``1 / tan(fov / 2)`` stays within [0.009, 11459];
 * image sides <= 32768 pixels, ``spp <= 4096`` (a 64 x 64 grid) and
   ``width * height * spp <= 2**26`` samples (about 160 bytes per sample with
   pipeline ``"both"``: 11 GB at the cap), checked before anything is allocated;
-* ``threads <= 1024``; colours within [0, 1e6] (sums over lights stay finite in float32);
+* ``threads <= 1024``; colours within [0, 1e12]: background and wire colours
+  go into the float32 image as they are, and products of two colours stay finite;
 * primitive resolution: ``subdivisions`` 0..8 (20 * 4**8 = 1.3 M triangles),
   ``sections`` 3..65536, ``segments`` 1..1024 (2 M triangles).
 """
@@ -30,8 +32,8 @@ import numpy as np
 
 from castline import camera as cam
 from castline.errors import SceneError
-from castline.meshes import (MAX_COORDINATE, PRIMITIVE_LIMITS, PRIMITIVE_PARAMETERS, Mesh, make_primitive,
-                             read_mesh_file)
+from castline.meshes import (MAX_COORDINATE, MIN_SIZE, PRIMITIVE_LIMITS, PRIMITIVE_PARAMETERS, Mesh,
+                             make_primitive, read_mesh_file, unit_rows)
 from castline.sampling import SamplePattern, make_pattern
 
 PIPELINES = ("raycast", "scanline", "both")
@@ -41,7 +43,7 @@ MAX_IMAGE_SIZE = 32768
 MAX_SPP = 4096
 MAX_SAMPLES = 2**26
 MAX_THREADS = 1024
-MAX_COLOR = 1e6
+MAX_COLOR = 1e12
 MIN_NEAR = 1e-12
 MAX_FAR_OVER_NEAR = 1e6
 FOV_RANGE = (0.01, 179.0)
@@ -113,9 +115,7 @@ class SceneObject:
             matrix = self.world_from_model.matrix[:3, :3]
         else:
             matrix = self.world_from_model.normal_matrix()
-        n = self.mesh.normals @ matrix.T
-        length = np.linalg.norm(n, axis=1, keepdims=True)
-        return np.divide(n, length, out=np.zeros_like(n), where=length > 0)
+        return unit_rows(self.mesh.normals @ matrix.T)
 
 
 @dataclass(frozen=True)
@@ -469,12 +469,10 @@ def _read_lights(root, camera):
             ambient = color
         else:
             direction = t.get("direction", "vec3")
-            largest = np.abs(direction).max()
-            if largest == 0.0:
+            if not direction.any():
                 t.fail("direction", "must not be the zero vector")
             space = t.get("space", "str", "image", choices=("image", "world"))
-            direction = direction / largest  # first, so the length neither overflows nor underflows
-            direction = direction / np.linalg.norm(direction)
+            direction = unit_rows(direction[None])[0]
             if space == "image":  # the course lights in image space: rotate into the world
                 direction = world_from_image.apply_vectors(direction[None])[0]
             lights.append(DirectionalLight(direction, color, space))
@@ -540,8 +538,10 @@ def _read_transform(t, key, entries):
             e.fail(op, "unknown transform (use scale, rotate_x, rotate_y, rotate_z, translate or matrix)")
     with np.errstate(over="ignore", invalid="ignore"):
         transform = cam.compose_stack(stack)
-    if not (np.isfinite(transform.matrix).all() and np.isfinite(transform.inverse).all()):
-        t.fail(key, "the composed transform or its inverse is not finite in float64 (scales overflow or underflow)")
+        largest = max(np.abs(transform.matrix).max(), np.abs(transform.inverse).max())
+    if not largest <= MAX_COORDINATE:  # also catches inf and nan
+        t.fail(key, f"the composed transform or its inverse has an entry of {largest:g}, beyond +-{MAX_COORDINATE:g} "
+                    f"(overall scales must stay within 1e-12..1e12)")
     return transform
 
 
@@ -602,6 +602,6 @@ def _primitive_parameter(t, key, default):
         return value
     t.used.add(key)
     value = t.vector(key, t.data[key], len(default)) if isinstance(default, list) else t.get(key, "number")
-    if not ((np.asarray(value) > 0) & (np.asarray(value) <= MAX_COORDINATE)).all():
-        t.fail(key, f"must be positive and at most {MAX_COORDINATE:g}, got {np.asarray(value).tolist()}")
+    if not ((np.asarray(value) >= MIN_SIZE) & (np.asarray(value) <= MAX_COORDINATE)).all():
+        t.fail(key, f"must be in [{MIN_SIZE:g}, {MAX_COORDINATE:g}], got {np.asarray(value).tolist()}")
     return value.tolist() if isinstance(value, np.ndarray) else value
