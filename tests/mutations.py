@@ -5,6 +5,7 @@
     python tests/mutations.py --check     # only check that every pattern still matches exactly once
     python tests/mutations.py --only NAME [--only NAME ...]
     python tests/mutations.py --killer-only   # run only each mutation's expected killer (no baseline)
+    python tests/mutations.py --only NAME --select tests/test_x.py::test_y   # does this test kill it?
 
 For each mutation the repository's ``src/`` and ``tests/`` (plus ``pyproject.toml``
 and ``scenes/``) are copied with their modification times, so numba's on-disk
@@ -144,6 +145,11 @@ MUTATIONS = [
              "            l2 = min(max(e2 / area, 0.0), 1.0)",
          killer="tests/test_raster.py::test_08_perspective_correct_barycentrics_are_the_ray_plane_intersection",
          why="the rasterizer's barycentrics are perspective-correct (weights l_i / w_i)"),
+    dict(name="plan-misreports-screen-weights", file="plan.py",
+         old='Stage("screen-linear weights", render.interpolation == "screen",',
+         new='Stage("screen-linear weights", render.interpolation != "screen",',
+         killer="tests/test_cli_plan.py::test_06_the_render_runs_exactly_the_stages_the_plan_runs",
+         why="castline plan says which stages a render runs; a stage it leaves out is not called"),
 ]
 
 REPO = Path(__file__).resolve().parents[1]
@@ -237,6 +243,8 @@ def main(argv=None):
     parser.add_argument("--keep", action="store_true", help="keep the copies (printed) for inspection")
     parser.add_argument("--killer-only", action="store_true",
                         help="run only each mutation's expected killer (quick check while writing a test)")
+    parser.add_argument("--select", action="append", metavar="NODE",
+                        help="run only these tests (pytest node ids, repeatable) instead of the suite")
     args = parser.parse_args(argv)
 
     names = [m["name"] for m in MUTATIONS]
@@ -273,7 +281,7 @@ def main(argv=None):
         baseline = work / "baseline"
         copy_tree(snapshot, baseline)
         probe(baseline)
-        if not args.no_baseline and not args.killer_only:
+        if not (args.no_baseline or args.killer_only or args.select):
             passed, reason, seconds = run_suite(baseline)
             print(f"baseline (unmutated): {'passes' if passed else 'FAILS: ' + reason} ({seconds:.0f} s)", flush=True)
             if not passed:
@@ -285,9 +293,11 @@ def main(argv=None):
             root = work / m["name"]
             copy_tree(snapshot, root)
             apply(root, m)
-            passed, failing, seconds = run_suite(root, [m["killer"]] if args.killer_only else [])
+            selection = args.select or ([m["killer"]] if args.killer_only else [])
+            passed, failing, seconds = run_suite(root, selection)
             confirmed = ""
-            if passed is False and not failing.startswith("timeout") and not failing.startswith(m["killer"]):
+            if (passed is False and not args.select and not failing.startswith("timeout")
+                    and not failing.startswith(m["killer"])):
                 alone, reason, _ = run_suite(root, [m["killer"]])
                 confirmed = {False: " (expected killer also fails)", True: f" (expected killer {m['killer']} PASSES)",
                              None: f" (expected killer cannot run: {reason})"}[alone]

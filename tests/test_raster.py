@@ -82,9 +82,10 @@ def lattice_triangles(origin, unit, u, v, cells):
 
 
 def lattice_coordinates(origin, unit, u, v, points):
-    """Exact lattice coordinates (A, B, D): point = origin + unit (A u + B v) / D, in integers.
+    """Exact lattice coordinates: point = origin + unit (A u + B v) / D with integers A, B, D > 0.
 
-    Every coordinate here is a multiple of 1/4 pixel, so scaling by 4 makes the arithmetic exact.
+    Every coordinate here is a multiple of 1/4 pixel, so scaling by 4 makes the arithmetic exact.  Also
+    returns the screen gradients (dA/dx, dA/dy), (dB/dx, dB/dy).
     """
     o = np.round(np.asarray(origin) * 4).astype(np.int64)
     uu, vv = (np.round(np.asarray(w) * unit * 4).astype(np.int64) for w in (u, v))
@@ -93,7 +94,18 @@ def lattice_coordinates(origin, unit, u, v, points):
     d = uu[0] * vv[1] - uu[1] * vv[0]
     a = q[..., 0] * vv[1] - q[..., 1] * vv[0]
     b = uu[0] * q[..., 1] - uu[1] * q[..., 0]
-    return (a, b, d) if d > 0 else (-a, -b, -d)
+    sign = 1 if d > 0 else -1
+    return sign * a, sign * b, sign * d, (sign * vv[1], -sign * vv[0]), (-sign * uu[1], sign * uu[0])
+
+
+def nudged_positive(value, gradient):
+    """value(p + (e, e^2)) > 0 for an infinitesimal e > 0, where value is affine with that gradient.
+
+    The top-left rule is this nudge: a sample exactly on an edge belongs to the side that a point moved
+    right (or, on a horizontal edge, down: screen y points down) falls in.
+    """
+    gx, gy = gradient
+    return (value > 0) | ((value == 0) & ((gx > 0) | ((gx == 0) & (gy > 0))))
 
 
 LATTICES = {
@@ -126,14 +138,20 @@ def test_01_lattice_edges_through_samples_cover_each_interior_sample_exactly_onc
                (4, "integer"): [(-0.25, -0.25), (0.25, -0.25), (-0.25, 0.25), (0.25, 0.25)],
                (4, "half"): [(0.25, 0.25), (0.75, 0.25), (0.25, 0.75), (0.75, 0.75)]}[spp, pixel_center]
     points = np.stack([np.stack([i + dx, j + dy], axis=-1) for dx, dy in offsets])
-    a, b, d = lattice_coordinates(origin, unit, u, v, points)
+    a, b, d, grad_a, grad_b = lattice_coordinates(origin, unit, u, v, points)
     interior = (a > 0) & (a < cells * d) & (b > 0) & (b < cells * d)
     outside = (a < 0) | (a > cells * d) | (b < 0) | (b > cells * d)
     on_lines = interior & ((a % d == 0) | (b % d == 0))  # on an inner lattice edge or corner
-    assert on_lines.sum() >= 30 and interior.sum() > 200  # the layout does put samples on shared edges
+    boundary = ~interior & ~outside
+    assert on_lines.sum() >= 30 and interior.sum() > 200 and boundary.sum() >= 8  # samples on edges
     np.testing.assert_array_equal(counts[interior], 1)
     np.testing.assert_array_equal(counts[outside], 0)
-    assert counts.max() == 1  # the outer boundary: each sample at most once (top-left edges in)
+    # The outer boundary (corners included): in exactly when the nudged sample is inside the union.
+    neg = lambda g: (-g[0], -g[1])
+    nudged_in = (nudged_positive(a, grad_a) & nudged_positive(cells * d - a, neg(grad_a))
+                 & nudged_positive(b, grad_b) & nudged_positive(cells * d - b, neg(grad_b)))
+    np.testing.assert_array_equal(counts, nudged_in.astype(counts.dtype))
+    assert 0 < nudged_in[boundary].sum() < boundary.sum()  # some boundary samples in, some out
 
 
 def test_02_edges_through_sample_positions_follow_the_top_left_rule():
