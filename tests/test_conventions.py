@@ -555,3 +555,30 @@ def test_09_triangles_a_billion_pixels_wide_cover_what_their_edges_say(tmp_path,
     assert s.hit.all() and np.isfinite(s.bary).all()
     assert s.bary.min() > -1e-9 and s.bary.max() < 1 + 1e-9
     np.testing.assert_array_equal(s.prim_id.reshape(side.shape)[clear], np.where(side > 0, 0, 1)[clear])
+
+
+# ---------------------------------------------------------------------------------------------------
+# Depth right below MAXINT (the pinhole far plane)
+
+
+@pytest.mark.parametrize("depth", [
+    "int",
+    pytest.param("float", marks=pytest.mark.xfail(strict=True, reason=(
+        "float depth: the ray caster keeps a hit when its float64 screen z is below MAXINT and stores "
+        "float32(z), which rounds up to 2**31 (the miss value) within 64 units of MAXINT; the rasterizer "
+        "compares float32(z) with the float32(MAXINT) buffer and drops the same surface"))),
+])
+def test_10_a_surface_just_before_the_far_plane_is_seen_by_both_pipelines_or_neither(tmp_path, depth):
+    """A wall at z_screen = MAXINT - 21.5 (z_ndc = 1 - 1e-8) filling the view of a pinhole camera."""
+    near, far = 1.0, 9.0
+    cam, hand = camera_block(projection="pinhole", near=near, far=far, depth=depth, width=32, height=24)
+    eps = 1e-8  # z_ndc = f (Z - n) / (Z (f - n)) = 1 - eps
+    z = far * near / (far - (1 - eps) * (far - near))
+    corners = hand.world_at(np.array([-100.0, 300.0, -100.0]), np.array([-100.0, -100.0, 300.0]), np.full(3, z))
+    assert MAXINT - 64 < hand.screen(corners)[:, 2].min() < MAXINT - 1  # in float32's last step below 2**31
+    write_asc(tmp_path / "edge.asc", corners[None])
+    scene = load(tmp_path, cam + EDGE.replace('pattern = "gz6"', ""))
+    ray, ras = (render(scene, pipeline=p).samples for p in ("raycast", "scanline"))
+    np.testing.assert_array_equal(ray.hit, ras.hit)
+    for s in (ray, ras):  # "a sample is visible only below MAXINT": a hit never stores the miss value
+        assert (s.screen_z[s.hit].astype(np.float64) < MAXINT).all()
