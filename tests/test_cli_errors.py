@@ -242,7 +242,8 @@ def test_19_threads_are_capped(write_scene, capsys):
     ("cylinder", "sections", "100000", ["100000", "3..65536"]),
     ("cone", "sections", "2", ["2", "3..65536"]),
     ("plane", "segments", "2000", ["2000", "1..1024"]),
-    ("torus", "major_radius", "1e300", ["1e+300", "1e+12"]),
+    ("torus", "major_radius", "1e300", ["1e+300", "1e+10"]),
+    ("torus", "minor_radius", "5.5e11", ["550000000000.0", "1e+10"]),  # found by the fuzz: trimesh's int64 merge overflowed
 ])
 def test_20_primitive_parameters_are_capped(write_scene, capsys, primitive, key, value, words):
     path = write_scene(camera_toml() + BODY + f'[[objects]]\nprimitive = "{primitive}"\nmaterial = "m"\n'

@@ -178,3 +178,36 @@ def test_13_mesh_files_load_through_trimesh(write_scene, tmp_path, suffix):
     np.testing.assert_allclose(positions.min(axis=0), [0.5, -1.0, -1.5], atol=1e-6)
     np.testing.assert_allclose(positions.max(axis=0), [1.5, 1.0, 1.5], atol=1e-6)
     assert len(obj.mesh.faces) == 12
+
+
+def test_14_every_cap_accepts_its_boundary(write_scene):
+    # The caps reject only what lies beyond them: each value here sits exactly on one.
+    from castline import render
+
+    camera = camera_toml(width=1, height=1, fov=179.0, projection="pinhole", extra="near = 2e-5\nfar = 20.0")
+    path = write_scene(camera + '[render]\npattern = "jitter"\nspp = 4096\nseed = 9223372036854775807\n'
+                       "threads = 1024\nbackground = [1e12, 0, 0]\n" + BODY
+                       + "radius = 1e-12\ntransform = [{ scale = 1e12 }, { translate = [0, 0, 1e-12] }]\n")
+    scene = load_scene(path)
+    assert scene.render.pattern.count == 4096 and scene.render.threads == 1024
+    assert np.isfinite(scene.camera.screen_from_world.matrix).all()
+    assert np.isfinite(render(scene, pipeline="scanline").image).all()
+    assert load_scene(write_scene(camera_toml(fov=0.01) + BODY)).camera.width == 64
+
+
+@pytest.mark.parametrize("near, far", [(1e-13, 1e-8), (1.0, 1.01e6), (1e6, 1.1e12), (2.0, 2.0)])
+def test_15_pinhole_near_far_beyond_the_bounds(write_scene, near, far):
+    path = write_scene(camera_toml(projection="pinhole", extra=f"near = {near}\nfar = {far}") + BODY)
+    with pytest.raises(SceneError, match=r"camera\.near: need 1e-12 <= near < far <= 1e\+12 and far/near <= 1e\+06"):
+        load_scene(path)
+
+
+def test_16_overrides_give_the_same_scene_as_the_file(write_scene):
+    # --width/--height/--spp through with_overrides equal the same values written in the file.
+    base = load_scene(write_scene(camera_toml() + '[render]\npattern = "jitter"\nspp = 4\nseed = 3\n' + BODY))
+    direct = load_scene(write_scene(camera_toml(width=32, height=24) + '[render]\npattern = "jitter"\nspp = 9\n'
+                                    "seed = 3\n" + BODY, "direct.toml"))
+    over = base.with_overrides(width=32, height=24, spp=9)
+    np.testing.assert_array_equal(over.camera.screen_from_world.matrix, direct.camera.screen_from_world.matrix)
+    np.testing.assert_array_equal(over.render.pattern.offsets, direct.render.pattern.offsets)
+    assert over.render.pattern.name == "jitter" and over.render.seed == 3

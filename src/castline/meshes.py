@@ -18,8 +18,9 @@ MAX_COORDINATE = 1e12
 
 Products of two coordinates stay far inside float32, the precision of Embree's geometry.
 """
-MIN_SIZE = 1e-12
-"""Smallest primitive size (radius, extents, ...): trimesh's own normalisations divide by it."""
+MIN_SIZE, MAX_SIZE = 1e-12, 1e10
+"""Primitive sizes (radius, extents, ...): trimesh's normalisations divide by them, and it merges
+primitive vertices on an int64 grid of 1e-8 units, which overflows beyond 9.2e10."""
 
 # trimesh logs recoverable problems (a missing optional module, a fallback) with tracebacks through
 # logging; without a handler Python prints them on stderr.  castline reports problems as SceneErrors, so

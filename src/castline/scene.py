@@ -6,11 +6,11 @@ errors, so a typo never silently falls back to a default.
 Caps keep every render finite and bounded in time and memory (each error
 message states its cap):
 
-* coordinates (camera vectors, world-space vertices, primitive sizes, pinhole
-  ``far``, the composed object transform and its inverse) within
-  ``meshes.MAX_COORDINATE`` = 1e12, primitive sizes and pinhole ``near`` at
-  least 1e-12: float32 (Embree) and the products of two coordinates stay far
-  from overflow;
+* coordinates (camera vectors, world-space vertices, pinhole ``far``, the
+  composed object transform and its inverse) within ``meshes.MAX_COORDINATE``
+  = 1e12 and pinhole ``near >= 1e-12``: float32 (Embree) and the products of
+  two coordinates stay far from overflow; primitive sizes in [1e-12, 1e10]
+  (``meshes.MAX_SIZE``: trimesh's vertex merging overflows beyond 9.2e10);
 * pinhole ``far / near <= 1e6``: one step of the 31-bit int z-buffer at the far
   plane is ``far * (far / near) / MAXINT``, at most ``far / 2000``;
 * ``fov`` in [0.01, 179] degrees: ``1 / tan(fov / 2)`` stays within [0.009, 11459];
@@ -32,7 +32,7 @@ import numpy as np
 
 from castline import camera as cam
 from castline.errors import SceneError
-from castline.meshes import (MAX_COORDINATE, MIN_SIZE, PRIMITIVE_LIMITS, PRIMITIVE_PARAMETERS, Mesh,
+from castline.meshes import (MAX_COORDINATE, MAX_SIZE, MIN_SIZE, PRIMITIVE_LIMITS, PRIMITIVE_PARAMETERS, Mesh,
                              make_primitive, read_mesh_file, unit_rows)
 from castline.sampling import SamplePattern, make_pattern
 
@@ -593,7 +593,7 @@ def _read_objects(root, path, materials):
 
 
 def _primitive_parameter(t, key, default):
-    """A size (positive, within +-MAX_COORDINATE) or a resolution count (an integer within PRIMITIVE_LIMITS)."""
+    """A size (within [MIN_SIZE, MAX_SIZE]) or a resolution count (an integer within PRIMITIVE_LIMITS)."""
     if key in PRIMITIVE_LIMITS:
         value = t.get(key, "int")
         low, high = PRIMITIVE_LIMITS[key]
@@ -602,6 +602,6 @@ def _primitive_parameter(t, key, default):
         return value
     t.used.add(key)
     value = t.vector(key, t.data[key], len(default)) if isinstance(default, list) else t.get(key, "number")
-    if not ((np.asarray(value) >= MIN_SIZE) & (np.asarray(value) <= MAX_COORDINATE)).all():
-        t.fail(key, f"must be in [{MIN_SIZE:g}, {MAX_COORDINATE:g}], got {np.asarray(value).tolist()}")
+    if not ((np.asarray(value) >= MIN_SIZE) & (np.asarray(value) <= MAX_SIZE)).all():
+        t.fail(key, f"must be in [{MIN_SIZE:g}, {MAX_SIZE:g}], got {np.asarray(value).tolist()}")
     return value.tolist() if isinstance(value, np.ndarray) else value
