@@ -245,7 +245,10 @@ def main(argv=None):
                         help="run only each mutation's expected killer (quick check while writing a test)")
     parser.add_argument("--select", action="append", metavar="NODE",
                         help="run only these tests (pytest node ids, repeatable) instead of the suite")
+    parser.add_argument("--deselect", action="append", metavar="NODE", default=[],
+                        help="leave out a test that fails without any mutation (owned elsewhere; say so)")
     args = parser.parse_args(argv)
+    deselect = [f"--deselect={node}" for node in args.deselect]
 
     names = [m["name"] for m in MUTATIONS]
     duplicates = {n for n in names if names.count(n) > 1}
@@ -282,7 +285,7 @@ def main(argv=None):
         copy_tree(snapshot, baseline)
         probe(baseline)
         if not (args.no_baseline or args.killer_only or args.select):
-            passed, reason, seconds = run_suite(baseline)
+            passed, reason, seconds = run_suite(baseline, deselect)
             print(f"baseline (unmutated): {'passes' if passed else 'FAILS: ' + reason} ({seconds:.0f} s)", flush=True)
             if not passed:
                 print("the unmutated suite must pass first", file=sys.stderr)
@@ -294,7 +297,7 @@ def main(argv=None):
             copy_tree(snapshot, root)
             apply(root, m)
             selection = args.select or ([m["killer"]] if args.killer_only else [])
-            passed, failing, seconds = run_suite(root, selection)
+            passed, failing, seconds = run_suite(root, selection + deselect)
             confirmed = ""
             if (passed is False and not args.select and not failing.startswith("timeout")
                     and not failing.startswith(m["killer"])):
