@@ -189,7 +189,8 @@ class Scene:
             try:
                 pattern = make_pattern("grid" if name == "centre" and spp > 1 else name, spp, seed=render.seed)
             except ValueError as error:
-                raise SceneError(self.source, "--spp", f"{error} (the scene's pattern is {name!r})") from None
+                raise SceneError(self.source, "--spp",
+                                 f"{error} (the flag stands for render.spp; the scene's pattern is {name!r})") from None
             render = replace(render, pattern=pattern)
         for flag, value, choices in (("pipeline", pipeline, PIPELINES), ("raster", raster, RASTERS),
                                      ("wireframe", wireframe, WIREFRAMES)):
