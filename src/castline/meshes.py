@@ -157,7 +157,8 @@ def from_trimesh(mesh, *, source, field, smooth=True):
     flat = checked_mesh(mesh.vertices, mesh.faces, None, uvs, source=source, field=field)
     if not smooth:
         return flat
-    # Normals only from checked positions: trimesh's arithmetic on non-finite ones warns.
+    # Normals only once positions and face indices are checked: trimesh warns on non-finite
+    # positions and raises IndexError on indices beyond the vertices.
     return checked_mesh(flat.positions, flat.faces, mesh.vertex_normals, flat.uvs, source=source, field=field)
 
 

@@ -195,7 +195,7 @@ class Scene:
         for flag, value, choices in (("pipeline", pipeline, PIPELINES), ("raster", raster, RASTERS),
                                      ("wireframe", wireframe, WIREFRAMES)):
             if value is not None:
-                _check(None if value in choices else _choice_problem(value, choices), self.source, f"--{flag}")
+                _check(_choice_problem(value, choices), self.source, f"--{flag}")
                 render = replace(render, **{flag: value})
         _check(_samples_problem(camera, render.pattern), self.source, "--width x --height x --spp")
         return Scene(self.source, camera, settings, render, self.lights, self.ambient,
@@ -209,7 +209,8 @@ def _check(problem, source, field):
 
 
 def _choice_problem(value, choices):
-    return f"{value!r} is not one of {', '.join(map(repr, choices))}"
+    """None when ``value`` is one of ``choices``, else what is wrong."""
+    return None if value in choices else f"{value!r} is not one of {', '.join(map(repr, choices))}"
 
 
 def _count_problem(value, cap, unit):
@@ -278,8 +279,8 @@ class _Table:
         if kind == "str":
             if not isinstance(value, str):
                 self.fail(key, f"expected a string, got {value!r}")
-            if choices and value not in choices:
-                self.fail(key, f"{value!r} is not one of {', '.join(map(repr, choices))}")
+            if choices:
+                _check(_choice_problem(value, choices), self.source, self.where(key))
             return value
         if kind == "vec3":
             return self.vector(key, value, 3)
@@ -377,7 +378,7 @@ def _read_camera(t):
         _check(_vector_problem(s[key]), t.source, t.where(key))
     low, high = FOV_RANGE
     if not low <= s["fov"] <= high:
-        t.fail("fov", f"must be in [{low}, {high}] degrees (1/tan(fov/2) stays usable), got {s['fov']}")
+        t.fail("fov", f"must be in [{low}, {high}] degrees (1/tan(fov/2) stays within [0.009, 11459]), got {s['fov']}")
     for key in ("width", "height"):
         _check(_size_problem(s[key]), t.source, t.where(key))
     if s["projection"] == "pinhole":
@@ -547,10 +548,9 @@ def _read_transform(t, key, entries):
 
 
 def _check_world_positions(t, obj):
-    """World-space vertices within +-MAX_COORDINATE (the composed transform is finite)."""
-    with np.errstate(over="ignore", invalid="ignore"):
-        positions = obj.world_positions()
-    outside = ~(np.abs(positions) <= MAX_COORDINATE).all(axis=1)
+    """World-space vertices within +-MAX_COORDINATE (finite: vertices and transform are bounded)."""
+    positions = obj.world_positions()
+    outside = (np.abs(positions) > MAX_COORDINATE).any(axis=1)
     if outside.any():
         index = int(np.flatnonzero(outside)[0])
         t.fail("transform", f"vertex {index} lands at {positions[index].tolist()} in world space, "
