@@ -1,7 +1,7 @@
 """CLI crashes found by review and by the fuzz test: each ends in one error line naming file, field and value.
 
 Each test failed before its fix (a traceback, a wrong field, a silent render or a hang); the
-garbage-mesh matrix of test_06 and the grid/centre cases of test_16 also guard what already worked.
+garbage-mesh matrix and the grid/centre cases of the --spp pattern test also guard what already worked.
 """
 
 import importlib
@@ -123,7 +123,7 @@ def test_06_garbage_mesh_files_are_one_line_errors(write_scene, tmp_path, capsys
     assert f"bad{suffix}" in err and "objects[0].mesh" in err
 
 
-def test_06b_face_index_beyond_the_vertices(write_scene, tmp_path, capsys):
+def test_07_face_index_beyond_the_vertices(write_scene, tmp_path, capsys):
     # Found by the fuzz (a byte flipped in a binary PLY): trimesh's vertex normals raised IndexError.
     (tmp_path / "bad.ply").write_text("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
                                       "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"
@@ -133,7 +133,8 @@ def test_06b_face_index_beyond_the_vertices(write_scene, tmp_path, capsys):
     assert "bad.ply" in err and "objects[0].mesh" in err and "face index 99" in err
 
 
-def test_07_trimesh_log_records_do_not_reach_the_terminal():
+@pytest.mark.slow
+def test_08_trimesh_log_records_do_not_reach_the_terminal():
     # Without scipy (a fresh install before it was a dependency) trimesh logged a traceback per mesh.
     code = ("import sys; sys.modules['scipy'] = None; from castline.cli import main; "
             f"sys.exit(main(['plan', {str(ROOT / 'scenes' / 'default.toml')!r}]))")
@@ -142,21 +143,21 @@ def test_07_trimesh_log_records_do_not_reach_the_terminal():
 
 
 @pytest.mark.parametrize("seed", [-1, 2**63])
-def test_08_seed_is_checked_under_render_seed(write_scene, capsys, seed):
+def test_09_seed_is_checked_under_render_seed(write_scene, capsys, seed):
     path = write_scene(camera_toml() + f'[render]\npattern = "jitter"\nspp = 4\nseed = {seed}\n' + SPHERE)
     err = render_error(capsys, path)
     assert str(path) in err and "render.seed" in err and str(seed) in err
 
 
 @pytest.mark.parametrize("flag", ["--width", "--height"])
-def test_09_width_and_height_flags_are_capped_like_the_file(write_scene, capsys, flag):
+def test_10_width_and_height_flags_are_capped_like_the_file(write_scene, capsys, flag):
     path = write_scene(camera_toml() + SPHERE)
     err = cli_error(capsys, "render", path, "--no-progress", "--width", 2, "--height", 2, flag, 40000,
                     "-o", path.with_suffix(".exr"))
     assert str(path) in err and flag in err and "40000" in err and "32768" in err
 
 
-def test_10_overrides_are_validated_not_ignored(write_scene):
+def test_11_overrides_are_validated_not_ignored(write_scene):
     from castline import SceneError, load_scene
 
     scene = load_scene(write_scene(camera_toml() + SPHERE))
@@ -165,25 +166,25 @@ def test_10_overrides_are_validated_not_ignored(write_scene):
             scene.with_overrides(**{flag: value})
 
 
-def test_11_transform_overflow_is_rejected(write_scene, capsys):
+def test_12_transform_overflow_is_rejected(write_scene, capsys):
     path = write_scene(camera_toml() + SPHERE + "transform = [{ scale = 1e300 }, { scale = 1e300 }]\n")
     err = render_error(capsys, path)
     assert str(path) in err and "objects[0].transform" in err and "inf" in err and "1e+12" in err
 
 
-def test_12_world_positions_beyond_the_coordinate_bound_are_rejected(write_scene, capsys):
+def test_13_world_positions_beyond_the_coordinate_bound_are_rejected(write_scene, capsys):
     path = write_scene(camera_toml() + SPHERE + "transform = [{ translate = [1e200, 0, 0] }]\n")
     err = render_error(capsys, path)
     assert "objects[0].transform" in err and "1e+200" in err and "1e+12" in err
 
 
-def test_13_camera_whose_view_vector_overflows_is_rejected(write_scene, capsys):
+def test_14_camera_whose_view_vector_overflows_is_rejected(write_scene, capsys):
     path = write_scene(camera_toml(position="[1e308, 0, 0]", look_at="[-1e308, 0, 0]") + SPHERE)
     err = render_error(capsys, path)
     assert str(path) in err and "camera.position" in err and "1e+308" in err
 
 
-def test_14_projective_matrix_rows_are_rejected(write_scene, capsys):
+def test_15_projective_matrix_rows_are_rejected(write_scene, capsys):
     matrix = "[[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0.5, 1]]"
     path = write_scene(camera_toml() + SPHERE + f"transform = [{{ scale = 2 }}, {{ matrix = {matrix} }}]\n")
     err = render_error(capsys, path)
@@ -193,14 +194,14 @@ def test_14_projective_matrix_rows_are_rejected(write_scene, capsys):
 GZ6_SCENE = ROOT / "scenes" / "gzrender-asc.toml"
 
 
-def test_15_spp_flag_on_a_gz6_scene_needs_6(tmp_path, capsys):
+def test_16_spp_flag_on_a_gz6_scene_needs_6(tmp_path, capsys):
     err = render_error(capsys, GZ6_SCENE, "--spp", 4, out=tmp_path / "x.exr")
     assert str(GZ6_SCENE) in err and "--spp" in err and "gz6" in err and "spp = 4" in err
 
 
 @pytest.mark.parametrize("pattern, spp, expected", [("gz6", 6, "gz6"), ("jitter", 9, "jitter"), ("grid", 16, "grid"),
                                                     ("centre", 4, "grid"), ("centre", 1, "centre")])
-def test_16_spp_flag_keeps_a_compatible_pattern(write_scene, pattern, spp, expected):
+def test_17_spp_flag_keeps_a_compatible_pattern(write_scene, pattern, spp, expected):
     from castline import load_scene
     from castline.sampling import make_pattern
 
@@ -210,7 +211,7 @@ def test_16_spp_flag_keeps_a_compatible_pattern(write_scene, pattern, spp, expec
     assert got.name == expected and (got.offsets == want.offsets).all() and (got.weights == want.weights).all()
 
 
-def test_17_spp_is_capped(write_scene, capsys):
+def test_18_spp_is_capped(write_scene, capsys):
     path = write_scene(camera_toml(width=1, height=1) + "[render]\nspp = 1000000\n" + SPHERE)
     err = cli_error(capsys, "plan", path)
     assert str(path) in err and "render.spp" in err and "1000000" in err and "4096" in err
@@ -221,7 +222,7 @@ def test_17_spp_is_capped(write_scene, capsys):
     assert "--spp" in err and "1000000" in err and "4096" in err
 
 
-def test_18_samples_per_frame_are_capped_before_allocating(write_scene, capsys):
+def test_19_samples_per_frame_are_capped_before_allocating(write_scene, capsys):
     path = write_scene(camera_toml(width=16384, height=16384) + SPHERE)
     err = cli_error(capsys, "plan", path)
     assert "camera.width x camera.height x render.spp" in err and "268435456" in err and "67108864" in err
@@ -230,7 +231,7 @@ def test_18_samples_per_frame_are_capped_before_allocating(write_scene, capsys):
     assert "--width x --height x --spp" in err and "8192 x 64 x 4096" in err
 
 
-def test_19_threads_are_capped(write_scene, capsys):
+def test_20_threads_are_capped(write_scene, capsys):
     path = write_scene(camera_toml() + "[render]\nthreads = 100000\n" + SPHERE)
     err = cli_error(capsys, "plan", path)
     assert "render.threads" in err and "100000" in err and "1024" in err
@@ -245,7 +246,7 @@ def test_19_threads_are_capped(write_scene, capsys):
     ("torus", "major_radius", "1e300", ["1e+300", "1e+10"]),
     ("torus", "minor_radius", "5.5e11", ["550000000000.0", "1e+10"]),  # found by the fuzz: trimesh's int64 merge overflowed
 ])
-def test_20_primitive_parameters_are_capped(write_scene, capsys, primitive, key, value, words):
+def test_21_primitive_parameters_are_capped(write_scene, capsys, primitive, key, value, words):
     path = write_scene(camera_toml() + BODY + f'[[objects]]\nprimitive = "{primitive}"\nmaterial = "m"\n'
                        f"{key} = {value}\n")
     err = cli_error(capsys, "plan", path)
@@ -254,13 +255,13 @@ def test_20_primitive_parameters_are_capped(write_scene, capsys, primitive, key,
 
 @pytest.mark.parametrize("text, field", [("fov = 1" + "0" * 400, "camera.fov"), ("fov = 1e-300", "camera.fov")],
                          ids=["400-digit-int", "1e-300"])
-def test_21_numbers_beyond_float64_or_useless_fov(write_scene, capsys, text, field):
+def test_22_numbers_beyond_float64_or_useless_fov(write_scene, capsys, text, field):
     path = write_scene(camera_toml().replace("fov = 40.0", text) + SPHERE)
     err = cli_error(capsys, "plan", path)
     assert field in err
 
 
-def test_22_light_direction_with_huge_components_is_normalised_without_overflow(write_scene, capsys):
+def test_23_light_direction_with_huge_components_is_normalised_without_overflow(write_scene, capsys):
     from castline import load_scene
 
     path = write_scene(camera_toml() + SPHERE.replace("direction = [0, 0, -1]", "direction = [1e308, 1e308, 0]"))
@@ -268,14 +269,14 @@ def test_22_light_direction_with_huge_components_is_normalised_without_overflow(
     assert abs(direction[0] - 2**-0.5) < 1e-12 and abs(direction[1] - 2**-0.5) < 1e-12
 
 
-def test_22b_primitive_sizes_below_1e_12_are_rejected(write_scene, capsys):
+def test_24_primitive_sizes_below_1e_12_are_rejected(write_scene, capsys):
     # Found by the fuzz: trimesh's icosphere divides by a radius of 1e-300 (0/0).
     path = write_scene(camera_toml() + SPHERE + "radius = 1e-300\n")
     err = cli_error(capsys, "plan", path)
     assert "objects[0].radius" in err and "1e-300" in err and "1e-12" in err
 
 
-def test_22c_asc_normals_with_huge_components_are_normalised_without_overflow(write_scene, tmp_path):
+def test_25_asc_normals_with_huge_components_are_normalised_without_overflow(write_scene, tmp_path):
     # Found by the fuzz: a normal of (1e308, 1e308, 0) overflowed while being normalised.
     from castline import load_scene
 
@@ -285,7 +286,7 @@ def test_22c_asc_normals_with_huge_components_are_normalised_without_overflow(wr
     assert abs(normals[0, 0] - 2**-0.5) < 1e-12 and normals[2, 2] == -1.0
 
 
-def test_22d_tiny_overall_scale_is_rejected(write_scene, capsys):
+def test_26_tiny_overall_scale_is_rejected(write_scene, capsys):
     # A scale of 1e-200 made the normal matrix 1e200 and the world normals overflow while shading.
     path = write_scene(camera_toml() + SPHERE + "transform = [{ scale = 1e-200 }]\n")
     err = render_error(capsys, path)
@@ -293,7 +294,7 @@ def test_22d_tiny_overall_scale_is_rejected(write_scene, capsys):
 
 
 @pytest.mark.parametrize("key", ["background", "wire_color"])
-def test_23_colours_that_overflow_float32_are_rejected(write_scene, capsys, key):
+def test_27_colours_that_overflow_float32_are_rejected(write_scene, capsys, key):
     # The background and the wire colour reach the float32 image unshaded: 1e300 made it inf.
     path = write_scene(camera_toml() + f'[render]\nwireframe = "overlay"\n{key} = [1e300, 0, 0]\n' + SPHERE)
     err = render_error(capsys, path, "--pipeline", "scanline")
@@ -301,7 +302,7 @@ def test_23_colours_that_overflow_float32_are_rejected(write_scene, capsys, key)
 
 
 @pytest.mark.slow
-def test_24_default_render_prints_nothing_on_stderr(tmp_path):
+def test_28_default_render_prints_nothing_on_stderr(tmp_path):
     # From the repository root with the default scene, as the README says; stderr must be empty
     # (no traceback, no library warnings), both with scipy installed and without it.
     for block in ("", "sys.modules['scipy'] = None; "):
