@@ -11,7 +11,6 @@ Each test names the convention mistake it exists to catch; ``tests/mutations.py`
 applies those mistakes one at a time and checks that the suite fails.
 """
 
-import dataclasses
 import textwrap
 
 import numpy as np
@@ -150,10 +149,6 @@ def screen_bary(corners, p):
     l1 = cross(p - a, c - a) / area
     l2 = cross(b - a, p - a) / area
     return np.stack([1 - l1 - l2, l1, l2], axis=1)
-
-
-def pipeline_render(scene, pipeline):
-    return render(scene, pipeline=pipeline)
 
 
 # ---------------------------------------------------------------------------------------------------
