@@ -188,15 +188,18 @@ def test_03_closed_mesh_covers_each_sample_once_with_culling_and_twice_without(s
     np.testing.assert_array_equal(both, 2 * culled)
     # Which side went: every face drawn with culling faces the eye (cross(p1 - p0, p2 - p0) points
     # towards it), and the drawn faces are those the z-buffer picks without culling (the near side).
+    # The ray caster culls by the same rule: its hits on the closed sphere face the eye as well.
     for camera in ({}, OBLIQUE):
         closed = scene_with(scene_from, closed="true", **kwargs, **camera).with_overrides(raster=algorithm)
         hand = hand_camera(closed)
-        front = render(closed, pipeline="scanline").samples
         world = Prepared(closed).world
-        p = world.positions[world.faces[world.global_face(front.object_id[front.hit], front.prim_id[front.hit])]]
-        normal = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
-        assert front.hit.sum() > 500
-        assert (np.einsum("ij,ij->i", normal, hand.eye - p[:, 0]) > 0).all()
+        for pipeline in ("scanline", "raycast"):
+            front = render(closed, pipeline=pipeline).samples
+            p = world.positions[world.faces[world.global_face(front.object_id[front.hit], front.prim_id[front.hit])]]
+            normal = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+            assert front.hit.sum() > 500
+            assert (np.einsum("ij,ij->i", normal, hand.eye - p[:, 0]) > 0).all(), pipeline
+        front = render(closed, pipeline="scanline").samples
         nearest = render(scene_with(scene_from, closed="false", **kwargs, **camera).with_overrides(raster=algorithm),
                          pipeline="scanline").samples
         np.testing.assert_array_equal(front.prim_id, nearest.prim_id)
