@@ -244,7 +244,7 @@ def test_20_threads_are_capped(write_scene, capsys):
     ("cone", "sections", "2", ["2", "3..65536"]),
     ("plane", "segments", "2000", ["2000", "1..1024"]),
     ("torus", "major_radius", "1e300", ["1e+300", "1e+10"]),
-    ("torus", "minor_radius", "5.5e11", ["550000000000.0", "1e+10"]),  # found by the fuzz: trimesh's int64 merge overflowed
+    ("torus", "minor_radius", "5.5e11", ["550000000000.0", "1e+10"]),  # fuzz: trimesh's int64 merge overflowed
 ])
 def test_21_primitive_parameters_are_capped(write_scene, capsys, primitive, key, value, words):
     path = write_scene(camera_toml() + BODY + f'[[objects]]\nprimitive = "{primitive}"\nmaterial = "m"\n'

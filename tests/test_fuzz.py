@@ -2,9 +2,9 @@
 
 Each case copies one shipped scene (and its mesh files) into its own folder and applies one to
 three mutations: a dropped key, a value of the wrong type, an extreme or non-finite number, a
-number scaled by 1e-300..1e300, -1 or 0, a vector of the wrong length, an unknown key, a bad choice, a mesh file swapped for a truncated,
-garbage, empty or corrupted one (OBJ, PLY, STL, .asc), or the file itself truncated; some cases
-add CLI flags.  ``castline render`` then runs in-process at 24 x 18 (the file's own size is still
+number scaled by 1e-300..1e300, -1 or 0, a vector of the wrong length, an unknown key, a bad
+choice, a mesh file swapped for a truncated, garbage, empty or corrupted one (OBJ, PLY, STL,
+.asc), or the file itself truncated; some cases add CLI flags.  ``castline render`` then runs in-process at 24 x 18 (the file's own size is still
 validated when it loads) and must either exit 2 with exactly one ``castline: error:`` line, or
 exit 0 with nothing on stderr and finite EXR images.  Case ``k`` is seeded with ``fuzz-k``, so a
 failure's id reproduces it.
@@ -33,6 +33,8 @@ EXTREMES = [1e308, -1e308, 1e-300, -1e-300, 0, 0.0, -1, 10**30, -(10**30), 2**63
 FACTORS = [1e-300, 1e-12, 1e-6, 1e-3, 1e3, 1e6, 1e12, 1e300, -1, 0]
 WRONG_TYPES = ["text", "", True, [], {}, [1, 2], {"x": 1}, 7, 0.5]
 MESH_SUFFIXES = [".obj", ".ply", ".stl", ".asc"]
+FLAG_VALUES = {"--spp": [1, 4, 5, 6, 9, 0, -1, 10**6], "--pipeline": ["raycast", "scanline", "both"],
+               "--raster": ["scanline", "lee"], "--wireframe": ["overlay", "only"]}
 
 
 def toml_value(value):
@@ -176,8 +178,7 @@ def make_case(index, folder):
     flags = []
     if rng.random() < 0.3:
         flag = rng.choice(["--spp", "--pipeline", "--raster", "--wireframe"])
-        flags = [flag, str(rng.choice({"--spp": [1, 4, 5, 6, 9, 0, -1, 10**6], "--pipeline": ["raycast", "scanline", "both"],
-                                      "--raster": ["scanline", "lee"], "--wireframe": ["overlay", "only"]}[flag]))]
+        flags = [flag, str(rng.choice(FLAG_VALUES[flag]))]
     return path, flags, f"{source.name}: {'; '.join(done)} {' '.join(flags)}"
 
 
