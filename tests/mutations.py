@@ -229,8 +229,16 @@ def run_suite(root, extra=()):
     seconds = time.perf_counter() - start
     if done.returncode == 0:
         return True, "", seconds
+    output = done.stdout + done.stderr
+    if done.returncode == 3 and re.search(r"\b\d+ failed\b", output):
+        # A failing hypothesis test ends in INTERNALERROR here: the hypothesis plugin's report hook meets a
+        # DeprecationWarning, which filterwarnings = "error" raises.  Name the failure by a rerun without it.
+        again = subprocess.run(PYTEST + list(extra) + ["-p", "no:hypothesispytest"], cwd=root, env=environment(root),
+                               capture_output=True, text=True, timeout=TIMEOUT)
+        match = FAILED.search(again.stdout)
+        return False, (match.group(1) if match else "a test") + " (pytest INTERNALERROR in the hypothesis report)", seconds
     if done.returncode in (3, 4, 5):  # internal error, usage error (unknown test id), nothing collected
-        tail = (done.stdout + done.stderr).strip().splitlines()[-2:]
+        tail = output.strip().splitlines()[-2:]
         return None, f"pytest could not run (exit {done.returncode}): " + " | ".join(tail), seconds
     match = FAILED.search(done.stdout)
     if match:

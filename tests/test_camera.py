@@ -2,6 +2,8 @@
 
 import numpy as np
 import pytest
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
 
 from castline import camera as cam
 from castline.camera import MAXINT
@@ -195,3 +197,34 @@ def test_14_gz6_rays_pass_through_the_table_positions(scene_from, pixel_center):
     # The same through explicit positions (the path the tests and the CLI use for single rays).
     from_positions = trace_primary(world, scene.camera, want, shape)
     assert (from_positions.prim_id == samples.prim_id).mean() > 0.999  # rounding may flip an exact edge tie
+
+
+vector = st.tuples(*[st.floats(-20, 20, allow_nan=False)] * 3)
+
+
+@settings(max_examples=60, deadline=None)
+@given(vector, vector, vector, st.floats(10, 120), st.integers(8, 400), st.integers(8, 400),
+       st.sampled_from(["gz", "pinhole"]), st.floats(0.1, 2.0), st.floats(2.5, 50.0))
+def test_15_matrices_equal_the_hand_formulas_for_any_camera(position, look_at, up, fov, width, height,
+                                                          projection, near, far):
+    """Random (mostly oblique) cameras: X_sp X_pi X_iw maps points as CONVENTIONS.md's formulas do."""
+    from test_conventions import HandCamera
+
+    c, look, up = np.array(position), np.array(look_at), np.array(up)
+    view = look - c
+    assume(np.linalg.norm(view) > 1e-3 and np.linalg.norm(np.cross(up, view)) > 1e-3 * np.linalg.norm(up)
+           * np.linalg.norm(view) and np.linalg.norm(up) > 1e-3)
+    camera = cam.make_camera(c, look, up, fov, width, height, projection=projection, near=near, far=far)
+    hand = HandCamera(c, look, up, fov, width, height, projection, near, far)
+    # Points in front of the camera: image depth in [near + 0.1, 40], anywhere across a wide cone.
+    rng = np.random.default_rng(abs(hash((position, look_at, fov))) % 2**32)
+    depth = rng.uniform(near + 0.1, 40.0, 16)
+    sx, sy = rng.uniform(-width, 2 * width, 16), rng.uniform(-height, 2 * height, 16)
+    points = hand.world_at(sx, sy, depth)
+    got = camera.screen_from_world.apply_points(points)
+    want = hand.screen(points)
+    np.testing.assert_allclose(want[:, :2], np.stack([sx, sy], axis=1), rtol=0, atol=1e-9 * (width + height))
+    np.testing.assert_allclose(got[:, :2], want[:, :2], rtol=0, atol=1e-9 * (width + height))
+    np.testing.assert_allclose(got[:, 2], want[:, 2], rtol=1e-12, atol=1e-3)
+    np.testing.assert_allclose(camera.eye_world, hand.eye, atol=1e-9 * (1 + np.abs(hand.eye).max()))
+    np.testing.assert_allclose(camera.image_from_world.matrix[:3, :3], hand.axes, atol=1e-12)
