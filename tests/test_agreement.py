@@ -247,3 +247,55 @@ def test_08_pipeline_both_on_a_phong_only_scene_writes_its_sheet(write_scene, tm
     assert cli.main(["render", str(path), "--pipeline", "both", "-o", str(tmp_path / "p.png"), "--no-progress"]) == 0
     assert (tmp_path / "p-sheet.png").is_file()
     assert "0 unexplained" in capsys.readouterr().out
+
+
+FLOOR_AND_BOX = LIT + """
+[[objects]]
+primitive = "plane"
+size = [40, 40]
+segments = 1
+material = "n"
+{box}
+"""
+BOX = """
+[[objects]]
+primitive = "box"
+extents = [1.5, 1.5, 1.5]
+material = "m"
+closed = true
+transform = [{ translate = [0.3, 0.75, 3] }, { rotate_y = 35 }]
+"""
+
+
+def test_09_no_cause_excuses_samples_far_from_every_edge(scene_from):
+    # A floor crossing the near plane (its corners lie behind the eye) and a box standing on it.
+    camera = camera_toml(position="[0.5, 1, -2]", look_at="[0, 0.4, 3]", width=64, height=48)
+    scene = scene_from(camera + FLOOR_AND_BOX.format(box=BOX), name="full.toml")
+    floor_only = scene_from(camera + FLOOR_AND_BOX.format(box=""), name="floor.toml")
+    prepared = Prepared(scene)
+    world, pattern = prepared.world, make_pattern("centre")
+    ray = render(scene, pipeline="raycast", prepared=prepared).samples
+    unexplained = CAUSES.index("unexplained")
+    face = world.global_face(ray.object_id, ray.prim_id).reshape(48, 64)
+    # Interior samples: the ray caster sees the same face (or nothing) at all 8 neighbours, so every
+    # edge is at least half a pixel away, far beyond what float32 or snapping can move.
+    padded = np.pad(face, 1, mode="edge")
+    interior = np.ones((48, 64), bool)
+    for dy in (0, 1, 2):
+        for dx in (0, 1, 2):
+            interior &= padded[dy:dy + 48, dx:dx + 64] == face
+    interior = interior.ravel()
+    face = face.ravel()
+
+    def check(index, ray_face, raster_face):
+        cause = classify_disagreements(prepared, scene.camera, pattern, index, ray_face, raster_face)
+        assert interior[index].mean() > 0.5 and (cause[interior[index]] == unexplained).all()
+
+    hit = np.flatnonzero(ray.hit)
+    check(hit, face[hit], np.full(len(hit), -1))                       # a rasterizer that draws nothing
+    behind = render(floor_only, pipeline="raycast").samples            # the floor behind the box
+    box = np.flatnonzero((ray.object_id == 1) & behind.hit)
+    assert len(box) > 50
+    check(box, face[box], world.global_face(behind.object_id[box], behind.prim_id[box]))  # z-test kept the farther
+    outside = np.flatnonzero(~ray.hit[:64 * 8])                         # misses above the horizon
+    check(outside, np.zeros(len(outside), np.int64), np.full(len(outside), -1))  # a ray "hit" off the triangle

@@ -558,10 +558,7 @@ def test_09_triangles_a_billion_pixels_wide_cover_what_their_edges_say(tmp_path,
 
 @pytest.mark.parametrize("depth", [
     "int",
-    pytest.param("float", marks=pytest.mark.xfail(strict=True, reason=(
-        "float depth: the ray caster keeps a hit when its float64 screen z is below MAXINT and stores "
-        "float32(z), which rounds up to 2**31 (the miss value) within 64 units of MAXINT; the rasterizer "
-        "compares float32(z) with the float32(MAXINT) buffer and drops the same surface"))),
+    "float",
 ])
 def test_10_a_surface_just_before_the_far_plane_is_seen_by_both_pipelines_or_neither(tmp_path, depth):
     """A wall at z_screen = MAXINT - 21.5 (z_ndc = 1 - 1e-8) filling the view of a pinhole camera."""

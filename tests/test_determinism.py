@@ -1,5 +1,8 @@
 """Determinism: every shipped scene, every pipeline, identical bytes with 1 and 2 threads in fresh processes.
 
+Identical bytes of the samples (ids, depth, barycentrics, world points), the
+image, and the PNG and EXR files written from it.
+
 Each run is a fresh interpreter (nothing cached in memory), with numba's pool
 and the ray caster's worker threads both set to 1 or both to 2.  The ray
 caster is given chunks small enough that every scene is split into several,
@@ -21,8 +24,11 @@ SCENES = Path(__file__).resolve().parents[1] / "scenes"
 RUN = """
 import dataclasses, hashlib, json, sys
 import numpy as np
+import tempfile
+from pathlib import Path
 import castline.raycast.trace as trace
 from castline import load_scene, render
+from castline.film import write_image
 
 threads = int(sys.argv[1])
 chunks, calls = trace.run_chunks, []
@@ -44,6 +50,10 @@ for path in sys.argv[2:]:
         h = hashlib.sha256()
         for array in (s.prim_id, s.object_id, s.screen_z, s.bary, s.world_position, r.image):
             h.update(np.ascontiguousarray(array).tobytes())
+        with tempfile.TemporaryDirectory() as folder:  # and the files a user gets
+            for suffix in (".png", ".exr"):
+                write_image(Path(folder) / f"image{suffix}", r.image)
+                h.update((Path(folder) / f"image{suffix}").read_bytes())
         out[f"{path}:{pipeline}-{raster}"] = h.hexdigest()
 assert calls and min(calls) > 4096, calls
 print(json.dumps(out))

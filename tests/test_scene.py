@@ -211,3 +211,21 @@ def test_16_overrides_give_the_same_scene_as_the_file(write_scene):
     np.testing.assert_array_equal(over.camera.screen_from_world.matrix, direct.camera.screen_from_world.matrix)
     np.testing.assert_array_equal(over.render.pattern.offsets, direct.render.pattern.offsets)
     assert over.render.pattern.name == "jitter" and over.render.seed == 3
+
+
+def test_matrix_transforms_are_judged_singular_by_condition_not_by_size(scene_from):
+    from castline.errors import SceneError
+
+    def scene(rows):
+        return scene_from(camera_toml() + f"""
+        [materials.m]
+        [[objects]]
+        primitive = "sphere"
+        material = "m"
+        transform = [{{ matrix = {rows} }}]
+        """)
+
+    tiny = scene("[[1e-5, 0, 0, 0], [0, 1e-5, 0, 0], [0, 0, 1e-5, 0], [0, 0, 0, 1]]")  # like scale = 1e-5
+    np.testing.assert_allclose(tiny.objects[0].world_from_model.matrix[:3, :3], 1e-5 * np.eye(3))
+    with pytest.raises(SceneError, match=r"objects\[0\]\.transform\[0\]\.matrix: matrix is singular"):
+        scene("[[1, 2, 3, 0], [2, 4, 6, 0], [0, 0, 1, 0], [0, 0, 0, 1]]")

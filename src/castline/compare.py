@@ -16,7 +16,9 @@ cause, the first that applies, each decided exactly rather than by a band:
     both triangles cover the sample in both senses and their depths there
     are equal in the z-buffer's resolution or within Embree's float32 error;
 ``unexplained``
-    everything else: a real disagreement, which a correct castline never shows.
+    everything else: a real disagreement, which a correct castline never
+    shows.  A pipeline that tested both triangles at the sample and kept the
+    farther one (beyond a depth tie) is always unexplained, whatever the edges say.
 """
 
 from dataclasses import dataclass, field
@@ -92,37 +94,42 @@ class Comparison:
                   f"max difference {self.max_difference:.4g}")
 
 
-def embree_error_pixels(world, camera, embree_origin, faces):
-    """Embree's float32 error bound for each face, in screen pixels and in screen z.
+def embree_error_pixels(world, camera, embree_origin, faces, screen_points):
+    """Embree's float32 error bound for a face at a screen point, in pixels and in screen z.
 
     Embree sees camera-relative float32 corners of size up to ``R = max |v -
-    origin|``; its decisions are exact to ``EMBREE_ROUNDOFFS * 2^-24 * R`` in
-    world units, which the screen Jacobian at the corners turns into pixels
-    (and screen-z units).
+    origin|``, so an edge or a hit distance of the face is exact to ``E =
+    EMBREE_ROUNDOFFS * 2^-24 * R`` world units; the screen Jacobian at the
+    face's point under the sample (always in front of the eye, also for faces
+    that cross the near plane) turns E into pixels and screen-z units.
 
     Parameters
     ----------
     faces : (m,) int64 global faces
+    screen_points : (m, 3) float64
+        Screen (x, y, z) on each face's plane; rows with a non-finite z get 0.
 
     Returns
     -------
     pixels, depth : (m,) float64
-        inf for faces with a corner behind the eye.
     """
     corners = world.positions[world.faces[faces]]                           # (m, 3, 3)
     reach = np.linalg.norm(corners - embree_origin, axis=2).max(axis=1)
     reach = np.maximum(reach, np.linalg.norm(camera.eye_world - embree_origin))
-    m = camera.screen_from_world.matrix
-    w = corners @ m[3, :3] + m[3, 3]                                          # (m, 3)
-    safe_w = np.where(w > 0, w, 1.0)
-    screen = (corners @ m[:3, :3].T + m[:3, 3]) / safe_w[..., None]          # (m, 3, 3)
-    # d(screen_r)/d(world) = (m_r - screen_r m_3) / w for rows r = x, y, z
-    jac = (m[None, None, :3, :3] - screen[..., None] * m[3, :3][None, None, None]) / safe_w[..., None, None]
-    px = np.linalg.norm(jac[:, :, :2, :], axis=(2, 3)).max(axis=1)
-    pz = np.linalg.norm(jac[:, :, 2, :], axis=2).max(axis=1)
-    world_error = EMBREE_ROUNDOFFS * FLOAT32_ROUNDOFF * reach
-    behind = ~(w > 0).all(axis=1)
-    return np.where(behind, np.inf, world_error * px), np.where(behind, np.inf, world_error * pz)
+    finite = np.isfinite(screen_points).all(axis=1)
+    points = camera.screen_from_world.inverted().apply_homogeneous(np.where(finite[:, None], screen_points, 0.0))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        p = points[:, :3] / points[:, 3:4]                                   # world point on the face
+        m = camera.screen_from_world.matrix
+        w = p @ m[3, :3] + m[3, 3]
+        screen = (p @ m[:3, :3].T + m[:3, 3]) / w[:, None]
+        # d(screen_r)/d(world) = (m_r - screen_r m_3) / w for rows r = x, y, z
+        jac = (m[None, :3, :3] - screen[:, :, None] * m[3, :3][None, None]) / w[:, None, None]
+    error = EMBREE_ROUNDOFFS * FLOAT32_ROUNDOFF * reach
+    pixels = np.where(finite, error * np.linalg.norm(jac[:, :2], axis=(1, 2)), 0.0)
+    depth = np.where(finite, error * np.linalg.norm(jac[:, 2], axis=1), 0.0)
+    bad = ~(np.isfinite(pixels) & np.isfinite(depth))
+    return np.where(bad, 0.0, pixels), np.where(bad, 0.0, depth)
 
 
 def edge_distance(world, camera, face, positions):
@@ -191,8 +198,10 @@ def classify_disagreements(prepared, camera, pattern, index, ray_face, raster_fa
                                      k_index[owner], col[owner], row[owner], inside_snapped, on_edge,
                                      inside_exact, gap, plane_z)
     m = len(index)
-    embree_origin = prepared.embree.origin
-    tol_px, tol_z = embree_error_pixels(world, camera, embree_origin, tris.face[tri])
+    offsets = pattern_offsets(pattern, camera.pixel_center)
+    points = np.stack([col[owner] + offsets[k_index[owner], 0], row[owner] + offsets[k_index[owner], 1],
+                       plane_z], axis=1)
+    tol_px, tol_z = embree_error_pixels(world, camera, prepared.embree.origin, tris.face[tri], points)
 
     def per_sample(values, s_side, reduce=np.logical_or, start=False):
         out = np.full(m, start, dtype=np.asarray(values).dtype)
@@ -206,16 +215,25 @@ def classify_disagreements(prepared, camera, pattern, index, ray_face, raster_fa
     snapping = (snapped[0] & ~exact[0]) | (exact[1] & ~snapped[1])
     near = np.zeros(m, bool)
     np.logical_or.at(near, owner, gap <= tol_px)
-    depth = [per_sample(np.where(inside_exact, plane_z, np.inf), s, np.minimum, np.inf) for s in (0, 1)]
+    # depth of each face at the sample (its plane; inf where it has no piece there) and its error
+    depth = [per_sample(np.where(np.isfinite(plane_z), plane_z, np.inf), s, np.minimum, np.inf) for s in (0, 1)]
     z_tol = [per_sample(tol_z, s, np.maximum, 0.0) for s in (0, 1)]
-    both = snapped[0] & snapped[1] & exact[0] & exact[1]  # both depths finite
-    gap_z = np.abs(np.where(both, depth[0], 0.0) - np.where(both, depth[1], 0.0))
-    same_z = np.floor(depth[0]) == np.floor(depth[1]) if camera.depth == "int" else depth[0] == depth[1]
-    depth_tie = both & (same_z | (gap_z <= z_tol[0] + z_tol[1] + 1.0))
+    finite = np.isfinite(depth[0]) & np.isfinite(depth[1])
+    gap_z = np.abs(np.where(finite, depth[0], 0.0) - np.where(finite, depth[1], 0.0))
+    if camera.depth == "int":
+        same_z = np.floor(depth[0]) == np.floor(depth[1])
+    else:
+        same_z = depth[0].astype(np.float32) == depth[1].astype(np.float32)
+    tie = finite & (same_z | (gap_z <= z_tol[0] + z_tol[1] + 1.0))
+    both = snapped[0] & snapped[1] & exact[0] & exact[1]
+    depth_tie = both & tie
+    # The wrong surface in front is never explained: the z-buffer tested the ray caster's face
+    # (snapped coverage) and kept a farther one, or Embree saw the raster's face and kept a farther one.
+    nearer_missed = finite & ~tie & (((snapped[1] & (depth[1] < depth[0])) | (exact[0] & (depth[0] < depth[1]))))
     cause = np.full(m, CAUSES.index("unexplained"), np.int8)
     for name, mask in reversed((("fill rule", fill), ("snapping", snapping), ("float32", near),
                                 ("depth tie", depth_tie))):
-        cause[mask] = CAUSES.index(name)
+        cause[mask & ~nearer_missed] = CAUSES.index(name)
     return cause
 
 

@@ -69,7 +69,7 @@ def write_image(path, image):
     """Write an (h, w, 3) float image through OpenImageIO.
 
     PNG and PPM get 8 bits per channel (clamped, no gamma); EXR, HDR and TIFF
-    get linear floats.
+    get linear floats.  No time stamp is written, so files are reproducible.
     """
     import OpenImageIO as oiio
 
@@ -87,6 +87,7 @@ def write_image(path, image):
     if out is None:
         raise CastlineError(f"{path}: OpenImageIO cannot write this file: {oiio.geterror()}")
     spec = oiio.ImageSpec(image.shape[1], image.shape[0], image.shape[2], fmt)
+    spec.attribute("DateTime", "")  # no time stamp (EXR's capDate): the same image gives the same bytes
     if not out.open(str(path), spec) or not out.write_image(pixels):
         message = out.geterror()
         out.close()

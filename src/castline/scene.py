@@ -533,8 +533,10 @@ def _read_transform(t, key, entries):
             if (m[3] != [0.0, 0.0, 0.0, 1.0]).any():
                 e.fail(op, f"the last row must be [0, 0, 0, 1] (transforms are affine), got {m[3].tolist()}")
             _check(_vector_problem(m[:3].ravel()), t.source, e.where(op))
-            if abs(np.linalg.det(m)) < 1e-12:
-                e.fail(op, f"matrix is singular: {m.tolist()}")
+            with np.errstate(all="ignore"):
+                condition = np.linalg.cond(m[:3, :3])  # scale-free: diag(1e-5, 1e-5, 1e-5) is fine
+            if not condition < 1e12:
+                e.fail(op, f"matrix is singular (condition number {condition:.3g} of its linear part): {m.tolist()}")
             stack.append(cam.Transform.from_matrix(m))
         else:
             e.fail(op, "unknown transform (use scale, rotate_x, rotate_y, rotate_z, translate or matrix)")

@@ -201,8 +201,8 @@ def rebuild_samples(tri_buf, xy, inv_w, clip_slot, clip_bary, face, face_object,
     normalised gives the perspective-correct blend of the corners'
     source barycentrics.  A covered sample lies inside the *snapped* corners,
     so it may sit up to 1/512 pixel outside the float triangle; its
-    screen-linear weights are clamped to [0, 1] first (moving it onto the
-    triangle, where Embree's hits lie too), so a sliver never extrapolates.
+    screen-linear weights are clamped to [0, 1] and renormalised (Embree's
+    hits have weights in [0, 1] too), so a sliver never extrapolates.
     The clamped weights sum to at least 1, so the normalisation is finite.
     Where rounding at the sample cancels a sliver's area exactly, the corners
     get equal screen weights.
@@ -345,7 +345,7 @@ def sample_edge_tests(xy, zcorner, centres, tri, sample, col, row, inside_snappe
     ``inside_snapped`` is the tile kernel's coverage (snapped corners, top-left
     rule); ``on_snapped_edge`` marks a sample exactly on a snapped edge (the
     fill rule decided); ``inside_exact`` is coverage by the unsnapped float64
-    corners; ``edge_gap`` the distance in pixels to the nearest unsnapped edge;
+    corners; ``edge_gap`` the distance in pixels to the nearest unsnapped edge segment;
     ``plane_z`` the screen z of the triangle's plane there (inf without area).
     """
     for q in range(tri.shape[0]):
@@ -376,9 +376,11 @@ def sample_edge_tests(xy, zcorner, centres, tri, sample, col, row, inside_snappe
             bx, by = xy[t, (e + 2) % 3, 0], xy[t, (e + 2) % 3, 1]
             value = sign * ((bx - ax) * (y - ay) - (by - ay) * (x - ax))
             inside = inside and value >= 0.0
-            length = np.sqrt((bx - ax) ** 2 + (by - ay) ** 2)
-            if length > 0.0:
-                gap = min(gap, abs(value) / length)
+            # distance to the edge segment (not its line): the nearest point clamped to the segment
+            ex, ey = bx - ax, by - ay
+            squared = ex * ex + ey * ey
+            u = min(max(((x - ax) * ex + (y - ay) * ey) / squared, 0.0), 1.0) if squared > 0.0 else 0.0
+            gap = min(gap, np.sqrt((x - ax - u * ex) ** 2 + (y - ay - u * ey) ** 2))
         inside_exact[q] = inside
         edge_gap[q] = gap
         if det != 0.0:

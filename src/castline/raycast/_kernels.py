@@ -52,7 +52,8 @@ def rebuild_hits(geom_id, prim_id, u, v, face_offset, faces, vertices, screen_fr
                  int_depth, object_id, prim_out, bary, world_position, z_float, z_int):
     """Barycentrics, float64 hit points and screen depth from Embree's (geomID, primID, u, v).
 
-    A hit whose screen z is not below ``maxint`` (beyond the far plane) becomes a miss.
+    A hit whose screen z is not below ``maxint`` (beyond the far plane) becomes a miss; with a
+    float z-buffer the test is in float32, exactly as the rasterizer's.
     """
     m = screen_from_world
     for s in range(geom_id.shape[0]):
@@ -67,7 +68,8 @@ def rebuild_hits(geom_id, prim_id, u, v, face_offset, faces, vertices, screen_fr
             pz = b0 * vertices[faces[f, 0], 2] + b1 * vertices[faces[f, 1], 2] + b2 * vertices[faces[f, 2], 2]
             zs = (m[2, 0] * px + m[2, 1] * py + m[2, 2] * pz + m[2, 3]) / \
                  (m[3, 0] * px + m[3, 1] * py + m[3, 2] * pz + m[3, 3])
-            if zs < maxint:
+            # visible only below MAXINT in the buffer's own format (float32 rounds z up to MAXINT near it)
+            if (zs < maxint) if int_depth else (np.float32(zs) < np.float32(maxint)):
                 object_id[s] = g
                 prim_out[s] = prim_id[s]
                 bary[s, 0], bary[s, 1], bary[s, 2] = b0, b1, b2

@@ -100,6 +100,10 @@ def translation_notes(scene):
     if pattern.name in ("gz6", "jitter") or k * k != pattern.count:
         notes.append(f"render.pattern {pattern.name!r} ({pattern.count} samples per pixel) is rendered as "
                      f"Mitsuba's regular {k}x{k} grid ({k * k} samples): other sample positions")
+    closed = [o.name for o in scene.objects if o.closed]
+    if closed:
+        notes.append(f"closed objects ({', '.join(closed)}): castline culls their back faces, Mitsuba draws "
+                     "them (two-sided diffuse); the images differ only where a back face is seen")
     for name, material in scene.materials.items():
         if (material.ks > 0).any():
             notes.append(f"materials.{name}.ks: the classic specular term is not in the reference (diffuse Kd only)")

@@ -12,6 +12,7 @@ import numpy as np
 
 from castline.camera import IDENTITY
 from castline.errors import SceneError
+from castline.meshes import unit_rows
 
 
 @dataclass(frozen=True)
@@ -40,10 +41,6 @@ class LightingFrame:
     eye_direction: np.ndarray
 
 
-def _unit(v):
-    return v / np.linalg.norm(v, axis=-1, keepdims=True)
-
-
 def lighting_frame(scene, space_from_world):
     """Express the scene's lights and eye in the space ``space_from_world`` maps to."""
     camera = scene.camera
@@ -54,8 +51,8 @@ def lighting_frame(scene, space_from_world):
         dirs, colors = np.zeros((0, 3)), np.zeros((0, 3))
     eye_direction = -camera.view_direction_world
     if space_from_world is not IDENTITY:
-        dirs = _unit(space_from_world.apply_vectors(dirs)) if len(dirs) else dirs
-        eye_direction = _unit(space_from_world.apply_vectors(eye_direction[None])[0])
+        dirs = unit_rows(space_from_world.apply_vectors(dirs)) if len(dirs) else dirs
+        eye_direction = unit_rows(space_from_world.apply_vectors(eye_direction[None]))[0]
     eye_point = camera.eye_world if space_from_world is IDENTITY else \
         space_from_world.apply_points(camera.eye_world[None])[0]
     ambient = scene.ambient if scene.ambient is not None else np.zeros(0)  # empty: no ambient term
