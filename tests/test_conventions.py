@@ -574,3 +574,48 @@ def test_10_a_surface_just_before_the_far_plane_is_seen_by_both_pipelines_or_nei
     np.testing.assert_array_equal(ray.hit, ras.hit)
     for s in (ray, ras):  # "a sample is visible only below MAXINT": a hit never stores the miss value
         assert (s.screen_z[s.hit].astype(np.float64) < MAXINT).all()
+
+
+@pytest.mark.parametrize("projection", ["gz", "pinhole"])
+def test_11_random_huge_triangles_through_the_near_plane_cover_what_their_rays_hit(tmp_path, projection):
+    """Seeded triangles up to 1e10 units across, often with corners behind the eye: each sample is covered
+    exactly where its ray (float64, from the centre of projection) meets the triangle in front of the
+    near plane (and, pinhole, before the far plane).  Samples within 0.05 px of an edge are left out."""
+    near, far = 0.3, 1e5
+    cam, hand = camera_block(projection=projection, near=near, far=far, width=48, height=36)
+    j, i = np.mgrid[0:36, 0:48].astype(float)
+    rays = hand.rays(i.ravel(), j.ravel())
+    focal = 24 * (hand.d if projection == "gz" else 1 / hand.t)  # pixels per radian at the centre, at least
+    rng = np.random.default_rng(6)
+    checked = 0
+    for trial in range(40):
+        scale = 10.0 ** rng.uniform(0, 10)
+        q = rng.normal(size=(3, 3)) * scale
+        q[:, 2] = rng.uniform(-0.5, 1, 3) * scale + rng.uniform(0, 5)  # image-space corners, some behind
+        v = hand.c + q @ hand.axes
+        write_asc(tmp_path / "edge.asc", v[None])
+        scene = load(tmp_path, cam + EDGE.replace('pattern = "gz6"', ""))
+        # Moller-Trumbore in float64 from the centre of projection.
+        e1, e2, eye = v[1] - v[0], v[2] - v[0], hand.eye
+        p = np.cross(rays, e2)
+        det = p @ e1
+        u = (p @ (eye - v[0])) / det
+        qv = np.cross(eye - v[0], e1)
+        w, t = (rays @ qv) / det, (e2 @ qv) / det
+        depth_z = (eye + t[:, None] * rays - hand.c) @ hand.axes[2]
+        want = (u > 0) & (w > 0) & (u + w < 1) & (t > 0) & (depth_z >= (near if projection == "pinhole" else 0.0))
+        if projection == "pinhole":
+            want &= depth_z < far
+        margin = np.full(len(rays), np.inf)
+        for a, b in ((0, 1), (1, 2), (2, 0)):  # angle from the plane through the eye and the edge
+            n = np.cross(v[a] - eye, v[b] - eye)
+            margin = np.minimum(margin, np.abs(rays @ (n / np.linalg.norm(n))) * focal)
+        nearest = near if projection == "pinhole" else 0.0
+        clear = (margin > 0.05) & ~((t > 0) & (np.abs(depth_z - nearest) < 1e-6 * scale))
+        if projection == "pinhole":
+            clear &= ~((t > 0) & (np.abs(depth_z - far) < 1e-6 * far))
+        checked += (want & clear).sum()
+        for pipeline in ("scanline", "raycast"):
+            hit = render(scene, pipeline=pipeline).samples.hit
+            np.testing.assert_array_equal(hit[clear], want[clear], err_msg=f"trial {trial} ({pipeline})")
+    assert checked > 5000
