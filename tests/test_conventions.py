@@ -262,20 +262,35 @@ def corner_screen(hand, world, s):
     return face, hand.screen(corners.reshape(-1, 3)).reshape(-1, 3, 3)
 
 
+def screen_z_plane(hand, plane_point, plane_normal, width, height):
+    """Screen z of a world plane at every pixel centre, (height * width,): z_screen is affine in screen
+    space, fitted through the screen images of three of the plane's visible points (found by rays)."""
+    points = []
+    for sx, sy in ((0.2 * width, 0.5 * height), (0.9 * width, 0.8 * height), (0.5 * width, 0.95 * height)):
+        r = hand.rays(np.array([sx]), np.array([sy]))[0]
+        points.append(hand.eye + np.dot(plane_point - hand.eye, plane_normal) / np.dot(r, plane_normal) * r)
+    screen = hand.screen(np.array(points))
+    a, b, c = np.linalg.solve(np.c_[screen[:, :2], np.ones(3)], screen[:, 2])
+    j, i = np.mgrid[0:height, 0:width].astype(float)
+    return (a * i + b * j + c).ravel()
+
+
+@pytest.mark.parametrize("geometry", ["tilted-quad", "floor-through-the-near-plane"])
 @pytest.mark.parametrize("projection", ["gz", "pinhole"])
 @pytest.mark.parametrize("raster", ["lee", "scanline"])
-def test_03_int_depth_is_the_floor_of_the_screen_z_plane(tmp_path, projection, raster):
-    """depth = "int" stores floor(z_screen), z_screen affine in screen space through the corners' z."""
-    cam, hand = camera_block(projection=projection, near=0.5, far=30.0)
-    scene = load(tmp_path, cam + TILTED_QUAD.format(interpolation="perspective", shading="flat"))
-    scene = scene.with_overrides(raster=raster)
-    s = render(scene).samples
+def test_03_int_depth_is_the_floor_of_the_screen_z_plane(tmp_path, geometry, projection, raster):
+    """depth = "int" stores floor(z_screen), z_screen affine in screen space over a plane (also over the
+    pieces that near-plane clipping cut from its triangles)."""
+    cam, hand = camera_block(projection=projection, near=0.5, far=60.0)
+    body = (TILTED_QUAD.format(interpolation="perspective", shading="flat") if geometry == "tilted-quad"
+            else FLOOR.replace('pipeline = "raycast"', 'pipeline = "scanline"'))
+    scene = load(tmp_path, cam + body).with_overrides(raster=raster)
     world = build_world(scene)
-    face, corners = corner_screen(hand, world, s)
-    p = sample_grid(hand.width, hand.height, [(0.0, 0.0)]).reshape(-1, 2)[s.hit]
-    l = screen_bary(corners[:, :, :2], p)
-    assert l.min() > -0.01  # every sample lies on its face (up to 1/256-pixel snapping)
-    z = np.einsum("ni,ni->n", l, corners[:, :, 2])
+    if geometry != "tilted-quad":
+        assert (vertex_stage(world, scene.camera, np.zeros(1, bool)).clip_slot >= 0).any()  # clipped pieces
+    s = render(scene).samples
+    p0, p1, p2 = world.positions[world.faces[0]]
+    z = screen_z_plane(hand, p0, np.cross(p1 - p0, p2 - p0), hand.width, hand.height)[s.hit]
     frac = z - np.floor(z)
     clear = (frac > 1e-3) & (frac < 1 - 1e-3)  # float64 plane evaluations differ by ~1e-6 here
     assert clear.sum() > 0.99 * len(z) and len(z) > 1000
@@ -426,10 +441,11 @@ def unit_rows(v):
     return v / np.linalg.norm(v, axis=1, keepdims=True)
 
 
+@pytest.mark.parametrize("projection", ["gz", "pinhole"])
 @pytest.mark.parametrize("space", ["image", "world", "model"])
-def test_06_image_space_lights_turn_with_the_camera(tmp_path, space):
+def test_06_image_space_lights_turn_with_the_camera(tmp_path, space, projection):
     """``space = "image"`` (the default): L_world = L_x X + L_y Y + L_z Z with the camera's axes."""
-    cam, hand = camera_block()
+    cam, hand = camera_block(projection=projection, near=0.5, far=40.0)
     scene = load(tmp_path, cam + SPHERE.format(space=space, eye="per_point"))
     lights_world = unit_rows(hand.image_to_world_vectors(unit_rows(IMAGE_LIGHTS)))
     np.testing.assert_allclose([light.direction for light in scene.lights], lights_world, atol=1e-12)
@@ -443,10 +459,11 @@ def test_06_image_space_lights_turn_with_the_camera(tmp_path, space):
     assert np.abs(other - want).max() > 0.1
 
 
+@pytest.mark.parametrize("projection", ["gz", "pinhole"])
 @pytest.mark.parametrize("space", ["image", "world", "model"])
-def test_07_constant_eye_is_minus_z_of_image_space(tmp_path, space):
+def test_07_constant_eye_is_minus_z_of_image_space(tmp_path, space, projection):
     """``eye = "constant"``: E = (0, 0, -1) in image space, i.e. -Z of the camera in the world."""
-    cam, hand = camera_block()
+    cam, hand = camera_block(projection=projection, near=0.5, far=40.0)
     scene = load(tmp_path, cam + SPHERE.format(space=space, eye="constant"))
     lights_world = unit_rows(hand.image_to_world_vectors(unit_rows(IMAGE_LIGHTS)))
     result = render(scene)
