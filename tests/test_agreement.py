@@ -172,11 +172,21 @@ def test_05_raster_barycentrics_of_slivers_are_finite_and_on_the_triangle(scene_
     material = "m"
     transform = [{ rotate_y = 17 }]
     """)
-    s = render(scene, pipeline="scanline").samples
-    bary = s.bary[s.hit]
-    assert len(bary) > 200
-    assert np.isfinite(bary).all() and (bary >= 0).all() and (bary <= 1).all()
-    np.testing.assert_allclose(bary.sum(axis=1), 1.0, atol=1e-12)
+    dense_lit = LIT.replace('lighting_space = "world"', 'lighting_space = "world"\nspp = 16')
+    dense = scene_from(camera_toml(position="[1, 2, -6]", look_at="[0, 0, 0]", width=96, height=72) + dense_lit
+                       + """
+    [[objects]]
+    primitive = "sphere"
+    radius = 2
+    subdivisions = 5
+    material = "m"
+    """, name="dense.toml")
+    for case in (scene, dense):  # the dense sphere: thousands of samples covered only thanks to snapping
+        s = render(case, pipeline="scanline").samples
+        bary = s.bary[s.hit]
+        assert len(bary) > 200
+        assert np.isfinite(bary).all() and (bary >= 0).all() and (bary <= 1).all()
+        np.testing.assert_allclose(bary.sum(axis=1), 1.0, atol=1e-12)
 
 
 QUAD = LIT + """
@@ -215,15 +225,24 @@ def test_06_a_sample_on_a_shared_snapped_edge_is_a_fill_rule_tie_and_a_shifted_r
 def test_07_samples_exactly_on_a_shared_edge_are_fill_rule_ties(scene_from):
     # gz camera at the origin, quad in its Z = 0 plane: screen x = 32 + 32 X, y = 32 - 32 Y exactly, so
     # the corners (+-0.5) land on pixel centres 16 and 48 and the shared diagonal runs through pixel centres.
-    scene = scene_from(camera_toml(position="[0, 0, 0]", look_at="[0, 0, 1]", width=64, height=64) + LIT + """
+    # A wall stands behind it.
+    camera = camera_toml(position="[0, 0, 0]", look_at="[0, 0, 1]", width=64, height=64)
+    wall = """
+    [[objects]]
+    primitive = "quad"
+    size = [40, 40]
+    material = "n"
+    transform = [{ translate = [0, 0, 3] }]
+    """
+    scene = scene_from(camera + LIT + """
     [[objects]]
     primitive = "quad"
     size = [1, 1]
     material = "m"
-    """)
+    """ + wall)
     prepared = Prepared(scene)
     world = prepared.world
-    corners = scene.camera.screen_from_world.apply_points(world.positions)[:, :2]
+    corners = scene.camera.screen_from_world.apply_points(world.object_positions(0))[:, :2]
     np.testing.assert_array_equal(corners, np.round(corners))  # exactly on pixel centres
     shared = np.intersect1d(world.faces[0], world.faces[1])
     (x0, y0), (x1, y1) = corners[shared]
@@ -235,6 +254,18 @@ def test_07_samples_exactly_on_a_shared_edge_are_fill_rule_ties(scene_from):
     cause = classify_disagreements(prepared, scene.camera, make_pattern("centre"), index, 1 - raster_face,
                                    raster_face)
     assert len(index) == 31 and (cause == CAUSES.index("fill rule")).all()
+    # The wall behind kept instead of the quad the z-buffer tested there: never excused by the fill rule.
+    wall_only = render(scene_from(camera + LIT + wall, name="wall.toml"), pipeline="raycast").samples
+    wall_face = wall_only.prim_id[index].astype(np.int64) + world.face_offset[1]
+    cause = classify_disagreements(prepared, scene.camera, make_pattern("centre"), index, raster_face, wall_face)
+    assert (cause == CAUSES.index("unexplained")).all()
+    # Samples on the line of the quad's top edge but outside the quad are far from the edge: unexplained.
+    top = int(corners[:, 1].min())
+    outside = np.array([top * 64 + i for i in (2, 5, 9, 55, 60)])
+    ray_face = np.full(5, 0, np.int64)
+    cause = classify_disagreements(prepared, scene.camera, make_pattern("centre"), outside, ray_face,
+                                   np.full(5, -1, np.int64))
+    assert (cause == CAUSES.index("unexplained")).all()
 
 
 def test_08_pipeline_both_on_a_phong_only_scene_writes_its_sheet(write_scene, tmp_path, capsys):
@@ -296,6 +327,13 @@ def test_09_no_cause_excuses_samples_far_from_every_edge(scene_from):
     behind = render(floor_only, pipeline="raycast").samples            # the floor behind the box
     box = np.flatnonzero((ray.object_id == 1) & behind.hit)
     assert len(box) > 50
-    check(box, face[box], world.global_face(behind.object_id[box], behind.prim_id[box]))  # z-test kept the farther
+    floor_face = world.global_face(behind.object_id, behind.prim_id)
+    check(box, face[box], floor_face[box])                             # a z-test that kept the farther
+    # Wherever the real rasterizer drew the box, it tested the box there: a floor answer is a z-buffer
+    # bug even at the box's silhouette, where an edge cause would otherwise apply.
+    drawn = render(scene, pipeline="scanline", prepared=prepared).samples
+    seen = np.flatnonzero((drawn.object_id == 1) & behind.hit & ray.hit)
+    cause = classify_disagreements(prepared, scene.camera, pattern, seen, face[seen], floor_face[seen])
+    assert (cause[face[seen] != floor_face[seen]] == unexplained).all()
     outside = np.flatnonzero(~ray.hit[:64 * 8])                         # misses above the horizon
     check(outside, np.zeros(len(outside), np.int64), np.full(len(outside), -1))  # a ray "hit" off the triangle
