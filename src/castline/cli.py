@@ -88,7 +88,7 @@ def _check_output(path, output):
 
 def _render(args):
     from castline.film import write_image
-    from castline.render import render
+    from castline.render import render, warm_up
 
     scene = _load(args)
     paths = _output_paths(scene, args.output)
@@ -99,6 +99,7 @@ def _render(args):
         return _render_both(scene, paths, args)
     output = paths["image"]
     total = scene.render.pattern.count * scene.camera.width * scene.camera.height
+    warm = warm_up(scene, (pipeline,))
     with _progress_bar(total, not args.no_progress) as bar:
         result = render(scene, pipeline=pipeline, progress=bar.update)
     write_image(output, result.image)
@@ -106,7 +107,8 @@ def _render(args):
     t = result.timings
     print(f"{output}: {scene.camera.width}x{scene.camera.height}, {pipeline}, "
           f"{scene.render.pattern.count} spp, {hits} of {total} samples hit; "
-          + ", ".join(f"{k} {v * 1e3:.1f} ms" for k, v in t.items()))
+          + ", ".join(f"{k} {v * 1e3:.1f} ms" for k, v in t.items())
+          + f" (numba kernels compiled or loaded beforehand in {warm:.2f} s, not included)")
 
 
 def _render_both(scene, paths, args):
@@ -129,6 +131,8 @@ def _render_both(scene, paths, args):
                            f"{scene.render.pattern.count} spp, raster traversal {raster}")
     print(", ".join(str(p) for p in paths.values()))
     print(comparison.summary())
+    print(f"timings exclude numba's kernel compilation or cache load ({comparison.warm_up_seconds:.2f} s, "
+          "done first on a tiny frame)")
 
 
 def _plan(args):

@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from castline.raster import _kernels as raster_kernels
-from castline.render import Prepared, render
+from castline.render import Prepared, render, warm_up
 from castline.sampling import pattern_offsets
 
 CAUSES = ("fill rule", "snapping", "float32", "depth tie", "unexplained")
@@ -60,6 +60,8 @@ class Comparison:
     differing_pixels : int
         Pixels whose difference exceeds PIXEL_THRESHOLD in some channel.
     max_difference : float
+    warm_up_seconds : float
+        Numba compilation or cache loading before the timed renders (not in their timings).
     """
 
     raycast: object
@@ -71,6 +73,7 @@ class Comparison:
     causes: dict = field(default_factory=dict)
     cause_of: np.ndarray = None
     differing_index: np.ndarray = None
+    warm_up_seconds: float = 0.0
 
     @property
     def tie_samples(self):
@@ -248,7 +251,9 @@ def compare_pipelines(scene, *, progress=None):
     Returns
     -------
     Comparison
+        Its renders' timings leave out numba's compilation (``warm_up_seconds``).
     """
+    warm = warm_up(scene, ("raycast", "scanline"))
     prepared = Prepared(scene)
     ray = render(scene, pipeline="raycast", prepared=prepared, progress=progress)
     ras = render(scene, pipeline="scanline", prepared=prepared)
@@ -262,4 +267,4 @@ def compare_pipelines(scene, *, progress=None):
     causes = {name: int((cause == k).sum()) for k, name in enumerate(CAUSES)}
     difference = np.abs(ras.image - ray.image)
     return Comparison(ray, ras, difference, len(index), int((difference.max(axis=2) > PIXEL_THRESHOLD).sum()),
-                      float(difference.max()), causes, cause, index)
+                      float(difference.max()), causes, cause, index, warm)

@@ -150,3 +150,25 @@ def render(scene, *, pipeline=None, progress=None, prepared=None):
         overlay_wireframe(scene, prepared, samples, image)
         timings["wireframe"] = time.perf_counter() - start
     return RenderResult(image, samples, pipeline, plan, timings)
+
+
+def warm_up(scene, pipelines):
+    """Compile, or load from numba's cache, the kernels a render of ``scene`` runs: on a 8 x 6 frame.
+
+    Callers time this apart, so compilation is never reported as render time.
+
+    Parameters
+    ----------
+    scene : Scene
+    pipelines : iterable of {"raycast", "scanline"}
+
+    Returns
+    -------
+    float
+        Seconds spent.
+    """
+    start = time.perf_counter()
+    tiny = scene.with_overrides(width=8, height=6)
+    for pipeline in pipelines:
+        render(tiny, pipeline=pipeline)
+    return time.perf_counter() - start

@@ -37,6 +37,6 @@ def comparison_sheet(path, comparison, *, title):
     for ax in axes:
         ax.set_xticks([])
         ax.set_yticks([])
-    fig.suptitle(title)
+    fig.suptitle(f"{title}\ntimes exclude numba compilation ({comparison.warm_up_seconds:.1f} s before the renders)")
     fig.savefig(path, dpi=80)
     plt.close(fig)
