@@ -138,7 +138,7 @@ MUTATIONS = [
          why="Embree's barycentrics: p = (1 - u - v) v0 + u v1 + v v2"),
     # --- mistakes only the repaired tests catch --------------------------------------------------
     dict(name="culls-front-faces", file="world.py",
-         old="camera.eye_world - p0) <= 0.0", new="camera.eye_world - p0) > 0.0",
+         old="facing <= 0.0)", new="facing > 0.0)",
          killer="tests/test_raster.py::test_03_closed_mesh_covers_each_sample_once_with_culling_and_twice_without",
          why="back-face culling drops the faces whose back the eye sees, never the front"),
     dict(name="raster-bary-screen-linear", file="raster/_kernels.py",
