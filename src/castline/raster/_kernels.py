@@ -28,6 +28,24 @@ def _snap(value, centre):
     return np.int64(round((value - centre) * SUBPIXEL))
 
 
+@inline_kernel
+def _snapped_corners(xy, t, cx, cy):
+    """Triangle ``t`` in fixed point for the samples at offset (cx, cy), counter-clockwise on screen.
+
+    Returns ``area, X0, Y0, X1, Y1, X2, Y2``: twice the signed area before the
+    reordering (0: covers nothing; < 0: it was screen-clockwise, seen from the
+    back, and corners 1 and 2 are swapped), then the corners.
+    """
+    # shifting the geometry by -centre puts this offset's samples on the integer grid
+    X0, Y0 = _snap(xy[t, 0, 0], cx), _snap(xy[t, 0, 1], cy)
+    X1, Y1 = _snap(xy[t, 1, 0], cx), _snap(xy[t, 1, 1], cy)
+    X2, Y2 = _snap(xy[t, 2, 0], cx), _snap(xy[t, 2, 1], cy)
+    area = (X1 - X0) * (Y2 - Y0) - (Y1 - Y0) * (X2 - X0)
+    if area < 0:
+        return area, X0, Y0, X2, Y2, X1, Y1
+    return area, X0, Y0, X1, Y1, X2, Y2
+
+
 @kernel
 def bin_triangles(xy, centres, width, height, tile, tiles_x, counts, items, fill):
     """Count (``fill`` False) or list (``fill`` True) triangles per tile in submission order.
@@ -127,15 +145,10 @@ def raster_tiles(xy, zcorner, centres, tile_order, bin_start, bin_items, tiles_x
             gy = (dx1 * dz2 - dx2 * dz1) / det
             for s in range(centres.shape[0]):
                 cx, cy = centres[s, 0], centres[s, 1]
-                # shifting the geometry by -centre puts this offset's samples on the integer grid
-                X0, Y0 = _snap(xy[t, 0, 0], cx), _snap(xy[t, 0, 1], cy)
-                X1, Y1 = _snap(xy[t, 1, 0], cx), _snap(xy[t, 1, 1], cy)
-                X2, Y2 = _snap(xy[t, 2, 0], cx), _snap(xy[t, 2, 1], cy)
-                area = (X1 - X0) * (Y2 - Y0) - (Y1 - Y0) * (X2 - X0)
+                # culled back faces never get here: a clockwise triangle is drawn reordered
+                area, X0, Y0, X1, Y1, X2, Y2 = _snapped_corners(xy, t, cx, cy)
                 if area == 0:
                     continue  # degenerate after snapping: covers nothing
-                if area < 0:  # screen-clockwise: seen from the back (culled faces never get here)
-                    X1, Y1, X2, Y2 = X2, Y2, X1, Y1
                 i0 = max(_ceil_div(min(X0, X1, X2), SUBPIXEL), tx0)
                 i1 = min(max(X0, X1, X2) // SUBPIXEL, tx1)
                 j0 = max(_ceil_div(min(Y0, Y1, Y2), SUBPIXEL), ty0)
@@ -350,13 +363,8 @@ def sample_edge_tests(xy, zcorner, centres, tri, sample, col, row, inside_snappe
     """
     for q in range(tri.shape[0]):
         t, s, i, j = tri[q], sample[q], col[q], row[q]
+        area, X0, Y0, X1, Y1, X2, Y2 = _snapped_corners(xy, t, centres[s, 0], centres[s, 1])
         cx, cy = centres[s, 0], centres[s, 1]
-        X0, Y0 = _snap(xy[t, 0, 0], cx), _snap(xy[t, 0, 1], cy)
-        X1, Y1 = _snap(xy[t, 1, 0], cx), _snap(xy[t, 1, 1], cy)
-        X2, Y2 = _snap(xy[t, 2, 0], cx), _snap(xy[t, 2, 1], cy)
-        area = (X1 - X0) * (Y2 - Y0) - (Y1 - Y0) * (X2 - X0)
-        if area < 0:
-            X1, Y1, X2, Y2 = X2, Y2, X1, Y1
         a0, b0, c0, k0 = _edge(X1, Y1, X2, Y2)
         a1, b1, c1, k1 = _edge(X2, Y2, X0, Y0)
         a2, b2, c2, k2 = _edge(X0, Y0, X1, Y1)
