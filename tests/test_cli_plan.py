@@ -159,9 +159,9 @@ def test_06_the_render_runs_exactly_the_stages_the_plan_runs(scene_from, monkeyp
         shade_calls.append(1)
         return original_shade(self, *args, **kwargs)
 
-    def resolve_spy(colors, pattern, shape):
-        resolved.append(shape[0])
-        return original_resolve(colors, pattern, shape)
+    def resolve_spy(colors, pattern, shape, reconstruction=None):
+        resolved.append(shape[0] > 1 or (reconstruction is not None and reconstruction.name != "box"))
+        return original_resolve(colors, pattern, shape, reconstruction)
 
     monkeypatch.setattr(classic.ClassicShader, "shade", shade)
     monkeypatch.setattr(render_module, "resolve", resolve_spy)
@@ -189,7 +189,7 @@ def test_06_the_render_runs_exactly_the_stages_the_plan_runs(scene_from, monkeyp
         assert not shade_calls  # streamed: no second shading pass after visibility
     if plan.runs("shading") and not plan.runs("streamed shading"):
         assert shade_calls
-    assert resolved and all((k > 1) == plan.runs("resolve") for k in resolved)
+    assert resolved and all(blends == plan.runs("resolve") for blends in resolved)
     assert closed_seen and all(c.any() == plan.runs("back-face culling") for c in closed_seen)
     for image in images:
         assert np.isfinite(image).all() and image.max() > 0

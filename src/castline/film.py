@@ -13,8 +13,8 @@ import numpy as np
 from castline.errors import CastlineError
 
 
-def resolve(sample_colors, pattern, shape):
-    """Blend weighted samples into pixels (a box filter over each pixel's samples).
+def resolve(sample_colors, pattern, shape, reconstruction=None):
+    """Blend weighted samples into pixels: the film equation of :mod:`castline.filters`.
 
     Parameters
     ----------
@@ -22,6 +22,8 @@ def resolve(sample_colors, pattern, shape):
         ``n = k * height * width`` sample colours ordered (k, row, col).
     pattern : SamplePattern
     shape : (k, height, width)
+    reconstruction : ReconstructionFilter, optional
+        Default: ``box`` (each pixel's own samples with the pattern's weights).
 
     Returns
     -------
@@ -29,9 +31,28 @@ def resolve(sample_colors, pattern, shape):
     """
     k, height, width = shape
     samples = sample_colors.reshape(k, height, width, 3)
-    if k == 1:
+    box = reconstruction is None or reconstruction.name == "box"
+    if box and k == 1:
         return samples[0].astype(np.float32, copy=False)
-    return np.tensordot(pattern.weights, samples, axes=1).astype(np.float32)
+    if box:
+        return np.tensordot(pattern.weights, samples, axes=1).astype(np.float32)
+    weights = reconstruction.weights(pattern.offsets, pattern.weights)     # [dj, di, s]
+    r = reconstruction.reach
+    padded = np.zeros((k, height + 2 * r, width + 2 * r, 3))
+    padded[:, r:r + height, r:r + width] = samples
+    inside = np.zeros((height + 2 * r, width + 2 * r))
+    inside[r:r + height, r:r + width] = 1.0
+    total = np.zeros((height, width, 3))
+    norm = np.zeros((height, width))
+    for dj in range(2 * r + 1):  # the samples of pixel (i + di - r, j + dj - r)
+        for di in range(2 * r + 1):
+            w = weights[dj, di]
+            if not w.any():
+                continue
+            window = (slice(dj, dj + height), slice(di, di + width))
+            total += np.tensordot(w, padded[(slice(None),) + window], axes=1)
+            norm += w.sum() * inside[window]
+    return (total / norm[..., None]).astype(np.float32)
 
 
 @dataclass(frozen=True)

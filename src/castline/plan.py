@@ -65,6 +65,7 @@ def build_plan(scene):
     raster_kind = "scan-line" if render.raster == "scanline" else "LEE"
     shading = render.wireframe != "only"
     streamed = "raycast" in wanted and modes == {"phong"} and shading
+    resolves = pattern.count > 1 or render.reconstruction.name != "box"
     stages = [
         Stage("raycast", "raycast" in wanted,
               "Embree primary rays from the inverted camera matrices" if "raycast" in wanted
@@ -92,9 +93,9 @@ def build_plan(scene):
               "one ambient light" if scene.ambient is not None else "the scene has no ambient light"),
         Stage("textures", False, "no material has a texture"),
         Stage("shadow rays", False, "the classic model has no shadows"),
-        Stage("resolve", pattern.count > 1,
-              f"{pattern.count} samples per pixel ({pattern.name}), weighted box filter" if pattern.count > 1
-              else "1 sample per pixel: samples are the pixels"),
+        Stage("resolve", resolves,
+              f"{pattern.count} sample(s) per pixel ({pattern.name}), {render.reconstruction.describe()}"
+              if resolves else "1 sample per pixel and a box filter: samples are the pixels"),
         Stage("wireframe", render.wireframe != "off",
               f"{render.wireframe}: midpoint lines through the depth buffer" if render.wireframe != "off"
               else "wireframe is off"),

@@ -143,7 +143,7 @@ def render(scene, *, pipeline=None, progress=None, prepared=None):
         colors[:] = scene.render.background
     elif on_chunk is None:
         shader.shade(samples, colors)
-    image = resolve(colors, pattern, samples.shape)
+    image = resolve(colors, pattern, samples.shape, scene.render.reconstruction)
     timings["resolve" if on_chunk else "shade+resolve"] = time.perf_counter() - start
     if plan.runs("wireframe"):
         start = time.perf_counter()

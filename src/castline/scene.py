@@ -34,6 +34,7 @@ from castline import camera as cam
 from castline.errors import SceneError
 from castline.meshes import (MAX_COORDINATE, MAX_SIZE, MIN_SIZE, PRIMITIVE_LIMITS, PRIMITIVE_PARAMETERS, Mesh,
                              make_primitive, read_mesh_file, unit_rows)
+from castline.filters import FILTERS, ReconstructionFilter, make_filter
 from castline.sampling import SamplePattern, make_pattern
 
 PIPELINES = ("raycast", "scanline", "both")
@@ -133,6 +134,7 @@ class RenderSettings:
     wire_color: np.ndarray = field(default_factory=lambda: np.ones(3))
     line_depth_offset: float = 1e-3
     seed: int = 0
+    reconstruction: ReconstructionFilter = field(default_factory=ReconstructionFilter)
 
 
 @dataclass(frozen=True)
@@ -191,6 +193,11 @@ class Scene:
             except ValueError as error:
                 raise SceneError(self.source, "--spp",
                                  f"{error} (the flag stands for render.spp; the scene's pattern is {name!r})") from None
+            f = render.reconstruction
+            try:
+                make_filter(f.name, None if f.name == "box" else f.radius, pattern)
+            except ValueError as error:
+                raise SceneError(self.source, "--spp", str(error)) from None
             render = replace(render, pattern=pattern)
         for flag, value, choices in (("pipeline", pipeline, PIPELINES), ("raster", raster, RASTERS),
                                      ("wireframe", wireframe, WIREFRAMES)):
@@ -423,6 +430,11 @@ def _read_render(t):
     except ValueError as error:  # the seed is valid, so the sample count does not fit the pattern
         t.fail("spp", str(error))
     background = _color(t, "background", np.zeros(3))
+    filter_name = t.get("filter", "str", "box", choices=FILTERS)
+    try:
+        reconstruction = make_filter(filter_name, t.get("filter_radius", "number", None), pattern)
+    except ValueError as error:
+        t.fail("filter_radius", str(error))
     settings = RenderSettings(
         pipeline=pipeline,
         raster=t.get("raster", "str", "scanline", choices=RASTERS),
@@ -435,6 +447,7 @@ def _read_render(t):
         wire_color=_color(t, "wire_color", np.ones(3)),
         line_depth_offset=t.get("line_depth_offset", "number", 1e-3),
         seed=seed,
+        reconstruction=reconstruction,
     )
     if not 0.0 <= settings.line_depth_offset < 1.0:
         t.fail("line_depth_offset", f"must be in [0, 1) (a fraction of the depth range), got {settings.line_depth_offset}")
