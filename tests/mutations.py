@@ -226,6 +226,15 @@ MUTATIONS = [
          old="norm += w.sum() * inside[window]", new="norm += w.sum()",
          killer="tests/test_filters.py::test_02_weights_are_normalised_so_a_flat_image_stays_flat_to_the_border",
          why="border pixels are normalised by the weights that exist"),
+    # --- issue 7 (in progress): castline's local-illumination integrator for Mitsuba --------------
+    dict(name="local-first-emitter-only", file="reference/local.py",
+         old="for emitter in scene.emitters():", new="for emitter in scene.emitters()[:1]:",
+         killer="tests/test_mitsuba.py::test_05_both_pipelines_equal_the_local_integrator_to_float32_precision",
+         why="the local integrator sums over every light"),
+    dict(name="local-no-ambient", file="reference/local.py",
+         old="if self.ambient is not None:\n", new="if False:\n",
+         killer="tests/test_mitsuba.py::test_05_both_pipelines_equal_the_local_integrator_to_float32_precision",
+         why="the local integrator adds albedo x ambient"),
 ]
 
 REPO = Path(__file__).resolve().parents[1]

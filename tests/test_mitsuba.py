@@ -120,3 +120,77 @@ def test_04_the_sensor_samples_the_grid_the_notes_name(scene_from):
     text = SCENE.replace('lighting_space = "world"', 'lighting_space = "world"\npattern = "gz6"')
     sensor = sensor_dict(Fake, scene_from(camera_toml() + text))
     assert sensor["sampler"]["sample_count"] == 4
+
+
+LAMBERT = """
+[render]
+lighting_space = "world"
+[[lights]]
+type = "directional"
+direction = [-0.4, 0.5, -0.75]
+color = [0.5, 0.4, 0.3]
+space = "world"
+{more}
+[materials.m]
+ka = [0.6, 0.5, 0.4]
+kd = [0.6, 0.5, 0.4]
+ks = [0, 0, 0]
+shading = "phong"
+[materials.floor]
+ka = [0.3, 0.5, 0.3]
+kd = [0.3, 0.5, 0.3]
+ks = [0, 0, 0]
+shading = "flat"
+[[objects]]
+primitive = "sphere"
+radius = 1.5
+subdivisions = 3
+material = "m"
+transform = [{{ translate = [0, 1.5, 0] }}]
+[[objects]]
+primitive = "plane"
+size = [12, 12]
+material = "floor"
+"""
+THREE_LIGHTS = """
+[[lights]]
+type = "directional"
+direction = [0.7, 0.3, -0.2]
+color = [0.2, 0.3, 0.1]
+space = "world"
+[[lights]]
+type = "directional"
+direction = [0.1, 0.9, 0.4]
+color = [0.15, 0.1, 0.3]
+space = "world"
+[[lights]]
+type = "ambient"
+color = [0.2, 0.25, 0.3]
+"""
+
+
+@pytest.mark.parametrize("more", ["", THREE_LIGHTS], ids=["one-light", "three-lights-ambient"])
+@pytest.mark.parametrize("projection", ["gz", pytest.param("pinhole", marks=slow)])
+@pytest.mark.parametrize("pixel_center", ["integer", pytest.param("half", marks=slow)])
+def test_05_both_pipelines_equal_the_local_integrator_to_float32_precision(scene_from, mi, more, projection,
+                                                                          pixel_center):
+    from castline.reference.local import local_integrator
+
+    extra = "near = 1.0\nfar = 40.0" if projection == "pinhole" else ""
+    scene = scene_from(camera_toml(position="[3, 4, -8]", look_at="[0, 1, 0]", width=80, height=60,
+                                   projection=projection, pixel_center=pixel_center, extra=extra)
+                       + LAMBERT.format(more=more))
+    assert translation_notes(scene, "local") == []  # nothing approximated: ks = 0, ka = kd, no culling
+    prepared = Prepared(scene)
+    theirs = render_mitsuba(mi, scene, prepared.world, integrator=local_integrator(mi, scene))[..., :3]
+    aov = render_mitsuba(mi, scene, prepared.world, integrator={"type": "aov", "aovs": "pi:prim_index,si:shape_index"})
+    face = prepared.world.face_offset[np.maximum(aov[..., 1].astype(np.int64) - 1, 0)] + aov[..., 0].astype(np.int64)
+    face = np.where(aov[..., 1] > 0, face, -1).ravel()
+    for pipeline in ("raycast", "scanline"):
+        ours = render(scene, pipeline=pipeline, prepared=prepared)
+        s = ours.samples
+        same = (prepared.world.global_face(s.object_id, s.prim_id) == face) & s.hit
+        assert same.mean() > 0.5
+        # float32 in Mitsuba (hit point, normal, N.L) against float64 in castline: a few 1e-7 of values <= 1
+        error = np.abs(ours.image.reshape(-1, 3)[same] - theirs.reshape(-1, 3)[same]).max()
+        assert error <= 1e-5, (pipeline, error)

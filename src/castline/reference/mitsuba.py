@@ -10,6 +10,7 @@ import os
 
 import numpy as np
 
+from castline.reference.local import register as register_local
 from castline.sampling import pixel_centre_offset
 
 LLVM_CANDIDATES = ("/usr/lib/x86_64-linux-gnu/libLLVM-19.so", "/usr/lib/aarch64-linux-gnu/libLLVM-19.so",
@@ -31,6 +32,7 @@ def load_mitsuba(prefer="llvm_ad_rgb"):
     -------
     mitsuba module, variant name : (module, str)
         The variant actually set: ``prefer`` when usable, else ``scalar_rgb``.
+        castline's ``castline_local`` integrator is registered for it.
     """
     if prefer.startswith("llvm") and "DRJIT_LIBLLVM_PATH" not in os.environ:
         path = find_libllvm()
@@ -38,14 +40,17 @@ def load_mitsuba(prefer="llvm_ad_rgb"):
             os.environ["DRJIT_LIBLLVM_PATH"] = path
     import mitsuba as mi
 
+    variant = "scalar_rgb"
     if prefer in mi.variants():
         try:
             mi.set_variant(prefer)
-            return mi, prefer
+            variant = prefer
         except (ImportError, RuntimeError):
             pass
-    mi.set_variant("scalar_rgb")
-    return mi, "scalar_rgb"
+    if variant == "scalar_rgb":
+        mi.set_variant("scalar_rgb")
+    register_local(mi, variant)
+    return mi, variant
 
 
 def _look_at(mi, camera):
@@ -89,11 +94,12 @@ def sampler_grid(scene):
     return max(1, int(round(np.sqrt(scene.render.pattern.count))))
 
 
-def translation_notes(scene):
+def translation_notes(scene, integrator="direct"):
     """What the translated Mitsuba scene leaves out or approximates, one sentence each.
 
     Every caller that shows a Mitsuba reference prints these: nothing is
-    approximated silently.
+    approximated silently.  ``integrator`` is ``"direct"`` (or another of
+    Mitsuba's) or ``"local"`` (castline's, which adds ``Kd La``).
     """
     notes = []
     pattern, k = scene.render.pattern, sampler_grid(scene)
@@ -107,8 +113,11 @@ def translation_notes(scene):
     for name, material in scene.materials.items():
         if (material.ks > 0).any():
             notes.append(f"materials.{name}.ks: the classic specular term is not in the reference (diffuse Kd only)")
-        if (material.ka > 0).any() and scene.ambient is not None:
+        if scene.ambient is not None and (material.ka > 0).any() and integrator != "local":
             notes.append(f"materials.{name}.ka: the ambient term Ka La is not in the reference")
+        if scene.ambient is not None and integrator == "local" and not np.array_equal(material.ka, material.kd):
+            notes.append(f"materials.{name}.ka: the reference's ambient term is Kd La (albedo x ambient), "
+                         f"castline's Ka La with Ka = {material.ka.tolist()} != Kd = {material.kd.tolist()}")
     return notes
 
 

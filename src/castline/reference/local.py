@@ -1,0 +1,58 @@
+"""castline's local-illumination integrator for Mitsuba: the exact reference of the classic diffuse model.
+
+Mitsuba's ``direct`` integrator picks one emitter per sample, so with several
+lights it is noisy at any finite spp.  ``castline_local`` instead sums over
+*all* emitters at the first hit::
+
+    L = sum_lights E_l f(wi_l, wo) cos(theta_l) [visible]  +  albedo * La
+
+which for a diffuse BSDF of reflectance Kd and a directional light of
+irradiance ``E = pi Le`` is ``Kd Le (N.L)``: the classic diffuse term, exact
+at 1 spp.  Shadow rays (``shadows = True``) test each light's direction from
+the hit; the classic model has none, so they are off by default.  The
+ambient term is ``albedo * La`` with the BSDF's diffuse reflectance as the
+albedo, i.e. the classic ``Ka La`` when ``Ka = Kd``.
+"""
+
+REGISTERED = set()
+NAME = "castline_local"
+
+
+def register(mi, variant):
+    """Register ``castline_local`` with Mitsuba for ``variant`` (once per variant)."""
+    if variant in REGISTERED:
+        return
+    import drjit as dr
+
+    class LocalIntegrator(mi.SamplingIntegrator):
+        def __init__(self, props):
+            super().__init__(props)
+            self.shadows = bool(props.get("shadows", False))
+            self.ambient = props.get("ambient", None) if "ambient" in props else None
+
+        def sample(self, scene, sampler, ray, medium=None, active=True):
+            si = scene.ray_intersect(ray, active)
+            hit = active & si.is_valid()
+            bsdf = si.bsdf(ray)
+            context = mi.BSDFContext()
+            radiance = mi.Spectrum(0.0)
+            for emitter in scene.emitters():  # every light, none chosen at random
+                ds, irradiance = emitter.sample_direction(si, sampler.next_2d(hit), hit)
+                lit = hit
+                if self.shadows:
+                    lit = lit & ~scene.ray_test(si.spawn_ray(ds.d), hit)
+                radiance += dr.select(lit, irradiance * bsdf.eval(context, si, si.to_local(ds.d), lit), 0.0)
+            if self.ambient is not None:
+                radiance += dr.select(hit, mi.Spectrum(self.ambient) * bsdf.eval_diffuse_reflectance(si, hit), 0.0)
+            return radiance, hit, []
+
+    mi.register_integrator(NAME, lambda props: LocalIntegrator(props))
+    REGISTERED.add(variant)
+
+
+def local_integrator(mi, scene, *, shadows=False):
+    """The integrator dict of ``castline_local`` for a castline scene (its ambient light, if any)."""
+    d = {"type": NAME, "shadows": bool(shadows)}
+    if scene.ambient is not None:
+        d["ambient"] = mi.ScalarColor3f(*map(float, scene.ambient))
+    return d
