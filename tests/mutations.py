@@ -235,6 +235,14 @@ MUTATIONS = [
          old="if self.ambient is not None:\n", new="if False:\n",
          killer="tests/test_mitsuba.py::test_05_both_pipelines_equal_the_local_integrator_to_float32_precision",
          why="the local integrator adds albedo x ambient"),
+    dict(name="psnr-inverted", file="metrics.py",
+         old="10.0 * np.log10(1.0 / mse)", new="10.0 * np.log10(mse)",
+         killer="tests/test_compare_reference.py::test_01_metrics_of_a_constant_offset",
+         why="PSNR = 10 log10(peak^2 / MSE) with peak 1"),
+    dict(name="local-background-black", file="reference/local.py",
+         old="radiance = dr.select(hit, radiance, mi.Spectrum(self.background))", new="pass",
+         killer="tests/test_compare_reference.py::test_02_compare_writes_the_sheet_json_and_csv_and_every_pair_agrees_on_an_exact_scene",
+         why="the local reference shows castline's background where rays miss"),
 ]
 
 REPO = Path(__file__).resolve().parents[1]

@@ -30,6 +30,15 @@ def _parser():
     r.add_argument("--no-progress", action="store_true", help="hide the progress bar")
     p = sub.add_parser("plan", help="print the stages a render of the scene runs and leaves out")
     p.add_argument("scene", nargs="?")
+    c = sub.add_parser("compare", help="ray caster, rasterizer and a Mitsuba reference, every pair measured")
+    c.add_argument("scene", nargs="?", help="scene TOML file (default: the bundled default scene)")
+    c.add_argument("-o", "--output", metavar="DIR", help="folder for the sheet, JSON and CSV (default out/)")
+    c.add_argument("--integrator", choices=("local", "direct", "path"), default="local",
+                   help="Mitsuba reference: castline's exact local integrator (default) or Mitsuba's own")
+    c.add_argument("--no-cache", action="store_true", help="render the reference anew, ignoring the disk cache")
+    c.add_argument("--width", type=int)
+    c.add_argument("--height", type=int)
+    c.add_argument("--spp", type=int, help="samples per pixel (keeps the scene's pattern where it fits)")
     return parser
 
 
@@ -149,12 +158,41 @@ def _one_line(error):
     return " ".join(str(error).splitlines())
 
 
+def _compare(args):
+    """``castline compare``: the sheet, JSON and CSV into the output folder; the Markdown table on stdout."""
+    from castline.compare_reference import compare_with_reference, markdown_table, write_tables
+    from castline.report.sheets import reference_sheet
+
+    scene = _load(args)
+    folder = Path(args.output or "out")
+    stem = Path(scene.source).stem
+    sheet = folder / f"{stem}-compare.png"
+    _check_output(sheet, args.output)
+    comparison = compare_with_reference(scene, integrator=args.integrator, use_cache=not args.no_cache)
+    camera = scene.camera
+    title = f"{scene.source}: {camera.width}x{camera.height}, {scene.render.pattern.count} spp"
+    sheet.parent.mkdir(parents=True, exist_ok=True)
+    reference_sheet(sheet, comparison, title=title)
+    write_tables(comparison, folder / f"{stem}-compare.json", folder / f"{stem}-compare.csv", scene_name=str(scene.source))
+    source = "from the cache" if comparison.reference_cached else f"rendered in {comparison.seconds['mitsuba']:.2f} s"
+    print(f"{title}; Mitsuba {comparison.variant}, integrator {comparison.integrator}, reference {source}")
+    print(f"castline: ray caster {comparison.seconds['raycast'] * 1e3:.1f} ms, rasterizer "
+          f"{comparison.seconds['scanline'] * 1e3:.1f} ms (" + ", ".join(
+              f"{k} {v:.2f} s" for k, v in comparison.setup.items()) + " before, not included)")
+    print()
+    print(markdown_table(comparison))
+    print()
+    for note in comparison.notes:
+        print(f"not in the reference: {note}")
+    print(", ".join(str(folder / f"{stem}-compare.{suffix}") for suffix in ("png", "json", "csv")))
+
+
 def main(argv=None):
     """Entry point of the ``castline`` console script; returns the exit status."""
     argv = sys.argv[1:] if argv is None else list(argv)
     args = _parser().parse_args(argv or ["render"])  # bare `castline` renders the default comparison
     try:
-        {"render": _render, "plan": _plan}[args.command](args)
+        {"render": _render, "plan": _plan, "compare": _compare}[args.command](args)
     except CastlineError as error:
         print(f"castline: error: {_one_line(error)}", file=sys.stderr)
         return 2

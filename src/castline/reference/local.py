@@ -11,7 +11,8 @@ irradiance ``E = pi Le`` is ``Kd Le (N.L)``: the classic diffuse term, exact
 at 1 spp.  Shadow rays (``shadows = True``) test each light's direction from
 the hit; the classic model has none, so they are off by default.  The
 ambient term is ``albedo * La`` with the BSDF's diffuse reflectance as the
-albedo, i.e. the classic ``Ka La`` when ``Ka = Kd``.
+albedo, i.e. the classic ``Ka La`` when ``Ka = Kd``.  A ray that hits
+nothing gets the scene's background colour.
 """
 
 REGISTERED = set()
@@ -29,6 +30,7 @@ def register(mi, variant):
             super().__init__(props)
             self.shadows = bool(props.get("shadows", False))
             self.ambient = props.get("ambient", None) if "ambient" in props else None
+            self.background = props.get("background", None) if "background" in props else None
 
         def sample(self, scene, sampler, ray, medium=None, active=True):
             si = scene.ray_intersect(ray, active)
@@ -44,6 +46,8 @@ def register(mi, variant):
                 radiance += dr.select(lit, irradiance * bsdf.eval(context, si, si.to_local(ds.d), lit), 0.0)
             if self.ambient is not None:
                 radiance += dr.select(hit, mi.Spectrum(self.ambient) * bsdf.eval_diffuse_reflectance(si, hit), 0.0)
+            if self.background is not None:  # castline's background colour where a ray misses
+                radiance = dr.select(hit, radiance, mi.Spectrum(self.background))
             return radiance, hit, []
 
     mi.register_integrator(NAME, lambda props: LocalIntegrator(props))
@@ -51,8 +55,9 @@ def register(mi, variant):
 
 
 def local_integrator(mi, scene, *, shadows=False):
-    """The integrator dict of ``castline_local`` for a castline scene (its ambient light, if any)."""
-    d = {"type": NAME, "shadows": bool(shadows)}
+    """The integrator dict of ``castline_local`` for a castline scene (its ambient light and background)."""
+    d = {"type": NAME, "shadows": bool(shadows),
+         "background": mi.ScalarColor3f(*map(float, scene.render.background))}
     if scene.ambient is not None:
         d["ambient"] = mi.ScalarColor3f(*map(float, scene.ambient))
     return d

@@ -110,7 +110,17 @@ def translation_notes(scene, integrator="direct"):
     if closed:
         notes.append(f"closed objects ({', '.join(closed)}): castline culls their back faces, Mitsuba draws "
                      "them (two-sided diffuse); the images differ only where a back face is seen")
+    if scene.render.interpolation == "screen":
+        notes.append("render.interpolation 'screen': castline blends screen-linearly, Mitsuba perspective-correctly")
+    if integrator != "local" and (scene.render.background > 0).any():
+        notes.append(f"render.background {scene.render.background.tolist()}: Mitsuba's {integrator} "
+                     "integrator shows black where nothing is hit")
     for name, material in scene.materials.items():
+        if material.shading == "flat" and (material.ks > 0).any():  # diffuse N.L is constant on a face
+            notes.append(f"materials.{name}.shading 'flat': castline shades each face once at its centroid "
+                         "(specular included), Mitsuba each point")
+        if material.eye == "constant" and (material.ks > 0).any():
+            notes.append(f"materials.{name}.eye 'constant': the classic constant eye vector has no counterpart")
         if (material.ks > 0).any():
             notes.append(f"materials.{name}.ks: the classic specular term is not in the reference (diffuse Kd only)")
         if scene.ambient is not None and (material.ka > 0).any() and integrator != "local":
@@ -163,11 +173,12 @@ def build_mitsuba_scene(mi, scene, world, *, integrator=None):
     return mi.load_dict(scene_dict(mi, scene, world, integrator=integrator or {"type": "direct"}))
 
 
-def render_mitsuba(mi, scene, world, *, integrator=None, mi_scene=None):
+def render_mitsuba(mi, scene, world, *, integrator=None, mi_scene=None, spp=None):
     """Render in Mitsuba and return the image in castline's orientation: (h, w, c) float32.
 
-    ``mi_scene`` reuses a scene from :func:`build_mitsuba_scene` (benchmarks).
+    ``mi_scene`` reuses a scene from :func:`build_mitsuba_scene` (benchmarks);
+    ``spp`` defaults to the scene's sample count.
     """
     mi_scene = mi_scene or build_mitsuba_scene(mi, scene, world, integrator=integrator)
-    image = np.array(mi.render(mi_scene, spp=scene.render.pattern.count))
+    image = np.array(mi.render(mi_scene, spp=int(spp or scene.render.pattern.count)))
     return image[:, ::-1]

@@ -40,3 +40,40 @@ def comparison_sheet(path, comparison, *, title):
     fig.suptitle(f"{title}\ntimes exclude numba compilation ({comparison.warm_up_seconds:.1f} s before the renders)")
     fig.savefig(path, dpi=80)
     plt.close(fig)
+
+
+def reference_sheet(path, comparison, *, title):
+    """Write a PNG sheet: the three images, then the signed difference of every pair with a colour bar.
+
+    Parameters
+    ----------
+    path : str or Path
+    comparison : castline.compare_reference.ReferenceComparison
+    title : str
+        Scene, resolution, spp; the variant and integrator are added.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(2, 3, figsize=(15, 8.4), constrained_layout=True)
+    labels = {"raycast": "ray cast", "scanline": "rasterized", "mitsuba": f"Mitsuba ({comparison.integrator})"}
+    for ax, (name, image) in zip(axes[0], comparison.images.items()):
+        seconds = comparison.seconds[name]
+        timing = "from cache" if name == "mitsuba" and comparison.reference_cached else f"{seconds * 1e3:.0f} ms"
+        ax.imshow(np.clip(image, 0, 1), interpolation="nearest")
+        ax.set_title(f"{labels[name]}, {timing}")
+    for ax, pair in zip(axes[1], comparison.pairs):
+        # signed: red where b is brighter than a, blue where darker (mean over channels)
+        signed = (comparison.images[pair["b"]] - comparison.images[pair["a"]]).mean(axis=2)
+        limit = max(float(np.abs(signed).max()), 1e-12)
+        heat = ax.imshow(signed, cmap="RdBu_r", vmin=-limit, vmax=limit, interpolation="nearest")
+        fig.colorbar(heat, ax=ax, shrink=0.8)
+        ax.set_title(f"{labels[pair['b']]} - {labels[pair['a']]}\nRMSE {pair['rmse']:.3g}, max {pair['max_abs']:.3g}")
+    for ax in axes.ravel():
+        ax.set_xticks([])
+        ax.set_yticks([])
+    fig.suptitle(f"{title}; Mitsuba {comparison.variant}; times exclude numba compilation and the BVH build")
+    fig.savefig(path, dpi=80)
+    plt.close(fig)

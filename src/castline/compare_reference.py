@@ -1,0 +1,92 @@
+"""``castline compare``: ray caster, rasterizer and Mitsuba on one scene, every pair measured.
+
+Timings leave out numba's compilation (a warm-up on a tiny frame first) and
+the world/BVH build, which are reported on their own lines.
+"""
+
+import csv
+import json
+import time
+from dataclasses import dataclass, field
+from itertools import combinations
+
+from castline.metrics import METRICS, image_metrics
+from castline.render import Prepared, render, warm_up
+
+RENDERERS = ("raycast", "scanline", "mitsuba")
+
+
+@dataclass
+class ReferenceComparison:
+    """Three renders of one scene and the metrics of every pair.
+
+    Attributes
+    ----------
+    images : dict of str -> (h, w, 3) float32
+    seconds : dict of str -> float
+        Render time per renderer (Mitsuba's includes Dr.Jit's compilation, 0 when cached).
+    pairs : list of dict
+        ``{"a": name, "b": name, **metrics}`` for each pair.
+    variant, integrator : str
+    reference_cached : bool
+    notes : list of str
+        What the Mitsuba translation leaves out or approximates.
+    setup : dict of str -> float
+        Seconds spent before the timed renders (compilation, world and BVH).
+    """
+
+    images: dict
+    seconds: dict
+    pairs: list
+    variant: str
+    integrator: str
+    reference_cached: bool
+    notes: list = field(default_factory=list)
+    setup: dict = field(default_factory=dict)
+
+
+def compare_with_reference(scene, *, integrator="local", use_cache=True):
+    """Render ``scene`` with both pipelines and Mitsuba and measure every pair."""
+    from castline.reference.cache import mitsuba_reference
+    from castline.reference.mitsuba import translation_notes
+
+    setup = {"numba compile or cache load": warm_up(scene, ("raycast", "scanline"))}
+    start = time.perf_counter()
+    prepared = Prepared(scene)
+    prepared.embree  # noqa: B018 -- build the BVH here, outside the timed render
+    prepared.triangles  # noqa: B018 -- and the vertex stage's inputs
+    setup["world, BVH and vertex stage"] = time.perf_counter() - start
+    images, seconds = {}, {}
+    for name in ("raycast", "scanline"):
+        result = render(scene, pipeline=name, prepared=prepared)
+        images[name], seconds[name] = result.image, sum(result.timings.values())
+    reference = mitsuba_reference(scene, prepared.world, integrator=integrator, use_cache=use_cache)
+    images["mitsuba"], seconds["mitsuba"] = reference.image, reference.seconds
+    pairs = [{"a": a, "b": b, **image_metrics(images[a], images[b])} for a, b in combinations(RENDERERS, 2)]
+    notes = translation_notes(scene, integrator)
+    if reference.image.max() > 1.0:
+        notes.append(f"colour clamping: castline clamps every sample to [0, 1]; the reference reaches "
+                     f"{reference.image.max():.3g}")
+    return ReferenceComparison(images, seconds, pairs, reference.variant, integrator, reference.cached, notes, setup)
+
+
+def markdown_table(comparison):
+    """The pair table as Markdown."""
+    lines = ["| pair | RMSE | PSNR (dB) | max abs | pixels > 1/255 | FLIP |", "|---|---|---|---|---|---|"]
+    for pair in comparison.pairs:
+        flip = "n/a (flip-evaluator not installed)" if pair["flip"] is None else f"{pair['flip']:.4f}"
+        lines.append(f"| {pair['a']} vs {pair['b']} | {pair['rmse']:.3g} | {pair['psnr']:.2f} | "
+                     f"{pair['max_abs']:.3g} | {pair['over_1_255']:.2%} | {flip} |")
+    return "\n".join(lines)
+
+
+def write_tables(comparison, json_path, csv_path, *, scene_name):
+    """The pair metrics, timings, variant and notes as JSON, and the pairs as CSV."""
+    record = {"scene": scene_name, "variant": comparison.variant, "integrator": comparison.integrator,
+              "reference_cached": comparison.reference_cached, "seconds": comparison.seconds,
+              "setup_seconds": comparison.setup, "not_in_reference": comparison.notes, "pairs": comparison.pairs}
+    json_path.write_text(json.dumps(record, indent=2, allow_nan=True) + "\n")
+    with open(csv_path, "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=["a", "b", *METRICS])
+        writer.writeheader()
+        writer.writerows(comparison.pairs)

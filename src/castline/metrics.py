@@ -1,0 +1,46 @@
+"""Image metrics for comparing two renders: RMSE, PSNR, max abs error, share over 1/255, FLIP.
+
+All metrics compare linear float images as they are displayed: castline's
+8-bit files are written without a transfer curve, so the values *are* the
+display values.  FLIP (NVIDIA's perceptual metric, the ``flip-evaluator``
+package) sees both images clamped to [0, 1] as LDR display images.
+"""
+
+import numpy as np
+
+ONE_STEP = 1.0 / 255.0
+METRICS = ("rmse", "psnr", "max_abs", "over_1_255", "flip")
+
+
+def image_metrics(reference, test):
+    """Compare two (h, w, 3) images.
+
+    Returns
+    -------
+    dict
+        ``rmse``; ``psnr`` in dB for a peak of 1 (inf for equal images);
+        ``max_abs``; ``over_1_255``, the share of pixels where some channel
+        differs by more than 1/255; ``flip``, the mean FLIP error (None when
+        flip-evaluator is not installed).
+    """
+    a = np.asarray(reference, np.float64)[..., :3]
+    b = np.asarray(test, np.float64)[..., :3]
+    difference = b - a
+    mse = float(np.mean(difference**2))
+    return {
+        "rmse": float(np.sqrt(mse)),
+        "psnr": float("inf") if mse == 0.0 else float(10.0 * np.log10(1.0 / mse)),
+        "max_abs": float(np.abs(difference).max()),
+        "over_1_255": float((np.abs(difference).max(axis=-1) > ONE_STEP).mean()),
+        "flip": flip_error(a, b),
+    }
+
+
+def flip_error(reference, test):
+    """Mean FLIP error of two images clamped to [0, 1], or None without flip-evaluator."""
+    try:
+        import flip_evaluator
+    except ImportError:
+        return None
+    clamp = [np.ascontiguousarray(np.clip(x, 0.0, 1.0), np.float32) for x in (reference, test)]
+    return float(flip_evaluator.evaluate(clamp[0], clamp[1], "LDR", applyMagma=False)[1])

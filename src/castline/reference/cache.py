@@ -1,0 +1,95 @@
+"""Mitsuba references, rendered once and kept on disk.
+
+A reference is keyed by a SHA-256 of everything the translated scene
+contains (camera matrices and film, world geometry and the normals Mitsuba
+gets, Kd per object, lights), the variant, the Mitsuba version, the sample
+count and the integrator, so any change renders anew.  Files live in the
+user cache directory (``$XDG_CACHE_HOME/castline``, else
+``~/.cache/castline``) as EXR.
+"""
+
+import hashlib
+import json
+import os
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from castline.film import read_image, write_image
+
+
+def cache_dir():
+    """Where references are kept."""
+    return Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "castline"
+
+
+@dataclass
+class Reference:
+    """A Mitsuba render of a castline scene.
+
+    Attributes
+    ----------
+    image : (h, w, 3) float32, castline's orientation
+    variant, integrator : str
+    spp : int
+    seconds : float
+        Render time (0 when read from the cache); Dr.Jit's compilation included.
+    cached : bool
+    """
+
+    image: np.ndarray
+    variant: str
+    integrator: str
+    spp: int
+    seconds: float
+    cached: bool
+
+
+def reference_key(mi, variant, scene, world, integrator, spp):
+    """SHA-256 hex digest of what a reference render depends on."""
+    from castline.reference.mitsuba import sensor_dict
+
+    h = hashlib.sha256()
+    sensor = sensor_dict(mi, scene)
+    sensor["to_world"] = np.array(scene.camera.image_from_world.matrix).tolist()
+    described = {"sensor": sensor, "variant": variant, "mitsuba": mi.__version__, "spp": int(spp),
+                 "integrator": {k: (list(v) if not isinstance(v, (str, bool, int, float)) else v)
+                                for k, v in integrator.items()},
+                 "lights": [[light.direction.tolist(), light.color.tolist()] for light in scene.lights],
+                 "materials": [[scene.materials[o.material].kd.tolist(), scene.materials[o.material].shading]
+                               for o in scene.objects]}
+    h.update(json.dumps(described, sort_keys=True, default=str).encode())
+    for array in (world.positions, world.faces, world.normals, world.face_offset):
+        h.update(np.ascontiguousarray(array).tobytes())
+    return h.hexdigest()
+
+
+def mitsuba_reference(scene, world, *, integrator="local", spp=None, use_cache=True):
+    """Render (or read back) the Mitsuba reference of ``scene``.
+
+    Parameters
+    ----------
+    integrator : {"local", "direct", "path"}
+        castline's local integrator (exact for the classic diffuse model) or
+        Mitsuba's own.
+    spp : int, optional
+        Default: the scene's sample count (its pattern as a k x k grid).
+    """
+    from castline.reference.local import local_integrator
+    from castline.reference.mitsuba import load_mitsuba, render_mitsuba
+
+    mi, variant = load_mitsuba()
+    spp = int(spp or scene.render.pattern.count)
+    description = local_integrator(mi, scene) if integrator == "local" else {"type": integrator}
+    key = reference_key(mi, variant, scene, world, description, spp)
+    path = cache_dir() / f"{key}.exr"
+    if use_cache and path.is_file():
+        return Reference(read_image(path)[..., :3], variant, integrator, spp, 0.0, True)
+    start = time.perf_counter()
+    image = render_mitsuba(mi, scene, world, integrator=description, spp=spp)[..., :3]
+    seconds = time.perf_counter() - start
+    if use_cache:
+        write_image(path, image)
+    return Reference(np.ascontiguousarray(image, np.float32), variant, integrator, spp, seconds, False)
