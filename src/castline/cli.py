@@ -39,6 +39,12 @@ def _parser():
     c.add_argument("--width", type=int)
     c.add_argument("--height", type=int)
     c.add_argument("--spp", type=int, help="samples per pixel (keeps the scene's pattern where it fits)")
+    w = sub.add_parser("sweep", help="error against run time for every renderer over its quality settings")
+    w.add_argument("scene", nargs="?", help="scene TOML file (default: the bundled default scene)")
+    w.add_argument("-o", "--output", metavar="DIR", help="folder for sweep.csv, sweep.png, sweep.md (default out/)")
+    w.add_argument("--quick", action="store_true", help="a small run (64x48, fewer sample counts, one repeat)")
+    w.add_argument("--no-cache", action="store_true", help="render the converged reference anew")
+    w.add_argument("--no-progress", action="store_true", help="hide the progress bar")
     return parser
 
 
@@ -187,12 +193,37 @@ def _compare(args):
     print(", ".join(str(folder / f"{stem}-compare.{suffix}") for suffix in ("png", "json", "csv")))
 
 
+def _sweep(args):
+    """``castline sweep``: sweep.csv, sweep.png and sweep.md in the output folder."""
+    from castline import sweep
+
+    scene = _load(args)
+    folder = Path(args.output or "out")
+    _check_output(folder / "sweep.png", args.output)
+    plan = sweep.QUICK if args.quick else sweep.FULL
+    total = sweep.SETTINGS_PER_SPP * len(plan.castline_spp) + 2 * len(plan.mitsuba_spp)
+    with _progress_bar(total, not args.no_progress) as bar:
+        bar.unit = "setting"
+        rows, reference = sweep.run_sweep(scene, plan, use_cache=not args.no_cache, progress=lambda row: bar.update())
+    folder.mkdir(parents=True, exist_ok=True)
+    camera = scene.with_overrides(width=plan.size[0], height=plan.size[1]).camera if plan.size else scene.camera
+    title = (f"{scene.source}: {camera.width}x{camera.height}; reference Mitsuba path {reference.spp} spp "
+             f"({reference.variant})")
+    sweep.write_csv(rows, folder / "sweep.csv")
+    sweep.plot(rows, folder / "sweep.png", title=title)
+    sweep.write_markdown(rows, folder / "sweep.md", title=title)
+    print(title + ("; reference from the cache" if reference.cached else f"; reference rendered in {reference.seconds:.1f} s"))
+    for line in sweep.crossing_lines(rows):
+        print(line)
+    print(", ".join(str(folder / name) for name in ("sweep.csv", "sweep.png", "sweep.md")))
+
+
 def main(argv=None):
     """Entry point of the ``castline`` console script; returns the exit status."""
     argv = sys.argv[1:] if argv is None else list(argv)
     args = _parser().parse_args(argv or ["render"])  # bare `castline` renders the default comparison
     try:
-        {"render": _render, "plan": _plan, "compare": _compare}[args.command](args)
+        {"render": _render, "plan": _plan, "compare": _compare, "sweep": _sweep}[args.command](args)
     except CastlineError as error:
         print(f"castline: error: {_one_line(error)}", file=sys.stderr)
         return 2

@@ -159,7 +159,12 @@ def mesh_objects(mi, world, scene):
 
 def scene_dict(mi, scene, world, *, integrator):
     """The Mitsuba scene dict of a castline scene (directional lights as ``E = pi Le``)."""
-    d = {"type": "scene", "integrator": integrator, "sensor": sensor_dict(mi, scene)}
+    sensor = sensor_dict(mi, scene)
+    # Random choices (which light, which bounce) need jittered strata: a regular grid would feed every
+    # pixel the same numbers.  castline_local, aov and direct with one light choose nothing.
+    if integrator.get("type") == "path" or (integrator.get("type") == "direct" and len(scene.lights) > 1):
+        sensor["sampler"]["jitter"] = True
+    d = {"type": "scene", "integrator": integrator, "sensor": sensor}
     d.update(mesh_objects(mi, world, scene))
     for k, light in enumerate(scene.lights):
         # Mitsuba's direction is where light travels (-L); a classic Kd Le (N.L) needs E = pi Le.

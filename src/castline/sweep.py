@@ -1,0 +1,193 @@
+"""``castline sweep``: error against run time for every renderer over its quality settings.
+
+castline's two pipelines run over sample patterns, filters and sample counts;
+Mitsuba's ``direct`` and ``path`` over sample counts.  Each setting is timed
+(median of repeats, after an untimed warm-up, so compilation is left out)
+and its error measured against a converged reference: Mitsuba ``path`` at
+a high sample count, cached on disk like every reference.
+"""
+
+import csv
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from castline.metrics import image_metrics
+from castline.render import Prepared, render, warm_up
+
+COLUMNS = ("renderer", "pattern", "filter", "spp", "seconds", "rmse", "flip")
+
+
+@dataclass(frozen=True)
+class SweepPlan:
+    """What a sweep runs: castline spp, Mitsuba spp, reference spp, repeats and the image size."""
+
+    castline_spp: tuple = (1, 4, 16, 64)
+    mitsuba_spp: tuple = (1, 4, 16, 64, 256, 1024)
+    reference_spp: int = 4096
+    repeats: int = 3
+    size: tuple = None  # (width, height); None keeps the scene's
+
+
+FULL = SweepPlan()
+SETTINGS_PER_SPP = 2 * 2 * 2  # castline: pipelines x patterns x filters
+QUICK = SweepPlan(castline_spp=(1, 4, 16), mitsuba_spp=(1, 4, 16), reference_spp=256, repeats=1, size=(64, 48))
+
+
+def _median_seconds(run, repeats):
+    times, result = [], None
+    for _ in range(repeats):
+        start = time.perf_counter()
+        result = run()
+        times.append(time.perf_counter() - start)
+    return float(np.median(times)), result
+
+
+def _castline_scene(scene, pattern, spp, reconstruction):
+    """The scene with another pattern, sample count and filter (validated like the file's)."""
+    from dataclasses import replace
+
+    from castline.filters import make_filter
+    from castline.sampling import make_pattern
+
+    p = make_pattern("centre" if spp == 1 and pattern == "grid" else pattern, spp, seed=scene.render.seed)
+    f = make_filter(reconstruction, None, p)
+    return replace(scene, render=replace(scene.render, pattern=p, reconstruction=f))
+
+
+def run_sweep(scene, plan=FULL, *, use_cache=True, progress=None):
+    """Every setting of every renderer: a list of row dicts with :data:`COLUMNS`.
+
+    ``progress(row)`` is called after each setting.
+
+    Returns
+    -------
+    rows : list of dict
+    reference : castline.reference.cache.Reference
+    """
+    from castline.reference.cache import mitsuba_reference
+    from castline.reference.mitsuba import build_mitsuba_scene, load_mitsuba, render_mitsuba
+
+    if plan.size:
+        scene = scene.with_overrides(width=plan.size[0], height=plan.size[1])
+    prepared = Prepared(scene)
+    reference = mitsuba_reference(scene, prepared.world, integrator="path", spp=plan.reference_spp,
+                                  use_cache=use_cache)
+    rows = []
+
+    def add(renderer, pattern, filter_name, spp, seconds, image):
+        metrics = image_metrics(reference.image, image)
+        rows.append({"renderer": renderer, "pattern": pattern, "filter": filter_name, "spp": spp,
+                     "seconds": seconds, "rmse": metrics["rmse"], "flip": metrics["flip"]})
+        if progress:
+            progress(rows[-1])
+
+    warm_up(scene, ("raycast", "scanline"))
+    prepared.embree  # noqa: B018 -- the BVH is built once, outside the timings
+    for pipeline in ("raycast", "scanline"):
+        for pattern in ("grid", "jitter"):
+            for filter_name in ("box", "tent"):
+                for spp in plan.castline_spp:
+                    variant = _castline_scene(scene, pattern, spp, filter_name)
+                    seconds, result = _median_seconds(
+                        lambda: render(variant, pipeline=pipeline, prepared=prepared), plan.repeats)
+                    add(pipeline, pattern, filter_name, spp, seconds, result.image)
+    mi, _ = load_mitsuba()
+    for integrator in ("direct", "path"):
+        mi_scene = build_mitsuba_scene(mi, scene, prepared.world, integrator={"type": integrator})
+        for spp in plan.mitsuba_spp:
+            render_mitsuba(mi, scene, prepared.world, mi_scene=mi_scene, spp=spp)  # Dr.Jit compiles, untimed
+            seconds, image = _median_seconds(
+                lambda: render_mitsuba(mi, scene, prepared.world, mi_scene=mi_scene, spp=spp), plan.repeats)
+            add(f"mitsuba-{integrator}", "stratified", "box", spp, seconds, image[..., :3])
+    return rows, reference
+
+
+def pareto_front(rows):
+    """Rows no other row beats in both seconds and RMSE, fastest first."""
+    ordered = sorted(rows, key=lambda r: (r["seconds"], r["rmse"]))
+    front, best = [], np.inf
+    for row in ordered:
+        if row["rmse"] < best:
+            front.append(row)
+            best = row["rmse"]
+    return front
+
+
+def time_to_reach(rows, renderer, rmse):
+    """Seconds of the fastest setting of ``renderer`` whose RMSE is at most ``rmse`` (None if none is)."""
+    good = [r["seconds"] for r in rows if r["renderer"] == renderer and r["rmse"] <= rmse]
+    return min(good) if good else None
+
+
+def write_csv(rows, path):
+    with open(path, "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=list(COLUMNS))
+        writer.writeheader()
+        writer.writerows(rows)
+
+
+def write_markdown(rows, path, *, title):
+    """The table, the Pareto front and the crossing times, as Markdown."""
+    lines = [f"# {title}", "", "| renderer | pattern | filter | spp | seconds | RMSE | FLIP |",
+             "|---|---|---|---|---|---|---|"]
+    for r in rows:
+        flip = "n/a" if r["flip"] is None else f"{r['flip']:.4f}"
+        lines.append(f"| {r['renderer']} | {r['pattern']} | {r['filter']} | {r['spp']} | {r['seconds']:.4f} | "
+                     f"{r['rmse']:.4g} | {flip} |")
+    lines += ["", "Pareto front (no other setting is both faster and more accurate):", ""]
+    lines += [f"- {r['renderer']} {r['pattern']} {r['filter']} {r['spp']} spp: {r['seconds']:.4f} s, "
+              f"RMSE {r['rmse']:.4g}" for r in pareto_front(rows)]
+    lines += ["", *crossing_lines(rows)]
+    path.write_text("\n".join(lines) + "\n")
+
+
+def crossing_lines(rows):
+    """How long Mitsuba needs for the rasterizer's 16-spp error, and the reverse."""
+    lines = []
+    raster = [r for r in rows if r["renderer"] == "scanline" and r["spp"] == 16 and r["pattern"] == "grid"
+              and r["filter"] == "box"]
+    if raster:
+        target = raster[0]["rmse"]
+        for integrator in ("mitsuba-direct", "mitsuba-path"):
+            seconds = time_to_reach(rows, integrator, target)
+            lines.append(f"- {integrator} reaches the rasterizer's 16-spp RMSE {target:.4g} "
+                         + (f"in {seconds:.4f} s" if seconds is not None else "at none of its sample counts")
+                         + f" (the rasterizer: {raster[0]['seconds']:.4f} s)")
+    for integrator in ("mitsuba-direct", "mitsuba-path"):
+        mitsuba = [r for r in rows if r["renderer"] == integrator and r["spp"] == 16]
+        if mitsuba:
+            seconds = time_to_reach(rows, "scanline", mitsuba[0]["rmse"])
+            lines.append(f"- the rasterizer reaches {integrator}'s 16-spp RMSE {mitsuba[0]['rmse']:.4g} "
+                         + (f"in {seconds:.4f} s" if seconds is not None else "at none of its settings")
+                         + f" ({integrator}: {mitsuba[0]['seconds']:.4f} s)")
+    return lines
+
+
+def plot(rows, path, *, title):
+    """Log-log RMSE against seconds, one line per renderer setting family, Pareto front marked."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(9, 6), constrained_layout=True)
+    families = {}
+    for r in rows:
+        families.setdefault((r["renderer"], r["pattern"], r["filter"]), []).append(r)
+    for (renderer, pattern, filter_name), members in families.items():
+        members = sorted(members, key=lambda r: r["spp"])
+        label = renderer if renderer.startswith("mitsuba") else f"{renderer} {pattern} {filter_name}"
+        ax.loglog([r["seconds"] for r in members], [max(r["rmse"], 1e-12) for r in members], "o-", ms=3,
+                  label=label)
+    front = pareto_front(rows)
+    ax.loglog([r["seconds"] for r in front], [max(r["rmse"], 1e-12) for r in front], "k--", lw=1.5,
+              label="Pareto front")
+    ax.set_xlabel("seconds per frame (median, compilation excluded)")
+    ax.set_ylabel("RMSE against the converged Mitsuba path reference")
+    ax.set_title(title)
+    ax.legend(fontsize=7, ncol=2)
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+

@@ -1,0 +1,60 @@
+"""`castline sweep --quick`: the three files, their columns, and errors that fall with spp."""
+
+import csv
+
+import numpy as np
+
+from castline import cli
+from castline.sweep import COLUMNS, pareto_front, time_to_reach
+from conftest import camera_toml
+
+# What castline's classic model and Mitsuba's path tracer agree on: one convex Lambertian object, no
+# ambient, no specular, a black background, so the only error left is antialiasing (and Monte Carlo noise).
+LAMBERT = """
+[render]
+lighting_space = "world"
+[[lights]]
+type = "directional"
+direction = [-0.4, 0.6, -0.7]
+color = [0.7, 0.6, 0.5]
+space = "world"
+[materials.m]
+ka = [0, 0, 0]
+kd = [0.6, 0.5, 0.4]
+ks = [0, 0, 0]
+shading = "phong"
+[[objects]]
+primitive = "sphere"
+radius = 2.5
+subdivisions = 4
+material = "m"
+"""
+
+
+def test_01_quick_sweep_writes_csv_plot_and_markdown_and_errors_fall_with_spp(write_scene, tmp_path, capsys,
+                                                                             monkeypatch):
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
+    path = write_scene(camera_toml(position="[1, 2, -9]") + LAMBERT)
+    out = tmp_path / "out"
+    assert cli.main(["sweep", str(path), "--quick", "-o", str(out), "--no-progress"]) == 0
+    text = capsys.readouterr().out
+    assert "reaches the rasterizer's 16-spp RMSE" in text
+    with open(out / "sweep.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    assert list(rows[0]) == list(COLUMNS)
+    assert (out / "sweep.png").stat().st_size > 10000 and "Pareto front" in (out / "sweep.md").read_text()
+    families = {}
+    for r in rows:
+        families.setdefault((r["renderer"], r["pattern"], r["filter"]), []).append(r)
+    assert {k[0] for k in families} == {"raycast", "scanline", "mitsuba-direct", "mitsuba-path"}
+    for family, members in families.items():
+        rmse = [float(r["rmse"]) for r in sorted(members, key=lambda r: int(r["spp"]))]
+        assert rmse[-1] < rmse[0], (family, rmse)  # more samples, less error, for every renderer
+        assert all(float(r["seconds"]) > 0 and np.isfinite(float(r["rmse"])) for r in members)
+
+
+def test_02_the_pareto_front_and_the_time_to_reach_an_error():
+    rows = [dict(renderer="a", seconds=1.0, rmse=0.5), dict(renderer="a", seconds=2.0, rmse=0.1),
+            dict(renderer="b", seconds=1.5, rmse=0.6), dict(renderer="b", seconds=3.0, rmse=0.05)]
+    assert [(r["renderer"], r["seconds"]) for r in pareto_front(rows)] == [("a", 1.0), ("a", 2.0), ("b", 3.0)]
+    assert time_to_reach(rows, "b", 0.1) == 3.0 and time_to_reach(rows, "a", 0.01) is None
