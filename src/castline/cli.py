@@ -227,6 +227,9 @@ def main(argv=None):
     except CastlineError as error:
         print(f"castline: error: {_one_line(error)}", file=sys.stderr)
         return 2
+    except BrokenPipeError:  # the reader went away (castline ... | head): stop quietly, as shell tools do
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 141
     except OSError as error:  # the file system refused (a race with the checks above, a full disk, ...)
         print(f"castline: error: {_one_line(error)}", file=sys.stderr)
         return 2
