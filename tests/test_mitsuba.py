@@ -1,5 +1,7 @@
 """Agreement with Mitsuba 3: the camera (primitive ids) and a diffuse image, from one Scene."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -194,3 +196,31 @@ def test_05_both_pipelines_equal_the_local_integrator_to_float32_precision(scene
         # float32 in Mitsuba (hit point, normal, N.L) against float64 in castline: a few 1e-7 of values <= 1
         error = np.abs(ours.image.reshape(-1, 3)[same] - theirs.reshape(-1, 3)[same]).max()
         assert error <= 1e-5, (pipeline, error)
+
+
+@slow
+def test_06_mitsuba_direct_at_256_spp_is_within_its_noise_of_both_pipelines(scene_from, mi):
+    # direct picks one of the L lights per sample (weight L): a pixel's estimate has variance
+    # (L sum_l c_l^2 - (sum_l c_l)^2) / spp, from castline's per-light colours c_l.  Its jittered
+    # samples also move up to half a pixel, which the colour's change to the neighbours bounds.
+    # The sphere alone: direct casts shadow rays, castline has none, so nothing may shadow anything.
+    text = LAMBERT.format(more=THREE_LIGHTS.split("[[lights]]\ntype = \"ambient\"")[0])
+    text = text[:text.index("[[objects]]\nprimitive = \"plane\"")]
+    scene = scene_from(camera_toml(position="[3, 4, -8]", look_at="[0, 1, 0]", width=64, height=48) + text)
+    prepared = Prepared(scene)
+    theirs = render_mitsuba(mi, scene, prepared.world, integrator={"type": "direct"}, spp=256)[..., :3]
+    per_light = []
+    for k in range(len(scene.lights)):
+        single = dataclasses.replace(scene, lights=[scene.lights[k]])
+        per_light.append(render(single, pipeline="raycast", prepared=Prepared(single)).image.astype(np.float64))
+    per_light = np.stack(per_light)
+    lights = len(per_light)
+    sigma = np.sqrt(np.maximum(lights * (per_light**2).sum(0) - per_light.sum(0) ** 2, 0.0) / 256)
+    for pipeline in ("raycast", "scanline"):
+        ours = render(scene, pipeline=pipeline, prepared=prepared).image.astype(np.float64)
+        padded = np.pad(ours, ((1, 1), (1, 1), (0, 0)), mode="edge")
+        spread = np.max([np.abs(padded[1 + dy:49 + dy, 1 + dx:65 + dx] - ours)
+                         for dy in (-1, 0, 1) for dx in (-1, 0, 1)], axis=0)
+        tolerance = 4 * sigma + 0.5 * spread + 1e-4
+        assert (np.abs(ours - theirs) <= tolerance).mean() > 0.99
+        assert abs((ours - theirs).mean()) < 1e-3  # unbiased: the mean error vanishes
