@@ -85,5 +85,6 @@ def test_03_classic_features_without_a_counterpart_are_named(write_scene, tmp_pa
     path = write_scene(camera_toml(width=32, height=24) + classic)
     assert cli.main(["compare", str(path), "-o", str(tmp_path), "--integrator", "direct"]) == 0
     text = capsys.readouterr().out
-    for words in ("materials.m.ks", "materials.m.ka", "render.interpolation 'screen'", "render.background"):
+    for words in ("materials.m.ks", "materials.m.ka", "render.interpolation 'screen'", "render.background",
+                  "Mitsuba's direct integrator casts shadow rays"):
         assert f"not in the reference: {words}" in text

@@ -102,7 +102,7 @@ def test_02_diffuse_image_matches_mitsuba(scene_from, mi):
 @pytest.mark.parametrize("pattern, spp, grid", [("gz6", 6, 2), ("jitter", 4, 2), ("grid", 9, 3)])
 def test_03_the_translator_says_what_it_approximates(scene_from, pattern, spp, grid):
     text = SCENE.replace('lighting_space = "world"', f'lighting_space = "world"\npattern = "{pattern}"\nspp = {spp}')
-    exact = translation_notes(scene_from(camera_toml() + text))
+    exact = translation_notes(scene_from(camera_toml() + text), "local")
     if pattern == "grid":
         assert exact == []  # diffuse only, no ambient, a regular grid: nothing is approximated
     else:

@@ -110,6 +110,10 @@ def translation_notes(scene, integrator="direct"):
     if closed:
         notes.append(f"closed objects ({', '.join(closed)}): castline culls their back faces, Mitsuba draws "
                      "them (two-sided diffuse); the images differ only where a back face is seen")
+    if integrator in ("direct", "path"):
+        notes.append(f"Mitsuba's {integrator} integrator casts shadow rays"
+                     + (" and follows interreflections" if integrator == "path" else "")
+                     + "; the classic model has neither")
     if scene.render.interpolation == "screen":
         notes.append("render.interpolation 'screen': castline blends screen-linearly, Mitsuba perspective-correctly")
     if integrator != "local" and (scene.render.background > 0).any():
