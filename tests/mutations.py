@@ -243,6 +243,17 @@ MUTATIONS = [
          old="radiance = dr.select(hit, radiance, mi.Spectrum(self.background))", new="pass",
          killer="tests/test_compare_reference.py::test_02_compare_writes_the_sheet_json_and_csv_and_every_pair_agrees_on_an_exact_scene",
          why="the local reference shows castline's background where rays miss"),
+    # --- issue 7 (in progress): castline validate ----------------------------------------------
+    dict(name="validate-y-flip-is-x-flip", file="validate.py",
+         old='consider("y flipped", "row 0 is the bottom of the image", ours[::-1])',
+         new='consider("y flipped", "row 0 is the bottom of the image", ours[:, ::-1])',
+         killer="tests/test_validate.py::test_02_each_mistake_is_named_first_with_its_evidence",
+         why="a y flip reverses the rows"),
+    dict(name="validate-shift-sign", file="validate.py",
+         old="return _with_render(scene, pattern=SamplePattern(p.name, p.offsets + [dx, dy], p.weights))",
+         new="return _with_render(scene, pattern=SamplePattern(p.name, p.offsets - [dx, dy], p.weights))",
+         killer="tests/test_validate.py::test_02_each_mistake_is_named_first_with_its_evidence",
+         why="the pixel-centre diagnosis needs the direction of the shift"),
 ]
 
 REPO = Path(__file__).resolve().parents[1]

@@ -45,6 +45,12 @@ def _parser():
     w.add_argument("--quick", action="store_true", help="a small run (64x48, fewer sample counts, one repeat)")
     w.add_argument("--no-cache", action="store_true", help="render the converged reference anew")
     w.add_argument("--no-progress", action="store_true", help="hide the progress bar")
+    v = sub.add_parser("validate", help="compare another renderer's image with castline's and name the mistakes")
+    v.add_argument("scene", help="scene TOML file the image was rendered from")
+    v.add_argument("image", help="the image to validate (PNG, PPM, EXR, ...)")
+    v.add_argument("-o", "--output", metavar="DIR", help="folder for the difference heatmap (default out/)")
+    v.add_argument("--pipeline", choices=("scanline", "raycast"), default="scanline",
+                   help="castline's render to compare with (default: the rasterizer)")
     return parser
 
 
@@ -218,12 +224,50 @@ def _sweep(args):
     print(", ".join(str(folder / name) for name in ("sweep.csv", "sweep.png", "sweep.md")))
 
 
+def _validate(args):
+    """``castline validate SCENE IMAGE``: metrics, a signed difference heatmap and the diagnoses."""
+    import numpy as np
+
+    from castline.film import read_image
+    from castline.report.sheets import validation_sheet
+    from castline.validate import validate
+
+    scene = _load(args)
+    image_path = Path(args.image)
+    if not image_path.is_file():
+        raise CastlineError(f"{image_path}: image file not found")
+    theirs = read_image(image_path)
+    height, width = scene.camera.height, scene.camera.width
+    if theirs.shape[:2] != (height, width):
+        raise CastlineError(f"{image_path}: the image is {theirs.shape[1]}x{theirs.shape[0]} pixels, the scene "
+                            f"renders {width}x{height} ({scene.source}: camera.width, camera.height)")
+    theirs = np.repeat(theirs, 3, axis=2) if theirs.shape[2] == 1 else theirs[..., :3]
+    folder = Path(args.output or "out")
+    heatmap = folder / f"{image_path.stem}-validate.png"
+    _check_output(heatmap, args.output)
+    result = validate(scene, theirs.astype(np.float64), pipeline=args.pipeline)
+    heatmap.parent.mkdir(parents=True, exist_ok=True)
+    validation_sheet(heatmap, result, title=f"{image_path.name} against castline ({args.pipeline}) of {scene.source}")
+    m = result.metrics
+    flip = "n/a" if m["flip"] is None else f"{m['flip']:.4f}"
+    print(f"{image_path} against castline's {args.pipeline} render of {scene.source}: RMSE {m['rmse']:.4g}, "
+          f"PSNR {m['psnr']:.2f} dB, max abs {m['max_abs']:.4g}, {m['over_1_255']:.2%} of pixels over 1/255, FLIP {flip}")
+    if result.diagnoses:
+        for diagnosis in result.diagnoses:
+            print(f"diagnosis: {diagnosis.evidence()}")
+    else:
+        print("no convention mistake explains the difference" if m["max_abs"] > 0.5 / 255
+              else "no defect: every pixel matches castline's to half an 8-bit step")
+    print(heatmap)
+
+
 def main(argv=None):
     """Entry point of the ``castline`` console script; returns the exit status."""
     argv = sys.argv[1:] if argv is None else list(argv)
     args = _parser().parse_args(argv or ["render"])  # bare `castline` renders the default comparison
     try:
-        {"render": _render, "plan": _plan, "compare": _compare, "sweep": _sweep}[args.command](args)
+        {"render": _render, "plan": _plan, "compare": _compare, "sweep": _sweep,
+         "validate": _validate}[args.command](args)
     except CastlineError as error:
         print(f"castline: error: {_one_line(error)}", file=sys.stderr)
         return 2

@@ -77,3 +77,28 @@ def reference_sheet(path, comparison, *, title):
     fig.suptitle(f"{title}; Mitsuba {comparison.variant}; times exclude numba compilation and the BVH build")
     fig.savefig(path, dpi=80)
     plt.close(fig)
+
+
+def validation_sheet(path, validation, *, title):
+    """Write a PNG: their image | castline's | signed difference heatmap, diagnoses underneath."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 3, figsize=(15, 5), constrained_layout=True)
+    for ax, image, label in ((axes[0], validation.theirs, "their image"), (axes[1], validation.castline, "castline")):
+        ax.imshow(np.clip(image, 0, 1), interpolation="nearest")
+        ax.set_title(label)
+    signed = (validation.theirs - validation.castline).mean(axis=2)
+    limit = max(float(np.abs(signed).max()), 1e-12)
+    heat = axes[2].imshow(signed, cmap="RdBu_r", vmin=-limit, vmax=limit, interpolation="nearest")
+    fig.colorbar(heat, ax=axes[2], shrink=0.8)
+    axes[2].set_title(f"theirs - castline (RMSE {validation.metrics['rmse']:.3g})")
+    for ax in axes:
+        ax.set_xticks([])
+        ax.set_yticks([])
+    found = "; ".join(d.name for d in validation.diagnoses) or "no diagnosis"
+    fig.suptitle(f"{title}\n{found}")
+    fig.savefig(path, dpi=80)
+    plt.close(fig)
