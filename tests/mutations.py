@@ -254,6 +254,11 @@ MUTATIONS = [
          new="return _with_render(scene, pattern=SamplePattern(p.name, p.offsets - [dx, dy], p.weights))",
          killer="tests/test_validate.py::test_02_each_mistake_is_named_first_with_its_evidence",
          why="the pixel-centre diagnosis needs the direction of the shift"),
+    dict(name="fill-rule-none-ignored", file="raster/_kernels.py",
+         old="                if inclusive:\n                    k0 = k1 = k2 = 0\n",
+         new="                if False:\n                    k0 = k1 = k2 = 0\n",
+         killer="tests/test_validate.py::test_05_a_rasterizer_without_the_top_left_rule_is_named",
+         why='render.fill_rule = "none" makes every edge inclusive'),
 ]
 
 REPO = Path(__file__).resolve().parents[1]

@@ -114,3 +114,29 @@ def test_04_srgb_curves_invert_each_other():
     x = np.linspace(0, 1, 101)
     np.testing.assert_allclose(srgb_decode(srgb_encode(x)), x, atol=1e-12)
     assert srgb_encode(np.array(0.5)) == pytest.approx(0.7353569830524495)  # IEC 61966-2-1 at 0.5
+
+
+def test_05_a_rasterizer_without_the_top_left_rule_is_named(write_scene):
+    # gz camera at the origin, quads in its Z = 0 plane: corners and shared edges on pixel centres exactly
+    # (screen x = 32 + 32 X), flat shading with a specular eye term: neighbouring faces differ in colour.
+    scene = load_scene(write_scene(camera_toml(position="[0, 0, 0]", look_at="[0, 0, 1]", width=64, height=64) + """
+    [[lights]]
+    type = "directional"
+    direction = [0.3, 0.2, -1]
+    color = [0.8, 0.8, 0.8]
+    [materials.m]
+    kd = [0.5, 0.5, 0.5]
+    ks = [0.5, 0.5, 0.5]
+    spec = 2
+    shading = "flat"
+    [[objects]]
+    primitive = "quad"
+    size = [1.5, 1.5]
+    segments = 6
+    material = "m"
+    """))
+    careless = render(dataclasses.replace(scene, render=dataclasses.replace(scene.render, fill_rule="none")),
+                      pipeline="scanline").image
+    result = validate(scene, np.asarray(careless, np.float64))
+    assert result.diagnoses and result.diagnoses[0].name == "missing top-left rule"
+    assert result.diagnoses[0].after == 0.0

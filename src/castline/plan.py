@@ -71,7 +71,8 @@ def build_plan(scene):
               "Embree primary rays from the inverted camera matrices" if "raycast" in wanted
               else f"pipeline is {render.pipeline!r}"),
         Stage("rasterize", "rasterize" in wanted,
-              f"{raster_kind} traversal, fixed-point edges, top-left rule, z-buffer" if "rasterize" in wanted
+              f"{raster_kind} traversal, fixed-point edges, "
+              f"{'top-left rule' if render.fill_rule == 'top-left' else 'no fill rule (every edge inclusive)'}, z-buffer" if "rasterize" in wanted
               else f"pipeline is {render.pipeline!r}"),
         Stage("back-face culling", bool(closed),
               f"closed objects: {', '.join(closed)} (faces with the eye behind their plane, in every pipeline)"

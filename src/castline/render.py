@@ -85,7 +85,7 @@ def visibility(scene, prepared, pipeline, *, progress=None, on_chunk=None):
         from castline.raster import rasterize
 
         return rasterize(prepared.world, camera, pattern, prepared.closed, algorithm=scene.render.raster,
-                         triangles=prepared.triangles)
+                         triangles=prepared.triangles, fill_rule=scene.render.fill_rule)
     raise CastlineError(f"pipeline {pipeline!r} is not available")
 
 

@@ -135,6 +135,7 @@ class RenderSettings:
     line_depth_offset: float = 1e-3
     seed: int = 0
     reconstruction: ReconstructionFilter = field(default_factory=ReconstructionFilter)
+    fill_rule: str = "top-left"
 
 
 @dataclass(frozen=True)
@@ -448,6 +449,7 @@ def _read_render(t):
         line_depth_offset=t.get("line_depth_offset", "number", 1e-3),
         seed=seed,
         reconstruction=reconstruction,
+        fill_rule=t.get("fill_rule", "str", "top-left", choices=("top-left", "none")),
     )
     if not 0.0 <= settings.line_depth_offset < 1.0:
         t.fail("line_depth_offset", f"must be in [0, 1) (a fraction of the depth range), got {settings.line_depth_offset}")

@@ -126,6 +126,10 @@ def validate(scene, theirs, *, pipeline="scanline"):
                  f"attributes are interpolated {other_interpolation}-linearly"
                  if other_interpolation == "screen" else "attributes are interpolated perspective-correctly",
                  draw(_with_render(scene, interpolation=other_interpolation)))
+        if pipeline == "scanline" and scene.render.fill_rule == "top-left":
+            consider("missing top-left rule", "samples exactly on a shared edge went to the first triangle drawn "
+                                              "(doubled or missing edge pixels)",
+                     draw(_with_render(scene, fill_rule="none")))
         consider("y flipped", "row 0 is the bottom of the image", ours[::-1])
         consider("x flipped", "column 0 is the right of the image", ours[:, ::-1])
         if scene.lights:

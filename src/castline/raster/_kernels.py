@@ -108,14 +108,16 @@ def _depth_test(s, j, i, z, int_depth, zbuf_i, zbuf_f, tri_buf, t, count):
 
 @parallel_kernel
 def raster_tiles(xy, zcorner, centres, tile_order, bin_start, bin_items, tiles_x, tile,
-                 width, height, scanline, int_depth, count, zbuf_i, zbuf_f, tri_buf):
+                 width, height, scanline, int_depth, count, inclusive, zbuf_i, zbuf_f, tri_buf):
     """Traverse every tile's triangles in submission order; tiles run in parallel.
 
     Each tile owns its pixels, so the z-buffer has no races and the result is
     independent of the thread count.  Each tile first clears its own part of
     the buffers (z to MAXINT; ``tri_buf`` to -1, or 0 with ``count``), then
     ``tri_buf`` receives the winning triangle per sample, or (``count``) the
-    number of triangles covering it.
+    number of triangles covering it.  ``inclusive`` drops the top-left rule
+    (render.fill_rule = "none"): a sample exactly on an edge is inside both
+    triangles that share it, and the depth test keeps the first drawn.
     """
     for q in prange(tile_order.shape[0]):
         b = tile_order[q]
@@ -159,6 +161,8 @@ def raster_tiles(xy, zcorner, centres, tile_order, bin_start, bin_items, tiles_x
                 a0, b0, c0, k0 = _edge(X1, Y1, X2, Y2)
                 a1, b1, c1, k1 = _edge(X2, Y2, X0, Y0)
                 a2, b2, c2, k2 = _edge(X0, Y0, X1, Y1)
+                if inclusive:
+                    k0 = k1 = k2 = 0
                 if scanline:
                     # Corners sorted by y; the long edge joins top and bottom (opposite the middle
                     # corner); the short edge switches at the middle corner's row.

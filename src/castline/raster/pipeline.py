@@ -11,7 +11,7 @@ from castline.surface import SurfaceSamples
 TILE = 64
 
 
-def traverse(tris, camera, pattern, *, algorithm="lee", count=False):
+def traverse(tris, camera, pattern, *, algorithm="lee", count=False, fill_rule="top-left"):
     """Cover the samples with screen triangles: fixed point, tile bins, z-buffered traversal.
 
     Parameters
@@ -25,6 +25,9 @@ def traverse(tris, camera, pattern, *, algorithm="lee", count=False):
     count : bool
         Count the triangles covering each sample instead of depth testing
         (for coverage checks).
+    fill_rule : {"top-left", "none"}
+        ``"none"``: every edge is inclusive, so samples exactly on a shared
+        edge belong to both triangles (the classic mistake; for validation).
 
     Returns
     -------
@@ -51,13 +54,14 @@ def traverse(tris, camera, pattern, *, algorithm="lee", count=False):
     try:
         _kernels.raster_tiles(tris.xy, tris.z, centres, tile_order, bin_start, items,
                               tiles_x, TILE, width, height, algorithm == "scanline", int_depth, count,
+                              fill_rule == "none",
                               zbuf_i, zbuf_f, tri_buf)
     finally:
         numba.set_parallel_chunksize(previous)
     return tri_buf, (zbuf_i if int_depth else zbuf_f)
 
 
-def rasterize(world, camera, pattern, closed, *, algorithm="lee", triangles=None):
+def rasterize(world, camera, pattern, closed, *, algorithm="lee", triangles=None, fill_rule="top-left"):
     """Visibility by rasterization: the :class:`SurfaceSamples` of every sample.
 
     Parameters
@@ -70,13 +74,14 @@ def rasterize(world, camera, pattern, closed, *, algorithm="lee", triangles=None
     algorithm : {"lee", "scanline"}
     triangles : ScreenTriangles, optional
         A vertex-stage result to reuse.
+    fill_rule : {"top-left", "none"}
 
     Returns
     -------
     SurfaceSamples
     """
     tris = triangles if triangles is not None else vertex_stage(world, camera, closed)
-    tri_buf, zbuf = traverse(tris, camera, pattern, algorithm=algorithm)
+    tri_buf, zbuf = traverse(tris, camera, pattern, algorithm=algorithm, fill_rule=fill_rule)
     k, height, width = tri_buf.shape
     n = k * height * width
     object_id = np.empty(n, np.int32)
