@@ -187,7 +187,7 @@ def test_05_wide_filters_agree_between_the_pipelines_away_from_visibility_differ
             touched[dj:dj + h, di:di + w] |= differ.reshape(k, h, w).any(axis=0)
     clean = ~touched[reach:reach + h, reach:reach + w]
     assert clean.mean() > 0.5
-    np.testing.assert_allclose(comparison.raycast.image[clean], comparison.raster.image[clean], atol=1e-5)
+    np.testing.assert_allclose(comparison.raycast.image[clean], comparison.raster.image[clean], atol=1e-6)
 
 
 @pytest.mark.parametrize("extra, words", [
