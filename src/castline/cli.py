@@ -1,4 +1,4 @@
-"""castline's command line: ``castline render`` and ``castline plan``.
+"""castline's command line: render, plan, compare, sweep and validate.
 
 Errors are one line on stderr and exit status 2; no tracebacks.
 """
