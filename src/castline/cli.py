@@ -212,8 +212,8 @@ def _sweep(args):
         bar.unit = "setting"
         rows, reference = sweep.run_sweep(scene, plan, use_cache=not args.no_cache, progress=lambda row: bar.update())
     folder.mkdir(parents=True, exist_ok=True)
-    camera = scene.with_overrides(width=plan.size[0], height=plan.size[1]).camera if plan.size else scene.camera
-    title = (f"{scene.source}: {camera.width}x{camera.height}; reference Mitsuba path {reference.spp} spp "
+    width, height = plan.size or (scene.camera.width, scene.camera.height)
+    title = (f"{scene.source}: {width}x{height}; reference Mitsuba path {reference.spp} spp "
              f"({reference.variant})")
     sweep.write_csv(rows, folder / "sweep.csv")
     sweep.plot(rows, folder / "sweep.png", title=title)
@@ -256,7 +256,7 @@ def _validate(args):
         for diagnosis in result.diagnoses:
             print(f"diagnosis: {diagnosis.evidence()}")
     else:
-        print("no convention mistake explains the difference" if m["max_abs"] > 0.5 / 255
+        print("no convention mistake explains the difference" if result.differs
               else "no defect: every pixel matches castline's to half an 8-bit step")
     print(heatmap)
 

@@ -21,17 +21,18 @@ cause, the first that applies, each decided exactly rather than by a band:
     farther one (beyond a depth tie) is always unexplained, whatever the edges say.
 """
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
+from castline.metrics import HALF_STEP
 from castline.raster import _kernels as raster_kernels
 from castline.render import Prepared, render, warm_up
 from castline.sampling import pattern_offsets
 
 CAUSES = ("fill rule", "snapping", "float32", "depth tie", "unexplained")
 # A pixel "differs" when it would differ in an 8-bit image: by more than half a step.
-PIXEL_THRESHOLD = 0.5 / 255.0
+PIXEL_THRESHOLD = HALF_STEP
 # Embree's float32 ray-triangle test (ray and camera-relative vertices rounded to float32, then a few
 # products): its edge decisions and hit distances are exact to within this many float32 unit roundoffs
 # of the coordinates' magnitude.  Embree's robust mode documents no constant; 32 bounds the
@@ -51,8 +52,6 @@ class Comparison:
         ``|raster - raycast|`` per pixel.
     differing_samples : int
         Samples whose hit or (object, primitive) differ.
-    causes : dict of str -> int
-        Differing samples per cause (keys :data:`CAUSES`).
     cause_of : (differing_samples,) int8
         Index into CAUSES of each differing sample, in sample order.
     differing_index : (differing_samples,) int64
@@ -70,10 +69,14 @@ class Comparison:
     differing_samples: int
     differing_pixels: int
     max_difference: float
-    causes: dict = field(default_factory=dict)
-    cause_of: np.ndarray = None
-    differing_index: np.ndarray = None
+    cause_of: np.ndarray
+    differing_index: np.ndarray
     warm_up_seconds: float = 0.0
+
+    @property
+    def causes(self):
+        """Differing samples per cause: dict of str (keys :data:`CAUSES`) -> int."""
+        return {name: int((self.cause_of == k).sum()) for k, name in enumerate(CAUSES)}
 
     @property
     def tie_samples(self):
@@ -197,11 +200,10 @@ def classify_disagreements(prepared, camera, pattern, index, ray_face, raster_fa
     q = len(tri)
     inside_snapped, on_edge, inside_exact = (np.zeros(q, np.bool_) for _ in range(3))
     gap, plane_z = np.empty(q), np.empty(q)
-    raster_kernels.sample_edge_tests(tris.xy, tris.z, pattern_offsets(pattern, camera.pixel_center), tri,
-                                     k_index[owner], col[owner], row[owner], inside_snapped, on_edge,
-                                     inside_exact, gap, plane_z)
-    m = len(index)
     offsets = pattern_offsets(pattern, camera.pixel_center)
+    raster_kernels.sample_edge_tests(tris.xy, tris.z, offsets, tri, k_index[owner], col[owner], row[owner],
+                                     inside_snapped, on_edge, inside_exact, gap, plane_z)
+    m = len(index)
     points = np.stack([col[owner] + offsets[k_index[owner], 0], row[owner] + offsets[k_index[owner], 1],
                        plane_z], axis=1)
     tol_px, tol_z = embree_error_pixels(world, camera, prepared.embree.origin, tris.face[tri], points)
@@ -264,7 +266,6 @@ def compare_pipelines(scene, *, progress=None):
     cause = classify_disagreements(prepared, scene.camera, scene.render.pattern, index,
                                    world.global_face(a.object_id[index], a.prim_id[index]),
                                    world.global_face(b.object_id[index], b.prim_id[index]))
-    causes = {name: int((cause == k).sum()) for k, name in enumerate(CAUSES)}
     difference = np.abs(ras.image - ray.image)
     return Comparison(ray, ras, difference, len(index), int((difference.max(axis=2) > PIXEL_THRESHOLD).sum()),
-                      float(difference.max()), causes, cause, index, warm)
+                      float(difference.max()), cause, index, warm)

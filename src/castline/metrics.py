@@ -9,6 +9,8 @@ package) sees both images clamped to [0, 1] as LDR display images.
 import numpy as np
 
 ONE_STEP = 1.0 / 255.0
+# A pixel "differs" when it would differ in an 8-bit image: by more than half a step.
+HALF_STEP = 0.5 * ONE_STEP
 METRICS = ("rmse", "psnr", "max_abs", "over_1_255", "flip")
 
 

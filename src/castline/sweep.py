@@ -167,11 +167,9 @@ def crossing_lines(rows):
 
 def plot(rows, path, *, title):
     """Log-log RMSE against seconds, one line per renderer setting family, Pareto front marked."""
-    import matplotlib
+    from castline.report.sheets import pyplot
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(9, 6), constrained_layout=True)
     families = {}
     for r in rows:

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from castline.metrics import ONE_STEP, image_metrics
+from castline.metrics import HALF_STEP, image_metrics
 from castline.render import Prepared, render, warm_up
 from castline.sampling import SamplePattern
 
@@ -45,12 +45,16 @@ class Diagnosis:
 
 @dataclass
 class Validation:
-    """The result of validating one image against castline's render of the same scene."""
+    """The result of validating one image against castline's render of the same scene.
+
+    ``differs``: some pixel differs by more than half an 8-bit step (else nothing is diagnosed).
+    """
 
     metrics: dict
     diagnoses: list
     castline: np.ndarray
     theirs: np.ndarray
+    differs: bool
 
 
 def srgb_encode(linear):
@@ -93,15 +97,15 @@ def validate(scene, theirs, *, pipeline="scanline"):
     warm_up(scene, (pipeline,))
     prepared = Prepared(scene)
 
-    def draw(variant):
-        same_geometry = variant.camera is scene.camera and variant.objects is scene.objects
-        return render(variant, pipeline=pipeline, prepared=prepared if same_geometry else None).image
+    def draw(variant):  # every variant keeps the camera and the objects, so the prepared world serves all
+        return render(variant, pipeline=pipeline, prepared=prepared).image
 
     ours = draw(scene)
     before = image_metrics(ours, theirs)
     rmse = before["rmse"]
     diagnoses = []
-    if before["max_abs"] > 0.5 * ONE_STEP:  # it differs somewhere as an 8-bit image would
+    differs = before["max_abs"] > HALF_STEP  # somewhere, as an 8-bit image would
+    if differs:
         def consider(name, detail, candidate):
             after = float(np.sqrt(np.mean((np.asarray(candidate, np.float64) - theirs) ** 2)))
             if after <= EXPLAINS * rmse:
@@ -138,4 +142,4 @@ def validate(scene, theirs, *, pipeline="scanline"):
                      f"light directions given in {'/'.join(spaces)} space were used in the other",
                      draw(_lights_in_the_other_space(scene)))
         diagnoses.sort(key=lambda d: d.after)
-    return Validation(before, diagnoses, ours, theirs)
+    return Validation(before, diagnoses, ours, theirs, differs)

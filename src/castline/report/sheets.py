@@ -3,6 +3,23 @@
 import numpy as np
 
 
+def pyplot():
+    """matplotlib's pyplot on the file-only Agg backend (no display needed)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def bare(axes):
+    """Images need no ticks: remove them from every axis in ``axes`` (an array of axes)."""
+    for ax in np.ravel(axes):
+        ax.set_xticks([])
+        ax.set_yticks([])
+
+
 def comparison_sheet(path, comparison, *, title):
     """Write a PNG sheet: ray cast | rasterized | difference heat map | visibility disagreements.
 
@@ -12,10 +29,7 @@ def comparison_sheet(path, comparison, *, title):
     comparison : castline.compare.Comparison
     title : str
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     ray, ras = comparison.raycast, comparison.raster
     k, height, width = ray.samples.shape
@@ -34,9 +48,7 @@ def comparison_sheet(path, comparison, *, title):
     axes[3].imshow(differ_pixels, cmap="gray_r", interpolation="nearest")
     axes[3].set_title(f"visibility differs: {comparison.differing_samples} samples,\n"
                       f"{comparison.unexplained_samples} unexplained")
-    for ax in axes:
-        ax.set_xticks([])
-        ax.set_yticks([])
+    bare(axes)
     fig.suptitle(f"{title}\ntimes exclude numba compilation ({comparison.warm_up_seconds:.1f} s before the renders)")
     fig.savefig(path, dpi=80)
     plt.close(fig)
@@ -52,10 +64,7 @@ def reference_sheet(path, comparison, *, title):
     title : str
         Scene, resolution, spp; the variant and integrator are added.
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     fig, axes = plt.subplots(2, 3, figsize=(15, 8.4), constrained_layout=True)
     labels = {"raycast": "ray cast", "scanline": "rasterized", "mitsuba": f"Mitsuba ({comparison.integrator})"}
@@ -71,9 +80,7 @@ def reference_sheet(path, comparison, *, title):
         heat = ax.imshow(signed, cmap="RdBu_r", vmin=-limit, vmax=limit, interpolation="nearest")
         fig.colorbar(heat, ax=ax, shrink=0.8)
         ax.set_title(f"{labels[pair['b']]} - {labels[pair['a']]}\nRMSE {pair['rmse']:.3g}, max {pair['max_abs']:.3g}")
-    for ax in axes.ravel():
-        ax.set_xticks([])
-        ax.set_yticks([])
+    bare(axes)
     fig.suptitle(f"{title}; Mitsuba {comparison.variant}; times exclude numba compilation and the BVH build")
     fig.savefig(path, dpi=80)
     plt.close(fig)
@@ -81,10 +88,7 @@ def reference_sheet(path, comparison, *, title):
 
 def validation_sheet(path, validation, *, title):
     """Write a PNG: their image | castline's | signed difference heatmap, diagnoses underneath."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     fig, axes = plt.subplots(1, 3, figsize=(15, 5), constrained_layout=True)
     for ax, image, label in ((axes[0], validation.theirs, "their image"), (axes[1], validation.castline, "castline")):
@@ -95,9 +99,7 @@ def validation_sheet(path, validation, *, title):
     heat = axes[2].imshow(signed, cmap="RdBu_r", vmin=-limit, vmax=limit, interpolation="nearest")
     fig.colorbar(heat, ax=axes[2], shrink=0.8)
     axes[2].set_title(f"theirs - castline (RMSE {validation.metrics['rmse']:.3g})")
-    for ax in axes:
-        ax.set_xticks([])
-        ax.set_yticks([])
+    bare(axes)
     found = "; ".join(d.name for d in validation.diagnoses) or "no diagnosis"
     fig.suptitle(f"{title}\n{found}")
     fig.savefig(path, dpi=80)
