@@ -207,8 +207,7 @@ def _sweep(args):
     folder = Path(args.output or "out")
     _check_output(folder / "sweep.png", args.output)
     plan = sweep.QUICK if args.quick else sweep.FULL
-    total = sweep.SETTINGS_PER_SPP * len(plan.castline_spp) + 2 * len(plan.mitsuba_spp)
-    with _progress_bar(total, not args.no_progress) as bar:
+    with _progress_bar(sweep.setting_count(plan), not args.no_progress) as bar:
         bar.unit = "setting"
         rows, reference = sweep.run_sweep(scene, plan, use_cache=not args.no_cache, progress=lambda row: bar.update())
     folder.mkdir(parents=True, exist_ok=True)

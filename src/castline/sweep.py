@@ -31,8 +31,15 @@ class SweepPlan:
 
 
 FULL = SweepPlan()
-SETTINGS_PER_SPP = 2 * 2 * 2  # castline: pipelines x patterns x filters
+PIPELINES, PATTERNS, FILTERS = ("raycast", "scanline"), ("grid", "jitter"), ("box", "tent")
+INTEGRATORS = ("direct", "path")
 QUICK = SweepPlan(castline_spp=(1, 4, 16), mitsuba_spp=(1, 4, 16), reference_spp=256, repeats=1, size=(64, 48))
+
+
+def setting_count(plan):
+    """How many settings :func:`run_sweep` times (for progress bars)."""
+    return (len(PIPELINES) * len(PATTERNS) * len(FILTERS) * len(plan.castline_spp)
+            + len(INTEGRATORS) * len(plan.mitsuba_spp))
 
 
 def _median_seconds(run, repeats):
@@ -85,16 +92,16 @@ def run_sweep(scene, plan=FULL, *, use_cache=True, progress=None):
 
     warm_up(scene, ("raycast", "scanline"))
     prepared.embree  # noqa: B018 -- the BVH is built once, outside the timings
-    for pipeline in ("raycast", "scanline"):
-        for pattern in ("grid", "jitter"):
-            for filter_name in ("box", "tent"):
+    for pipeline in PIPELINES:
+        for pattern in PATTERNS:
+            for filter_name in FILTERS:
                 for spp in plan.castline_spp:
                     variant = _castline_scene(scene, pattern, spp, filter_name)
                     seconds, result = _median_seconds(
                         lambda: render(variant, pipeline=pipeline, prepared=prepared), plan.repeats)
                     add(pipeline, pattern, filter_name, spp, seconds, result.image)
     mi, _ = load_mitsuba()
-    for integrator in ("direct", "path"):
+    for integrator in INTEGRATORS:
         mi_scene = build_mitsuba_scene(mi, scene, prepared.world, integrator={"type": integrator})
         for spp in plan.mitsuba_spp:
             render_mitsuba(mi, scene, prepared.world, mi_scene=mi_scene, spp=spp)  # Dr.Jit compiles, untimed
