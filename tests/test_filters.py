@@ -10,7 +10,7 @@ from castline.compare import compare_pipelines
 from castline.errors import SceneError
 from castline.film import resolve
 from castline.filters import make_filter
-from castline.sampling import make_pattern
+from castline.sampling import make_pattern, sample_positions
 from conftest import camera_toml
 
 
@@ -53,6 +53,20 @@ def peak_over_area(name, radius):
     return (1.0 - math.exp(-8.0)) / area
 
 
+def jitter_sigma(name, radius, h):
+    """Standard deviation bound of a stratified estimate of the film equation (strata of side h).
+
+    The error is sum_s (c_s - I) (f(x_s) - mean_s f) h^2 / int f.  Each term is independent with zero mean
+    and std <= h^2 osc_s / 2, osc_s <= 2 h max|profile'| (profiles peak at 1); about (2r / h + 2)^2 strata
+    meet the support, and |c_s - I| <= 1.  A box filter weighs every sample alike: no such error.
+    """
+    if name == "box":
+        return 0.0
+    area = radius if name == "tent" else 1.0 / peak_over_area(name, radius) * (1.0 - math.exp(-8.0))
+    slope = 1.0 / radius if name == "tent" else 4.0 * math.exp(-0.5) / radius
+    return h**2 * (2 * radius / h + 2) * h * slope / area**2
+
+
 FILTERS = [("box", None), ("tent", 1.0), ("tent", 1.7), ("gaussian", 2.0), ("gaussian", 1.2)]
 
 
@@ -64,14 +78,17 @@ def test_01_a_half_plane_converges_to_its_filtered_coverage(name, radius, patter
     for k in (1, 2, 4, 8):
         p = make_pattern(pattern if k > 1 else "centre", k * k, seed=3)
         f = make_filter(name, radius, p)
-        x = np.arange(width)[None, None, :] + p.offsets[:, 0][:, None, None] + np.zeros((1, height, 1))
+        x = sample_positions(p, width, height, "integer")[..., 0]  # jittered: each pixel's own positions
         colors = np.repeat((x < edge).astype(np.float64).reshape(-1, 1), 3, axis=1)
         image = resolve(colors, p, (p.count, height, width), f)
         inner = slice(f.reach + 1, width - f.reach - 1)  # pixels whose whole support lies in the image
         exact = np.array([analytic_coverage(name, f.radius, edge - i) for i in range(width)])[inner]
         error = np.abs(image[:, inner, 0] - exact[None]).max()
         # A k x k midpoint rule meets the step in one column of samples: at most 1/k of the peak weight.
-        assert error <= peak_over_area(name, f.radius) / k + 1e-6, (k, error)
+        bound = peak_over_area(name, f.radius) / k + 1e-6
+        if pattern == "jitter" and k > 1:
+            bound += 5 * jitter_sigma(name, f.radius, 1.0 / k)
+        assert error <= bound, (k, error, bound)
         errors.append(error)
     assert errors[-1] < errors[0]
 
@@ -138,12 +155,16 @@ transform = [{{ translate = [{left} , 0, 0] }}]
 
 
 @pytest.mark.parametrize("name, radius", FILTERS)
-def test_04_both_pipelines_render_a_filtered_edge_as_the_analytic_answer(write_scene, name, radius):
+@pytest.mark.parametrize("pattern", ["grid", "jitter"])
+def test_04_both_pipelines_render_a_filtered_edge_as_the_analytic_answer(write_scene, name, radius, pattern):
     # gz camera at the origin, quad in its Z = 0 plane: screen x = 32 + 32 X exactly (64 x 16 pixels, X across).
-    # Its left edge at X = -0.2 + 0.37/32 is the screen line x = 25.97: coverage x >= 25.97.
-    left_world = (-0.2 + 0.37 / 32) + 2.0
+    # Its left edge at X = -0.2 + 0.3684/32 is the screen line x = 25.9684: coverage x >= 25.9684.  That is
+    # 0.09/256 px left of the fixed-point grid line 25 + 248/256, which holds jittered samples: the snapped
+    # edge moves onto them, and the top-left rule keeps them inside, as they are.
+    left_world = (-0.2 + 0.3684 / 32) + 2.0
     text = camera_toml(position="[0, 0, 0]", look_at="[0, 0, 1]", width=64, height=16) + EDGE_SCENE.format(
-        spp=64, name=name, radius="" if radius is None else f"filter_radius = {radius}", left=left_world)
+        spp=64, name=name, radius="" if radius is None else f"filter_radius = {radius}", left=left_world
+    ).replace("[render]", f'[render]\npattern = "{pattern}"')
     scene = load_scene(write_scene(text))
     f = scene.render.reconstruction
     k = 8
@@ -154,9 +175,11 @@ def test_04_both_pipelines_render_a_filtered_edge_as_the_analytic_answer(write_s
     images = []
     for pipeline in ("raycast", "scanline"):
         image = render(scene, pipeline=pipeline).image[..., 0]
-        assert np.abs(image[rows, cols] - exact[None]).max() <= peak_over_area(name, f.radius) / k + 1e-6
+        bound = peak_over_area(name, f.radius) / k + 1e-6 + (5 * jitter_sigma(name, f.radius, 1 / k)
+                                                            if pattern == "jitter" else 0.0)
+        assert np.abs(image[rows, cols] - exact[None]).max() <= bound
         images.append(image)
-    np.testing.assert_allclose(images[0], images[1], atol=1e-6)  # the edge passes through no sample
+    np.testing.assert_allclose(images[0], images[1], atol=1e-6)  # no sample changes side when snapped
 
 
 def test_05_wide_filters_agree_between_the_pipelines_away_from_visibility_differences(scene_from):

@@ -28,7 +28,7 @@ import numpy as np
 from castline.metrics import HALF_STEP
 from castline.raster import _kernels as raster_kernels
 from castline.render import Prepared, render, warm_up
-from castline.sampling import pattern_offsets
+from castline.sampling import offsets_at
 
 CAUSES = ("fill rule", "snapping", "float32", "depth tie", "unexplained")
 # A pixel "differs" when it would differ in an 8-bit image: by more than half a step.
@@ -200,12 +200,12 @@ def classify_disagreements(prepared, camera, pattern, index, ray_face, raster_fa
     q = len(tri)
     inside_snapped, on_edge, inside_exact = (np.zeros(q, np.bool_) for _ in range(3))
     gap, plane_z = np.empty(q), np.empty(q)
-    offsets = pattern_offsets(pattern, camera.pixel_center)
-    raster_kernels.sample_edge_tests(tris.xy, tris.z, offsets, tri, k_index[owner], col[owner], row[owner],
+    raster_kernels.sample_edge_tests(tris.xy, tris.z, *pattern.kernel_arguments(camera.pixel_center), camera.width,
+                                     tri, k_index[owner], col[owner], row[owner],
                                      inside_snapped, on_edge, inside_exact, gap, plane_z)
     m = len(index)
-    points = np.stack([col[owner] + offsets[k_index[owner], 0], row[owner] + offsets[k_index[owner], 1],
-                       plane_z], axis=1)
+    offsets = offsets_at(pattern, camera.pixel_center, k_index[owner], col[owner], row[owner], camera.width)
+    points = np.stack([col[owner] + offsets[:, 0], row[owner] + offsets[:, 1], plane_z], axis=1)
     tol_px, tol_z = embree_error_pixels(world, camera, prepared.embree.origin, tris.face[tri], points)
 
     def per_sample(values, s_side, reduce=np.logical_or, start=False):

@@ -9,8 +9,12 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from numba import prange
 
+from castline._numba import parallel_kernel
 from castline.errors import CastlineError
+from castline.filters import profile
+from castline.sampling import sample_offset
 
 
 def resolve(sample_colors, pattern, shape, reconstruction=None):
@@ -36,6 +40,11 @@ def resolve(sample_colors, pattern, shape, reconstruction=None):
         return samples[0].astype(np.float32, copy=False)
     if box:
         return np.tensordot(pattern.weights, samples, axes=1).astype(np.float32)
+    if pattern.jittered:
+        image = np.empty((height, width, 3))
+        _resolve_jittered(np.ascontiguousarray(samples, np.float64), *pattern.kernel_arguments("integer"),
+                          pattern.weights, reconstruction.code, reconstruction.radius, reconstruction.reach, image)
+        return image.astype(np.float32)
     weights = reconstruction.weights(pattern.offsets, pattern.weights)     # [dj, di, s]
     r = reconstruction.reach
     padded = np.zeros((k, height + 2 * r, width + 2 * r, 3))
@@ -53,6 +62,36 @@ def resolve(sample_colors, pattern, shape, reconstruction=None):
             total += np.tensordot(w, padded[(slice(None),) + window], axes=1)
             norm += w.sum() * inside[window]
     return (total / norm[..., None]).astype(np.float32)
+
+
+@parallel_kernel
+def _resolve_jittered(samples, offsets, jitter_first, jitter_count, seed, weights, code, radius, reach, image):
+    """The film equation for samples whose offsets vary per pixel, one output row per task.
+
+    Each source sample's offset is computed once per output row and spread
+    over the row's pixels within ``reach``; the border is normalised by the
+    weights that exist, as in :func:`resolve`.
+    """
+    k, height, width = samples.shape[:3]
+    for j in prange(height):
+        total = np.zeros((width, 3))
+        norm = np.zeros(width)
+        for jj in range(max(0, j - reach), min(height, j + reach + 1)):
+            for ii in range(width):
+                for s in range(k):
+                    ox, oy = sample_offset(offsets, jitter_first, jitter_count, seed, s, ii, jj, width)
+                    wy = profile(code, radius, jj + oy - j) * weights[s]
+                    if wy == 0.0:
+                        continue
+                    for i in range(max(0, ii - reach), min(width, ii + reach + 1)):
+                        f = wy * profile(code, radius, ii + ox - i)
+                        if f != 0.0:
+                            norm[i] += f
+                            for c in range(3):
+                                total[i, c] += f * samples[s, jj, ii, c]
+        for i in range(width):
+            for c in range(3):
+                image[j, i, c] = total[i, c] / norm[i]
 
 
 @dataclass(frozen=True)

@@ -24,9 +24,33 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from castline._numba import inline_kernel, kernel
+from castline.sampling import POSITION_STEPS
+
 FILTERS = ("box", "tent", "gaussian")
+PROFILE_CODE = {"box": 0, "tent": 1, "gaussian": 2}  # the ``code`` argument of :func:`profile`
 DEFAULT_RADIUS = {"box": 0.5, "tent": 1.0, "gaussian": 2.0}
 MAX_RADIUS = 8.0
+
+
+@inline_kernel
+def profile(code, radius, u):
+    """The 1-D profile of filter ``code`` (PROFILE_CODE) at offset ``u`` pixels: t(u) or g(u) above; 1 for box."""
+    a = abs(u)
+    if code == 1:
+        return max(0.0, 1.0 - a / radius)
+    if code == 2:
+        if a >= radius:
+            return 0.0
+        two_sigma_squared = 2.0 * (radius / 4.0) ** 2
+        return max(0.0, np.exp(-a * a / two_sigma_squared) - np.exp(-radius * radius / two_sigma_squared))
+    return 1.0
+
+
+@kernel
+def _profile_array(code, radius, u, out):
+    for n in range(u.shape[0]):
+        out[n] = profile(code, radius, u[n])
 
 
 @dataclass(frozen=True)
@@ -36,14 +60,17 @@ class ReconstructionFilter:
     name: str = "box"
     radius: float = 0.5
 
+    @property
+    def code(self):
+        """The filter's number for :func:`profile`."""
+        return PROFILE_CODE[self.name]
+
     def weight_1d(self, u):
         """Filter profile at offsets ``u`` (pixels): array in, array out."""
-        a = np.abs(np.asarray(u, np.float64))
-        if self.name == "tent":
-            return np.maximum(0.0, 1.0 - a / self.radius)
-        sigma = self.radius / 4.0
-        edge = np.exp(-self.radius**2 / (2.0 * sigma**2))
-        return np.where(a < self.radius, np.maximum(0.0, np.exp(-a * a / (2.0 * sigma**2)) - edge), 0.0)
+        u = np.asarray(u, np.float64)
+        out = np.empty(u.size)
+        _profile_array(self.code, self.radius, np.ascontiguousarray(u.ravel()), out)
+        return out.reshape(u.shape)
 
     @property
     def reach(self):
@@ -76,7 +103,8 @@ def make_filter(name, radius=None, pattern=None):
     """A :class:`ReconstructionFilter`; ``radius`` defaults per filter.
 
     With ``pattern`` (a SamplePattern), also checks that every pixel's own
-    samples have some weight, so no pixel is left without any.
+    samples have some weight, so no pixel is left without any (for a jitter,
+    wherever in its stratum each sample falls).
 
     Raises
     ------
@@ -95,7 +123,12 @@ def make_filter(name, radius=None, pattern=None):
         raise ValueError(f"filter radius must be in (0, {MAX_RADIUS:g}] pixels, got {radius}")
     result = ReconstructionFilter(name, radius)
     if pattern is not None:
-        own = result.weights(pattern.offsets, pattern.weights)[result.reach, result.reach]
+        offsets = pattern.offsets
+        if pattern.jittered:  # the stratum's outer step farthest from the pixel centre
+            lo = pattern.jitter_first / POSITION_STEPS
+            hi = (pattern.jitter_first + pattern.jitter_count - 1) / POSITION_STEPS
+            offsets = np.maximum(np.abs(lo), np.abs(hi))
+        own = result.weights(offsets, pattern.weights)[result.reach, result.reach]
         if not own.sum() > 0.0:
             raise ValueError(f"a {name} filter of radius {radius:g} px gives no weight to any sample of the "
                              f"{pattern.name!r} pattern ({pattern.count} per pixel): use a larger radius")

@@ -3,11 +3,27 @@
 One :class:`SamplePattern` feeds the ray caster and the rasterizer alike, and
 the film resolves with its weights.  Offsets are *sample position* offsets in
 pixels, added to the pixel centre that ``pixel_center`` defines.
+
+Fixed patterns (``centre``, ``grid``, ``gz6``) put sample s at the same
+offset in every pixel.  The ``jitter`` pattern is stratified per pixel: its
+sample s lies in stratum s of a k x k grid at a position drawn from a
+counter-based hash of (seed, pixel index, s), so it is deterministic and
+independent of thread count and traversal order.  Jittered positions lie on
+the 1/256-pixel grid of the rasterizer's fixed point (``POSITION_STEPS``), so
+both pipelines sample exactly the same points and a triangle with corners on
+that grid is snapped exactly; the 256 steps of a pixel side are dealt out to
+the k strata without gaps or overlap.  The price of the grid: a pixel's 256
+positions run from -128/256 to +127/256, so a jittered sample lies on average
+half a step (1/512 pixel) up and left of its stratum's centre.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 
 import numpy as np
+
+from castline._numba import inline_kernel, kernel
+
+POSITION_STEPS = 256  # a pixel side holds 256 jitter steps: the rasterizer's 8 sub-pixel bits
 
 # GzRender HW6: (dx, dy, weight).  The homework shifts the *geometry* by (dx, dy),
 # so the equivalent sample position is (i - dx, j - dy).
@@ -23,24 +39,103 @@ GZ6_TABLE = np.array([
 
 @dataclass(frozen=True)
 class SamplePattern:
-    """Sub-pixel sample offsets and weights, identical in every pixel.
+    """Sub-pixel sample offsets and weights.
 
     Attributes
     ----------
     name : str
     offsets : (k, 2) float64
-        Screen-space (x, y) offsets in pixels from the pixel centre.
+        Screen-space (x, y) offsets in pixels from the pixel centre: where
+        sample s lies in every pixel, or (jittered) its mean offset.
     weights : (k,) float64
-        Filter weights, summing to 1.
+        Pattern weights, summing to 1.
+    jitter_first : (k, 2) int64
+        Jittered patterns: the first 1/256-pixel step of each stratum in x and
+        y, counted from the pixel centre; (0, 2) for fixed patterns.
+    jitter_count : (k, 2) int64
+        Jittered patterns: how many steps each stratum spans in x and y.
+    seed : int
+        Seed of the jitter hash.
     """
 
     name: str
     offsets: np.ndarray
     weights: np.ndarray
+    jitter_first: np.ndarray = field(default_factory=lambda: np.zeros((0, 2), np.int64))
+    jitter_count: np.ndarray = field(default_factory=lambda: np.zeros((0, 2), np.int64))
+    seed: int = 0
 
     @property
     def count(self):
         return len(self.weights)
+
+    @property
+    def jittered(self):
+        """Whether sample positions vary from pixel to pixel."""
+        return len(self.jitter_first) > 0
+
+    def shifted(self, dx, dy):
+        """The same pattern with every sample moved by (dx, dy) pixels (whole 1/256 steps when jittered)."""
+        moved = replace(self, offsets=self.offsets + [dx, dy])
+        if not self.jittered:
+            return moved
+        steps = np.array([dx, dy]) * POSITION_STEPS
+        if not np.array_equal(steps, np.round(steps)):
+            raise ValueError(f"a jittered pattern moves in steps of 1/{POSITION_STEPS} pixel, not ({dx}, {dy})")
+        return replace(moved, jitter_first=self.jitter_first + steps.astype(np.int64))
+
+    def kernel_arguments(self, pixel_center):
+        """``(offsets, jitter_first, jitter_count, seed)`` for :func:`sample_offset`, with the centre rule applied.
+
+        Offsets become positions relative to the integer pixel grid, the
+        jitter steps count from the integer grid too.
+        """
+        shift = pixel_centre_offset(pixel_center)
+        return (self.offsets + shift, self.jitter_first + int(shift * POSITION_STEPS), self.jitter_count,
+                np.int64(self.seed))
+
+
+@inline_kernel
+def _mix(z):
+    """The splitmix64 finaliser: a bijective avalanche of a uint64."""
+    z = (z ^ (z >> np.uint64(30))) * np.uint64(0xBF58476D1CE4E5B9)
+    z = (z ^ (z >> np.uint64(27))) * np.uint64(0x94D049BB133111EB)
+    return z ^ (z >> np.uint64(31))
+
+
+@inline_kernel
+def jitter_step(seed, pixel, s, axis, count):
+    """A step in ``0 .. count - 1`` for sample s of a pixel along one axis, from a hash of its indices."""
+    key = _mix(np.uint64(seed) + np.uint64(0x9E3779B97F4A7C15))
+    h = _mix(key ^ ((np.uint64(pixel) << np.uint64(17)) + (np.uint64(s) << np.uint64(1)) + np.uint64(axis)))
+    return np.int64(((h >> np.uint64(32)) * np.uint64(count)) >> np.uint64(32))  # Lemire's multiply-shift
+
+
+@inline_kernel
+def jitter_steps(jitter_first, jitter_count, seed, s, i, j, width):
+    """Jittered sample s of pixel (i, j) lies ``step / POSITION_STEPS`` pixels from the grid point (i, j)."""
+    pixel = j * width + i
+    return (jitter_first[s, 0] + jitter_step(seed, pixel, s, 0, jitter_count[s, 0]),
+            jitter_first[s, 1] + jitter_step(seed, pixel, s, 1, jitter_count[s, 1]))
+
+
+@inline_kernel
+def sample_offset(offsets, jitter_first, jitter_count, seed, s, i, j, width):
+    """Where sample s of pixel (i, j) lies, relative to the integer grid point (i, j): (x, y) in pixels.
+
+    The arguments are :meth:`SamplePattern.kernel_arguments`.
+    """
+    if jitter_first.shape[0] == 0:
+        return offsets[s, 0], offsets[s, 1]
+    qx, qy = jitter_steps(jitter_first, jitter_count, seed, s, i, j, width)
+    return qx / POSITION_STEPS, qy / POSITION_STEPS
+
+
+@kernel
+def _offsets_at(offsets, jitter_first, jitter_count, seed, sample, col, row, width, out):
+    for q in range(sample.shape[0]):
+        out[q, 0], out[q, 1] = sample_offset(offsets, jitter_first, jitter_count, seed, sample[q], col[q], row[q],
+                                             width)
 
 
 def make_pattern(name, spp=None, *, seed=0):
@@ -50,9 +145,9 @@ def make_pattern(name, spp=None, *, seed=0):
     ----------
     name : {"centre", "grid", "jitter", "gz6"}
         ``centre``: one sample at the pixel centre; ``grid``: a regular
-        k x k grid (``spp = k*k``); ``jitter``: one seeded jitter per stratum
-        of that grid (the same in every pixel, so results are deterministic);
-        ``gz6``: the GzRender HW6 table.
+        k x k grid (``spp = k*k``); ``jitter``: one sample in each stratum of
+        that grid, at a position hashed from (seed, pixel, sample) on the
+        1/256-pixel grid; ``gz6``: the GzRender HW6 table.
     spp : int, optional
         Samples per pixel.
     seed : int
@@ -60,7 +155,8 @@ def make_pattern(name, spp=None, *, seed=0):
     Raises
     ------
     ValueError
-        When ``spp`` does not fit the pattern.
+        When ``spp`` does not fit the pattern, or a jitter has more strata
+        per side than the 256 position steps.
     """
     if name == "centre":
         if spp not in (None, 1):
@@ -75,13 +171,18 @@ def make_pattern(name, spp=None, *, seed=0):
     k = int(round(np.sqrt(spp)))
     if spp < 1 or k * k != spp:
         raise ValueError(f"pattern {name!r} needs a square sample count (1, 4, 9, 16, ...), got spp = {spp}")
+    if name == "jitter" and k > POSITION_STEPS:
+        raise ValueError(f"pattern 'jitter' has at most {POSITION_STEPS} strata per side, got spp = {spp}")
     a, b = np.meshgrid(np.arange(k), np.arange(k))
     strata = np.stack([a.ravel(), b.ravel()], axis=1).astype(np.float64)
+    weights = np.full(spp, 1.0 / spp)
     if name == "grid":
-        offsets = (strata + 0.5) / k - 0.5
-    else:
-        offsets = (strata + np.random.default_rng(seed).random(strata.shape)) / k - 0.5
-    return SamplePattern(name, offsets, np.full(spp, 1.0 / spp))
+        return SamplePattern(name, (strata + 0.5) / k - 0.5, weights)
+    # stratum a owns the steps ceil(256 a / k) .. ceil(256 (a + 1) / k) - 1 of the pixel side
+    bounds = -(-POSITION_STEPS * np.arange(k + 1) // k)
+    first = bounds[strata.astype(np.int64)] - POSITION_STEPS // 2
+    count = bounds[strata.astype(np.int64) + 1] - bounds[strata.astype(np.int64)]
+    return SamplePattern(name, (first + (count - 1) / 2.0) / POSITION_STEPS, weights, first, count, int(seed))
 
 
 def pixel_centre_offset(pixel_center):
@@ -93,14 +194,6 @@ def pixel_centre_offset(pixel_center):
     return 0.5 if pixel_center == "half" else 0.0
 
 
-def pattern_offsets(pattern, pixel_center):
-    """(k, 2) position of each sample relative to the integer pixel grid: centre rule + pattern offset.
-
-    Sample ``s`` of pixel (i, j) is at ``(i, j) + pattern_offsets(...)[s]``.
-    """
-    return pattern.offsets + pixel_centre_offset(pixel_center)
-
-
 def pixel_centres(width, height, pixel_center):
     """Screen positions of the pixel centres: (height, width, 2) float64 (x, y)."""
     shift = pixel_centre_offset(pixel_center)
@@ -108,11 +201,29 @@ def pixel_centres(width, height, pixel_center):
     return np.stack([x, y], axis=-1)
 
 
+def offsets_at(pattern, pixel_center, sample, col, row, width):
+    """Offsets of chosen samples from their integer grid points: (n, 2) float64.
+
+    Parameters
+    ----------
+    sample, col, row : (n,) int64
+        Sample s of pixel (col, row).
+    width : int
+        Image width (jittered positions hash the pixel index ``row * width + col``).
+    """
+    sample, col, row = (np.ascontiguousarray(a, np.int64) for a in (sample, col, row))
+    out = np.empty((len(sample), 2))
+    _offsets_at(*pattern.kernel_arguments(pixel_center), sample, col, row, width, out)
+    return out
+
+
 def sample_positions(pattern, width, height, pixel_center):
     """Screen positions of every sample: (k, height, width, 2) float64 (x, y).
 
-    Sample ``s`` of pixel ``(i, j)`` (column i, row j) is at
-    ``(i, j) + pattern_offsets(pattern, pixel_center)[s]``.
+    Sample ``s`` of pixel ``(i, j)`` (column i, row j) is at ``(i, j)`` plus
+    its offset (:func:`sample_offset`).
     """
-    grid = pixel_centres(width, height, "integer")
-    return grid[None] + pattern_offsets(pattern, pixel_center)[:, None, None, :]
+    s, j, i = (a.ravel() for a in np.meshgrid(np.arange(pattern.count), np.arange(height), np.arange(width),
+                                               indexing="ij"))
+    points = np.stack([i, j], axis=1) + offsets_at(pattern, pixel_center, s, i, j, width)
+    return points.reshape(pattern.count, height, width, 2)

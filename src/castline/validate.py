@@ -15,7 +15,6 @@ import numpy as np
 
 from castline.metrics import HALF_STEP, image_metrics
 from castline.render import Prepared, render, warm_up
-from castline.sampling import SamplePattern
 
 EXPLAINS = 0.5  # a fix must at least halve the RMSE
 SHIFTS = (-1.0, -0.5, 0.0, 0.5, 1.0)
@@ -75,8 +74,7 @@ def _with_render(scene, **changes):
 
 def _shifted(scene, dx, dy):
     """The scene sampled (dx, dy) pixels away from castline's sample positions."""
-    p = scene.render.pattern
-    return _with_render(scene, pattern=SamplePattern(p.name, p.offsets + [dx, dy], p.weights))
+    return _with_render(scene, pattern=scene.render.pattern.shifted(dx, dy))
 
 
 def _lights_in_the_other_space(scene):

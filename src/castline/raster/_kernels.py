@@ -3,7 +3,10 @@
 Coverage uses fixed-point screen coordinates (8 sub-pixel bits) and exact
 int64 edge functions ``E(P) = A Px + B Py + C`` with the top-left rule as a
 bias (0 on top/left edges, -1 elsewhere; inside when ``E + bias >= 0``).
-Geometry is shifted by each sample offset so samples sit on the integer grid.
+For a fixed pattern, geometry is shifted by each sample offset so samples
+sit on the integer grid; for a jittered pattern, corners are snapped on the
+integer grid and each pixel's sample sits its own number of 1/256 steps from
+its grid point.
 Depth and barycentrics come from float64 plane equations of the unsnapped
 corners, evaluated per sample (never accumulated).
 """
@@ -12,8 +15,9 @@ import numpy as np
 from numba import prange
 
 from castline._numba import inline_kernel, kernel, parallel_kernel
+from castline.sampling import POSITION_STEPS, jitter_steps, sample_offset
 
-SUBPIXEL = 256  # 8 sub-pixel bits
+SUBPIXEL = POSITION_STEPS  # 8 sub-pixel bits, the grid jittered sample positions lie on
 
 
 @inline_kernel
@@ -50,6 +54,7 @@ def _snapped_corners(xy, t, cx, cy):
 def bin_triangles(xy, centres, width, height, tile, tiles_x, counts, items, fill):
     """Count (``fill`` False) or list (``fill`` True) triangles per tile in submission order.
 
+    ``centres`` (m, 2) holds the extreme sample offsets from the integer grid.
     A triangle goes into every tile that its bounding box, widened by the
     sample offsets and one pixel, touches (clamped to the viewport); the tile
     kernel then tests exact fixed-point bounds, so a spare tile costs only time.
@@ -106,9 +111,26 @@ def _depth_test(s, j, i, z, int_depth, zbuf_i, zbuf_f, tri_buf, t, count):
             tri_buf[s, j, i] = t
 
 
+@inline_kernel
+def _covers(a0, b0, c0, k0, a1, b1, c1, k1, a2, b2, c2, k2, px, py):
+    """Whether the fixed-point point (px, py) is inside all three biased edges."""
+    return a0 * px + b0 * py + c0 + k0 >= 0 and a1 * px + b1 * py + c1 + k1 >= 0 and a2 * px + b2 * py + c2 + k2 >= 0
+
+
+@inline_kernel
+def _snap_origin(offsets, jitter_first, s):
+    """Offset the corners are snapped relative to for sample s: its fixed offset, or the grid point (jittered).
+
+    Jittered samples lie on the fixed-point grid already, q / 256 from their grid point.
+    """
+    if jitter_first.shape[0] == 0:
+        return offsets[s, 0], offsets[s, 1]
+    return 0.0, 0.0
+
+
 @parallel_kernel
-def raster_tiles(xy, zcorner, centres, tile_order, bin_start, bin_items, tiles_x, tile,
-                 width, height, scanline, int_depth, count, inclusive, zbuf_i, zbuf_f, tri_buf):
+def raster_tiles(xy, zcorner, offsets, jitter_first, jitter_count, seed, tile_order, bin_start, bin_items, tiles_x,
+                 tile, width, height, scanline, int_depth, count, inclusive, zbuf_i, zbuf_f, tri_buf):
     """Traverse every tile's triangles in submission order; tiles run in parallel.
 
     Each tile owns its pixels, so the z-buffer has no races and the result is
@@ -118,7 +140,9 @@ def raster_tiles(xy, zcorner, centres, tile_order, bin_start, bin_items, tiles_x
     number of triangles covering it.  ``inclusive`` drops the top-left rule
     (render.fill_rule = "none"): a sample exactly on an edge is inside both
     triangles that share it, and the depth test keeps the first drawn.
+    The pattern arguments are :meth:`SamplePattern.kernel_arguments`.
     """
+    jittered = jitter_first.shape[0] > 0
     for q in prange(tile_order.shape[0]):
         b = tile_order[q]
         tx0 = (b % tiles_x) * tile
@@ -145,16 +169,21 @@ def raster_tiles(xy, zcorner, centres, tile_order, bin_start, bin_items, tiles_x
             dz1, dz2 = zcorner[t, 1] - zcorner[t, 0], zcorner[t, 2] - zcorner[t, 0]
             gx = (dz1 * dy2 - dz2 * dy1) / det
             gy = (dx1 * dz2 - dx2 * dz1) / det
-            for s in range(centres.shape[0]):
-                cx, cy = centres[s, 0], centres[s, 1]
+            for s in range(offsets.shape[0]):
+                cx, cy = _snap_origin(offsets, jitter_first, s)
+                # the range of the sample's steps from its grid point: one value for a fixed pattern
+                qx_lo = qx_hi = qy_lo = qy_hi = 0
+                if jittered:
+                    qx_lo, qy_lo = jitter_first[s, 0], jitter_first[s, 1]
+                    qx_hi, qy_hi = qx_lo + jitter_count[s, 0] - 1, qy_lo + jitter_count[s, 1] - 1
                 # culled back faces never get here: a clockwise triangle is drawn reordered
                 area, X0, Y0, X1, Y1, X2, Y2 = _snapped_corners(xy, t, cx, cy)
                 if area == 0:
                     continue  # degenerate after snapping: covers nothing
-                i0 = max(_ceil_div(min(X0, X1, X2), SUBPIXEL), tx0)
-                i1 = min(max(X0, X1, X2) // SUBPIXEL, tx1)
-                j0 = max(_ceil_div(min(Y0, Y1, Y2), SUBPIXEL), ty0)
-                j1 = min(max(Y0, Y1, Y2) // SUBPIXEL, ty1)
+                i0 = max(_ceil_div(min(X0, X1, X2) - qx_hi, SUBPIXEL), tx0)
+                i1 = min((max(X0, X1, X2) - qx_lo) // SUBPIXEL, tx1)
+                j0 = max(_ceil_div(min(Y0, Y1, Y2) - qy_hi, SUBPIXEL), ty0)
+                j1 = min((max(Y0, Y1, Y2) - qy_lo) // SUBPIXEL, ty1)
                 if i0 > i1 or j0 > j1:
                     continue
                 # Edge k is opposite corner k.
@@ -181,12 +210,14 @@ def raster_tiles(xy, zcorner, centres, tile_order, bin_start, bin_items, tiles_x
                         lo, hi = i0, i1
                         for e in range(3):
                             # upper half: long edge + edge opposite the bottom corner; lower half:
-                            # long edge + edge opposite the top corner; at the middle row: all three
-                            if (py < y_mid and e == top) or (py > y_mid and e == bottom):
+                            # long edge + edge opposite the top corner; at the middle row: all three.
+                            # Jittered, the span holds every step the row's samples can take (a superset)
+                            # and each sample is tested on its own.
+                            if (py + qy_hi < y_mid and e == top) or (py + qy_lo > y_mid and e == bottom):
                                 continue
                             ea, eb, ec, ek = (a0, b0, c0, k0) if e == 0 else ((a1, b1, c1, k1) if e == 1
                                                                                else (a2, b2, c2, k2))
-                            rest = eb * py + ec + ek
+                            rest = eb * py + ec + ek + max(eb * qy_lo, eb * qy_hi) + max(ea * qx_lo, ea * qx_hi)
                             if ea > 0:
                                 lo = max(lo, _ceil_div(-rest, SUBPIXEL * ea))
                             elif ea < 0:
@@ -194,8 +225,22 @@ def raster_tiles(xy, zcorner, centres, tile_order, bin_start, bin_items, tiles_x
                             elif rest < 0:
                                 hi = lo - 1
                         for i in range(lo, hi + 1):
-                            z = zcorner[t, 0] + gx * (i + cx - x0) + gy * (j + cy - y0)
+                            qx = qy = 0
+                            if jittered:
+                                qx, qy = jitter_steps(jitter_first, jitter_count, seed, s, i, j, width)
+                                if not _covers(a0, b0, c0, k0, a1, b1, c1, k1, a2, b2, c2, k2,
+                                               SUBPIXEL * i + qx, py + qy):
+                                    continue
+                            z = (zcorner[t, 0] + gx * (i + cx + qx / SUBPIXEL - x0)
+                                 + gy * (j + cy + qy / SUBPIXEL - y0))
                             _depth_test(s, j, i, z, int_depth, zbuf_i, zbuf_f, tri_buf, t, count)
+                    elif jittered:  # each sample at its own step: the edge functions evaluated directly
+                        for i in range(i0, i1 + 1):
+                            qx, qy = jitter_steps(jitter_first, jitter_count, seed, s, i, j, width)
+                            if _covers(a0, b0, c0, k0, a1, b1, c1, k1, a2, b2, c2, k2, SUBPIXEL * i + qx, py + qy):
+                                z = (zcorner[t, 0] + gx * (i + cx + qx / SUBPIXEL - x0)
+                                     + gy * (j + cy + qy / SUBPIXEL - y0))
+                                _depth_test(s, j, i, z, int_depth, zbuf_i, zbuf_f, tri_buf, t, count)
                     else:
                         e0 = a0 * SUBPIXEL * i0 + b0 * py + c0 + k0
                         e1 = a1 * SUBPIXEL * i0 + b1 * py + c1 + k1
@@ -210,8 +255,8 @@ def raster_tiles(xy, zcorner, centres, tile_order, bin_start, bin_items, tiles_x
 
 
 @parallel_kernel
-def rebuild_samples(tri_buf, xy, inv_w, clip_slot, clip_bary, face, face_object, face_offset, centres,
-                    faces, positions, object_id, prim_id, bary, world_position):
+def rebuild_samples(tri_buf, xy, inv_w, clip_slot, clip_bary, face, face_object, face_offset, offsets,
+                    jitter_first, jitter_count, seed, faces, positions, object_id, prim_id, bary, world_position):
     """Per sample: object, primitive, perspective-correct source barycentrics, world point.
 
     Screen-linear weights l come from the float corners; ``b ~ l_i / w_i``
@@ -222,13 +267,13 @@ def rebuild_samples(tri_buf, xy, inv_w, clip_slot, clip_bary, face, face_object,
     hits have weights in [0, 1] too), so a sliver never extrapolates.
     The clamped weights sum to at least 1, so the normalisation is finite.
     Where rounding at the sample cancels a sliver's area exactly, the corners
-    get equal screen weights.
+    get equal screen weights.  The pattern arguments are
+    :meth:`SamplePattern.kernel_arguments`.
     """
     k, height, width = tri_buf.shape
     for r in prange(k * height):
         s = r // height
         j = r % height
-        py = j + centres[s, 1]
         for i in range(width):
             n = r * width + i
             t = tri_buf[s, j, i]
@@ -238,7 +283,8 @@ def rebuild_samples(tri_buf, xy, inv_w, clip_slot, clip_bary, face, face_object,
                 bary[n, 0] = bary[n, 1] = bary[n, 2] = 0.0
                 world_position[n, 0] = world_position[n, 1] = world_position[n, 2] = 0.0
                 continue
-            px = i + centres[s, 0]
+            ox, oy = sample_offset(offsets, jitter_first, jitter_count, seed, s, i, j, width)
+            px, py = i + ox, j + oy
             xa, ya = xy[t, 0, 0] - px, xy[t, 0, 1] - py
             xb, yb = xy[t, 1, 0] - px, xy[t, 1, 1] - py
             xc, yc = xy[t, 2, 0] - px, xy[t, 2, 1] - py
@@ -354,8 +400,8 @@ def emit_faces(faces, clip, vertex_xy, vertex_z, status, slot, xy, z, inv_w, fac
 
 
 @kernel
-def sample_edge_tests(xy, zcorner, centres, tri, sample, col, row, inside_snapped, on_snapped_edge,
-                      inside_exact, edge_gap, plane_z):
+def sample_edge_tests(xy, zcorner, offsets, jitter_first, jitter_count, seed, width, tri, sample, col, row,
+                      inside_snapped, on_snapped_edge, inside_exact, edge_gap, plane_z):
     """Why a triangle covers a sample or not: the tile kernel's fixed-point test beside the exact one.
 
     For each (triangle ``tri[q]``, sample ``sample[q]`` of pixel (``col[q]``, ``row[q]``)):
@@ -364,20 +410,25 @@ def sample_edge_tests(xy, zcorner, centres, tri, sample, col, row, inside_snappe
     fill rule decided); ``inside_exact`` is coverage by the unsnapped float64
     corners; ``edge_gap`` the distance in pixels to the nearest unsnapped edge segment;
     ``plane_z`` the screen z of the triangle's plane there (inf without area).
+    The pattern arguments are :meth:`SamplePattern.kernel_arguments`.
     """
     for q in range(tri.shape[0]):
         t, s, i, j = tri[q], sample[q], col[q], row[q]
-        area, X0, Y0, X1, Y1, X2, Y2 = _snapped_corners(xy, t, centres[s, 0], centres[s, 1])
-        cx, cy = centres[s, 0], centres[s, 1]
+        cx, cy = _snap_origin(offsets, jitter_first, s)
+        area, X0, Y0, X1, Y1, X2, Y2 = _snapped_corners(xy, t, cx, cy)
         a0, b0, c0, k0 = _edge(X1, Y1, X2, Y2)
         a1, b1, c1, k1 = _edge(X2, Y2, X0, Y0)
         a2, b2, c2, k2 = _edge(X0, Y0, X1, Y1)
-        px, py = SUBPIXEL * i, SUBPIXEL * j
+        qx = qy = 0
+        if jitter_first.shape[0] > 0:
+            qx, qy = jitter_steps(jitter_first, jitter_count, seed, s, i, j, width)
+        px, py = SUBPIXEL * i + qx, SUBPIXEL * j + qy
         e0, e1, e2 = a0 * px + b0 * py + c0, a1 * px + b1 * py + c1, a2 * px + b2 * py + c2
         inside_snapped[q] = area != 0 and e0 + k0 >= 0 and e1 + k1 >= 0 and e2 + k2 >= 0
         on_snapped_edge[q] = area != 0 and min(e0, e1, e2) == 0
         # the same sample against the float corners
-        x, y = i + cx, j + cy
+        ox, oy = sample_offset(offsets, jitter_first, jitter_count, seed, s, i, j, width)
+        x, y = i + ox, j + oy
         det = (xy[t, 1, 0] - xy[t, 0, 0]) * (xy[t, 2, 1] - xy[t, 0, 1]) - \
               (xy[t, 1, 1] - xy[t, 0, 1]) * (xy[t, 2, 0] - xy[t, 0, 0])
         sign = 1.0 if det >= 0.0 else -1.0

@@ -5,7 +5,7 @@ import numpy as np
 
 from castline.raster import _kernels
 from castline.raster.clip import vertex_stage
-from castline.sampling import pattern_offsets
+from castline.sampling import POSITION_STEPS
 from castline.surface import SurfaceSamples
 
 TILE = 64
@@ -36,14 +36,17 @@ def traverse(tris, camera, pattern, *, algorithm="lee", count=False, fill_rule="
     zbuf : (k, height, width) int32 or float32
         Depth buffer in the camera's format (MAXINT where nothing was drawn).
     """
-    centres = pattern_offsets(pattern, camera.pixel_center)
+    arguments = pattern.kernel_arguments(camera.pixel_center)
+    offsets, first, steps = arguments[:3]
+    # the extreme offsets of the samples from their grid points
+    extremes = np.concatenate([first, first + steps - 1]) / POSITION_STEPS if pattern.jittered else offsets
     k, height, width = pattern.count, camera.height, camera.width
     tiles_x, tiles_y = -(-width // TILE), -(-height // TILE)
     counts = np.zeros(tiles_x * tiles_y, np.int64)
-    _kernels.bin_triangles(tris.xy, centres, width, height, TILE, tiles_x, counts, np.empty(0, np.int64), False)
+    _kernels.bin_triangles(tris.xy, extremes, width, height, TILE, tiles_x, counts, np.empty(0, np.int64), False)
     bin_start = np.concatenate([[0], np.cumsum(counts)])
     items = np.empty(bin_start[-1], np.int64)
-    _kernels.bin_triangles(tris.xy, centres, width, height, TILE, tiles_x, bin_start[:-1].copy(), items, True)
+    _kernels.bin_triangles(tris.xy, extremes, width, height, TILE, tiles_x, bin_start[:-1].copy(), items, True)
     tile_order = np.argsort(-counts, kind="stable")  # busiest tiles first: better load balance
     int_depth = camera.depth == "int"
     zbuf_i = np.empty((k, height, width) if int_depth else (1, 1, 1), np.int32)  # cleared per tile
@@ -52,7 +55,7 @@ def traverse(tris, camera, pattern, *, algorithm="lee", count=False, fill_rule="
     previous = numba.get_parallel_chunksize()
     numba.set_parallel_chunksize(1)  # tiles are handed out one at a time
     try:
-        _kernels.raster_tiles(tris.xy, tris.z, centres, tile_order, bin_start, items,
+        _kernels.raster_tiles(tris.xy, tris.z, *arguments, tile_order, bin_start, items,
                               tiles_x, TILE, width, height, algorithm == "scanline", int_depth, count,
                               fill_rule == "none",
                               zbuf_i, zbuf_f, tri_buf)
@@ -89,7 +92,8 @@ def rasterize(world, camera, pattern, closed, *, algorithm="lee", triangles=None
     bary = np.empty((n, 3))
     world_position = np.empty((n, 3))
     _kernels.rebuild_samples(tri_buf, tris.xy, tris.inv_w, tris.clip_slot, tris.clip_bary, tris.face, world.face_object,
-                             world.face_offset, pattern_offsets(pattern, camera.pixel_center), world.faces, world.positions,
+                             world.face_offset, *pattern.kernel_arguments(camera.pixel_center), world.faces,
+                             world.positions,
                              object_id, prim_id, bary, world_position)
     return SurfaceSamples(
         shape=(k, height, width), hit=object_id >= 0, object_id=object_id, prim_id=prim_id, bary=bary,

@@ -5,7 +5,7 @@ import numpy as np
 from castline.camera import MAXINT
 from castline.raycast import _kernels
 from castline.raycast.embree import EmbreeWorld, run_chunks
-from castline.sampling import SamplePattern, pattern_offsets
+from castline.sampling import SamplePattern
 from castline.surface import SurfaceSamples
 
 # Rays aim from their near-plane point (z_ndc = 0) at their point at z_ndc = 1/2.
@@ -70,7 +70,7 @@ def trace_primary(world, camera, samples, shape, *, closed=None, threads=0, prog
         embree = EmbreeWorld(world, camera, closed)
     if isinstance(samples, SamplePattern):
         positions = None
-        offsets = pattern_offsets(samples, camera.pixel_center)
+        pattern_arguments = samples.kernel_arguments(camera.pixel_center)
         n = int(np.prod(shape))
     else:
         positions = np.ascontiguousarray(samples, dtype=np.float64)
@@ -91,8 +91,8 @@ def trace_primary(world, camera, samples, shape, *, closed=None, threads=0, prog
         origins = np.empty((hi - lo, 3), np.float32)
         directions = np.empty((hi - lo, 3), np.float32)
         if positions is None:
-            _kernels.generate_grid_rays(lo, camera.width, camera.height, offsets, world_from_screen, AIM_DEPTH,
-                                        embree.origin, origins, directions)
+            _kernels.generate_pattern_rays(lo, camera.width, camera.height, *pattern_arguments, world_from_screen,
+                                           AIM_DEPTH, embree.origin, origins, directions)
         else:
             _kernels.generate_rays(positions[lo:hi], world_from_screen, AIM_DEPTH, embree.origin, origins,
                                    directions)
