@@ -155,10 +155,11 @@ def test_05_both_pipelines_hit_the_surface_at_the_jittered_positions(scene_from,
     expected_origins, expected_directions = camera_rays(camera, positions, dtype=np.float32)
     np.testing.assert_array_equal(origins, expected_origins)
     np.testing.assert_array_equal(directions, expected_directions)
-    for pipeline, tolerance in (("raycast", 1e-4), ("scanline", 1e-9)):
+    for pipeline, raster, tolerance in (("raycast", "lee", 1e-4), ("scanline", "lee", 1e-9),
+                                        ("scanline", "scanline", 1e-9)):
         # float32 hits are ~1e-6 units off, against pixels of ~0.05 units; the rasterizer rebuilds in float64.
         # A sample at its stratum's centre, or one step away, would be 1/256 px away or more.
-        samples = render(scene, pipeline=pipeline).samples
+        samples = render(scene.with_overrides(raster=raster), pipeline=pipeline).samples
         hit = samples.hit
         assert hit.mean() > 0.2
         p = np.concatenate([samples.world_position[hit], np.ones((hit.sum(), 1))], axis=1) @ m.T
