@@ -40,37 +40,19 @@ def resolve(sample_colors, pattern, shape, reconstruction=None):
         return samples[0].astype(np.float32, copy=False)
     if box:
         return np.tensordot(pattern.weights, samples, axes=1).astype(np.float32)
-    if pattern.jittered:
-        image = np.empty((height, width, 3))
-        _resolve_jittered(np.ascontiguousarray(samples, np.float64), *pattern.kernel_arguments("integer"),
-                          pattern.weights, reconstruction.code, reconstruction.radius, reconstruction.reach, image)
-        return image.astype(np.float32)
-    weights = reconstruction.weights(pattern.offsets, pattern.weights)     # [dj, di, s]
-    r = reconstruction.reach
-    padded = np.zeros((k, height + 2 * r, width + 2 * r, 3))
-    padded[:, r:r + height, r:r + width] = samples
-    inside = np.zeros((height + 2 * r, width + 2 * r))
-    inside[r:r + height, r:r + width] = 1.0
-    total = np.zeros((height, width, 3))
-    norm = np.zeros((height, width))
-    for dj in range(2 * r + 1):  # the samples of pixel (i + di - r, j + dj - r)
-        for di in range(2 * r + 1):
-            w = weights[dj, di]
-            if not w.any():
-                continue
-            window = (slice(dj, dj + height), slice(di, di + width))
-            total += np.tensordot(w, padded[(slice(None),) + window], axes=1)
-            norm += w.sum() * inside[window]
-    return (total / norm[..., None]).astype(np.float32)
+    image = np.empty((height, width, 3))
+    _resolve_filtered(np.ascontiguousarray(samples, np.float64), *pattern.kernel_arguments("integer"),
+                      pattern.weights, reconstruction.code, reconstruction.radius, reconstruction.reach, image)
+    return image.astype(np.float32)
 
 
 @parallel_kernel
-def _resolve_jittered(samples, offsets, jitter_first, jitter_count, seed, weights, code, radius, reach, image):
-    """The film equation for samples whose offsets vary per pixel, one output row per task.
+def _resolve_filtered(samples, offsets, jitter_first, jitter_count, seed, weights, code, radius, reach, image):
+    """The film equation with a tent or Gaussian filter, one output row per task.
 
-    Each source sample's offset is computed once per output row and spread
-    over the row's pixels within ``reach``; the border is normalised by the
-    weights that exist, as in :func:`resolve`.
+    Each source sample's offset (fixed, or jittered per pixel) is computed
+    once per output row and spread over the row's pixels within ``reach``;
+    the border is normalised by the weights that exist.
     """
     k, height, width = samples.shape[:3]
     for j in prange(height):

@@ -77,21 +77,11 @@ class ReconstructionFilter:
         """How many neighbouring pixels on each side can hold a sample inside the radius."""
         return 0 if self.name == "box" else int(np.ceil(self.radius + 1.0))
 
-    def weights(self, offsets, pattern_weights):
-        """Weight of sample s of the pixel (di, dj) away: (2 reach + 1, 2 reach + 1, k), indexed [dj, di, s].
-
-        Parameters
-        ----------
-        offsets : (k, 2) float64
-            Sample offsets from their pixel's centre.
-        pattern_weights : (k,) float64
-        """
+    def own_weight(self, offsets, pattern_weights):
+        """Total weight a pixel gives its own samples at ``offsets`` (k, 2) from its centre (box: all of it)."""
         if self.name == "box":
-            return np.asarray(pattern_weights, np.float64)[None, None, :]
-        steps = np.arange(-self.reach, self.reach + 1, dtype=np.float64)
-        wx = self.weight_1d(steps[:, None] + offsets[None, :, 0])            # (2 reach + 1, k)
-        wy = self.weight_1d(steps[:, None] + offsets[None, :, 1])
-        return wy[:, None, :] * wx[None, :, :] * np.asarray(pattern_weights)[None, None, :]
+            return float(np.sum(pattern_weights))
+        return float(np.sum(self.weight_1d(offsets[:, 0]) * self.weight_1d(offsets[:, 1]) * pattern_weights))
 
     def describe(self):
         if self.name == "box":
@@ -128,8 +118,7 @@ def make_filter(name, radius=None, pattern=None):
             lo = pattern.jitter_first / POSITION_STEPS
             hi = (pattern.jitter_first + pattern.jitter_count - 1) / POSITION_STEPS
             offsets = np.maximum(np.abs(lo), np.abs(hi))
-        own = result.weights(offsets, pattern.weights)[result.reach, result.reach]
-        if not own.sum() > 0.0:
+        if not result.own_weight(offsets, pattern.weights) > 0.0:
             raise ValueError(f"a {name} filter of radius {radius:g} px gives no weight to any sample of the "
                              f"{pattern.name!r} pattern ({pattern.count} per pixel): use a larger radius")
     return result
