@@ -203,7 +203,7 @@ MUTATIONS = [
          old='spec.attribute("DateTime", "")', new='spec.attribute("Software", "castline")',
          killer="tests/test_film.py::test_01_exr_files_carry_no_time_stamp_so_the_same_image_gives_the_same_bytes",
          why="the same image gives the same file bytes"),
-    # --- issue 7 (in progress): reconstruction filters --------------------------------------------
+    # --- issue 7: reconstruction filters --------------------------------------------
     dict(name="tent-radius-doubled", file="filters.py",
          old="return max(0.0, 1.0 - a / radius)", new="return max(0.0, 1.0 - a / (2 * radius))",
          killer="tests/test_filters.py::test_01_a_half_plane_converges_to_its_filtered_coverage",
@@ -226,7 +226,7 @@ MUTATIONS = [
          old="image[j, i, c] = total[i, c] / norm[i]", new="image[j, i, c] = total[i, c]",
          killer="tests/test_filters.py::test_02_weights_are_normalised_so_a_flat_image_stays_flat_to_the_border",
          why="each pixel is normalised by the weights that reach it"),
-    # --- issue 7 (in progress): castline's local-illumination integrator for Mitsuba --------------
+    # --- issue 7: castline's local-illumination integrator for Mitsuba --------------
     dict(name="local-first-emitter-only", file="reference/local.py",
          old="for emitter in scene.emitters():", new="for emitter in scene.emitters()[:1]:",
          killer="tests/test_mitsuba.py::test_05_both_pipelines_equal_the_local_integrator_to_float32_precision",
@@ -243,7 +243,7 @@ MUTATIONS = [
          old="radiance = dr.select(hit, radiance, mi.Spectrum(self.background))", new="pass",
          killer="tests/test_compare_reference.py::test_02_compare_writes_the_sheet_json_and_csv_and_every_pair_agrees_on_an_exact_scene",
          why="the local reference shows castline's background where rays miss"),
-    # --- issue 7 (in progress): castline validate ----------------------------------------------
+    # --- issue 7: castline validate ----------------------------------------------
     dict(name="validate-y-flip-is-x-flip", file="validate.py",
          old='consider("y flipped", "row 0 is the bottom of the image", ours[::-1])',
          new='consider("y flipped", "row 0 is the bottom of the image", ours[:, ::-1])',
@@ -259,6 +259,7 @@ MUTATIONS = [
          new="                if False:\n                    k0 = k1 = k2 = 0\n",
          killer="tests/test_validate.py::test_05_a_rasterizer_without_the_top_left_rule_is_named",
          why='render.fill_rule = "none" makes every edge inclusive'),
+    # --- issue 7: stratified jitter per pixel -------------------------------------------------------
     dict(name="jitter-pixel-index-without-width", file="sampling.py",
          old="pixel = j * width + i", new="pixel = j + i",
          killer="tests/test_jitter.py::test_01_each_sample_stays_in_its_stratum_on_the_fixed_point_grid_and_varies_from_pixel_to_pixel",
