@@ -118,7 +118,7 @@ def test_06_the_render_runs_exactly_the_stages_the_plan_runs(scene_from, monkeyp
 
     import castline.raster
     import castline.raycast
-    import castline.shading.classic as classic
+    import castline.shading.shader as shader_module
 
     render_module = importlib.import_module("castline.render")  # castline.render is also the function
     from castline.compare import compare_pipelines
@@ -128,11 +128,11 @@ def test_06_the_render_runs_exactly_the_stages_the_plan_runs(scene_from, monkeyp
     spies = {
         "raycast": (castline.raycast, "trace_primary"),
         "rasterize": (castline.raster, "rasterize"),
-        "screen-linear weights": (classic, "clip_w"),
-        "shading": (render_module, "ClassicShader"),
-        "streamed shading": (classic.ClassicShader, "shade_range"),
-        "flat shading (per face)": (classic, "_flat_colors"),
-        "gouraud shading (per corner)": (classic, "_corner_colors"),
+        "screen-linear weights": (shader_module, "clip_w"),
+        "shading": (render_module, "Shader"),
+        "streamed shading": (shader_module.Shader, "shade_range"),
+        "flat shading (per face)": (shader_module, "_flat_colors"),
+        "gouraud shading (per corner)": (shader_module, "_corner_colors"),
         "wireframe": (render_module, "overlay_wireframe"),
     }
     names = {stage.name for stage in plan.stages}
@@ -153,7 +153,7 @@ def test_06_the_render_runs_exactly_the_stages_the_plan_runs(scene_from, monkeyp
     for name, (owner, attribute) in spies.items():
         monkeypatch.setattr(owner, attribute, spy(name, getattr(owner, attribute)))
     shade_calls, resolved, closed_seen = [], [], []
-    original_shade, original_resolve = classic.ClassicShader.shade, render_module.resolve
+    original_shade, original_resolve = shader_module.Shader.shade, render_module.resolve
 
     def shade(self, *args, **kwargs):
         shade_calls.append(1)
@@ -163,7 +163,7 @@ def test_06_the_render_runs_exactly_the_stages_the_plan_runs(scene_from, monkeyp
         resolved.append(shape[0] > 1 or (reconstruction is not None and reconstruction.name != "box"))
         return original_resolve(colors, pattern, shape, reconstruction)
 
-    monkeypatch.setattr(classic.ClassicShader, "shade", shade)
+    monkeypatch.setattr(shader_module.Shader, "shade", shade)
     monkeypatch.setattr(render_module, "resolve", resolve_spy)
     # Culling: which objects the pipelines are told to cull.
     import castline.world as world_module

@@ -406,7 +406,7 @@ def test_10_edge_distance_measures_pixels():
     p = np.array([[0.0, 0, 0], [0.5, 0, 0], [0, 0.5, 0]])
     world = WorldMesh(p, np.array([[0, 1, 2]], np.int32), np.zeros((3, 3)), np.zeros((1, 3)),
                       np.zeros(1, np.int32), np.array([0, 1]), np.array([0, 3]), np.array([False]),
-                      np.zeros(1, bool))
+                      np.zeros(1, bool), np.zeros((3, 2)), np.array([False]))
     screen = camera.screen_from_world.apply_points(p)[:, :2]
     on_edge = (screen[0] + screen[1]) / 2 + [0, 0.001]
     d = edge_distance(world, camera, np.array([0, 0, -1]), np.array([on_edge, screen.mean(0), on_edge]))

@@ -185,7 +185,7 @@ def test_09_huge_exponent_and_zero_exponent_stay_finite(scene_from):
 
 
 def test_10_power_by_squaring_matches_pow():
-    from castline.shading._kernels import power
+    from castline.shading.classic import power
 
     x = np.linspace(1e-3, 1.0, 257)
     for n in (0.0, 1.0, 2.0, 7.0, 32.0, 48.0, 1000.0, 1e6, 2.5, 31.7):
@@ -196,7 +196,7 @@ def test_10_power_by_squaring_matches_pow():
 
 def test_11_streamed_shading_equals_shading_after_visibility(scene_from):
     from castline.plan import build_plan
-    from castline.shading.classic import ClassicShader
+    from castline.shading.shader import Shader
     from castline.world import build_world
 
     scene = sphere_scene(scene_from, subdivisions=3)
@@ -204,7 +204,7 @@ def test_11_streamed_shading_equals_shading_after_visibility(scene_from):
     result = render(scene)
     assert "visibility+shading" in result.timings
     colors = np.empty((result.samples.count, 3), np.float32)
-    ClassicShader(scene, build_world(scene)).shade(result.samples, colors)
+    Shader(scene, build_world(scene)).shade(result.samples, colors)
     np.testing.assert_array_equal(result.image.reshape(-1, 3), colors)
     flat = sphere_scene(scene_from, shading="flat", subdivisions=3)
     assert not build_plan(flat).runs("streamed shading")

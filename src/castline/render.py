@@ -8,7 +8,7 @@ import numpy as np
 from castline.errors import CastlineError
 from castline.film import resolve
 from castline.plan import build_plan
-from castline.shading.classic import ClassicShader
+from castline.shading.shader import Shader
 from castline.world import build_world
 
 
@@ -130,7 +130,7 @@ def render(scene, *, pipeline=None, progress=None, prepared=None):
         timings["setup"] = time.perf_counter() - start
     pattern = scene.render.pattern
     colors = np.empty((pattern.count * scene.camera.height * scene.camera.width, 3), np.float32)
-    shader = ClassicShader(scene, prepared.world) if plan.runs("shading") else None
+    shader = Shader(scene, prepared.world) if plan.runs("shading") else None
     on_chunk = None
     if plan.runs("streamed shading"):  # shade each ray chunk on its worker thread, beside Embree
         def on_chunk(samples, lo, hi):

@@ -36,6 +36,8 @@ from castline.meshes import (MAX_COORDINATE, MAX_SIZE, MIN_SIZE, PRIMITIVE_LIMIT
                              make_primitive, read_mesh_file, unit_rows)
 from castline.filters import FILTERS, ReconstructionFilter, make_filter
 from castline.sampling import SamplePattern, make_pattern
+from castline.shading.materials import PhysicalMaterial
+from castline.shading.models import MODELS, NAMES as MODEL_NAMES
 
 PIPELINES = ("raycast", "scanline", "both")
 RASTERS = ("scanline", "lee")
@@ -152,8 +154,10 @@ class Scene:
     render : RenderSettings
     lights : list of DirectionalLight
     ambient : (3,) float64 or None
-    materials : dict of str -> ClassicMaterial
+    materials : dict of str -> ClassicMaterial or PhysicalMaterial
     objects : list of SceneObject
+    warnings : tuple of str
+        One line per material whose parameters were clamped to their range.
     """
 
     source: Path
@@ -164,6 +168,7 @@ class Scene:
     ambient: np.ndarray | None
     materials: dict
     objects: list
+    warnings: tuple = ()
 
     def with_overrides(self, *, width=None, height=None, spp=None, pipeline=None, raster=None, wireframe=None):
         """A copy with another resolution, sample count, pipeline, traversal or wireframe mode (the CLI flags).
@@ -361,11 +366,12 @@ def load_scene(path):
     camera = _camera_from_settings(camera_settings, path)
     render = _read_render(root.table("render"))
     lights, ambient = _read_lights(root, camera)
-    materials = _read_materials(root.table("materials"))
+    warnings = []
+    materials = _read_materials(root.table("materials"), warnings)
     objects = _read_objects(root, path, materials)
     root.finish()
     _check(_samples_problem(camera, render.pattern), path, "camera.width x camera.height x render.spp")
-    return Scene(path, camera, camera_settings, render, lights, ambient, materials, objects)
+    return Scene(path, camera, camera_settings, render, lights, ambient, materials, objects, tuple(warnings))
 
 
 def _read_camera(t):
@@ -497,11 +503,15 @@ def _read_lights(root, camera):
     return lights, ambient
 
 
-def _read_materials(t):
+def _read_materials(t, warnings):
     materials = {}
     for name in t.data:
         m = t.table(name)
-        model = m.get("model", "str", "classic", choices=("classic",))
+        model = m.get("model", "str", "classic", choices=MODEL_NAMES)
+        if model != "classic":
+            materials[name] = _read_physical(m, model, warnings)
+            m.finish()
+            continue
         material = ClassicMaterial(
             ka=_color(m, "ka", np.full(3, 0.1)),
             kd=_color(m, "kd", np.full(3, 0.7)),
@@ -516,6 +526,46 @@ def _read_materials(t):
         m.finish()
         materials[name] = material
     return materials
+
+
+def _read_physical(m, model, warnings):
+    """A :class:`PhysicalMaterial`: each of the model's parameters read, checked and clamped to its range.
+
+    Out-of-range values are clamped and reported in one warning naming the
+    material; wrong types and non-finite numbers are errors.
+    """
+    module = MODELS[model]
+    values, clamped = {}, []
+    given = dict(m.data)
+    for alias, (target, convert) in getattr(module, "ALIASES", {}).items():
+        if alias in given:
+            if target in given:
+                m.fail(alias, f"give {alias!r} or {target!r}, not both")
+            value = m.get(alias, "number")
+            if not 0.0 <= value <= 1.0:
+                clamped.append(f"{alias} {value:g} -> {min(max(value, 0.0), 1.0):g}")
+                value = min(max(value, 0.0), 1.0)
+            values[target] = convert(value)
+    for p in module.PARAMETERS:
+        if p.choices:
+            values[p.name] = m.get(p.name, "str", p.default, choices=p.choices)
+            continue
+        if p.name in values:  # set through an alias
+            value = values[p.name]
+        elif p.size == 3:
+            value = m.get(p.name, "vec3", np.array(p.default, np.float64))
+        else:
+            value = m.get(p.name, "number", float(p.default))
+        inside = np.clip(value, p.low, p.high)
+        if np.any(inside != value):
+            shown = np.round(np.asarray(value, float), 6).tolist()
+            clamped.append(f"{p.name} {shown} -> {np.asarray(inside).tolist()} (range [{p.low:g}, {p.high:g}])")
+        values[p.name] = inside if p.size == 3 else float(inside)
+    if clamped:
+        warnings.append(f"{m.source}: {m.path}: clamped to range: " + "; ".join(clamped))
+    shading = m.get("shading", "str", "phong", choices=("flat", "gouraud", "phong"))
+    eye = m.get("eye", "str", "per_point", choices=("per_point", "constant"))
+    return PhysicalMaterial(model, values, shading, eye)
 
 
 def _read_transform(t, key, entries):

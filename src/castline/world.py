@@ -54,6 +54,9 @@ class WorldMesh:
     vertex_offset : (O + 1,) int64
         First global vertex of each object.
     has_normals : (O,) bool
+    uvs : (V, 2) float64
+        Texture coordinates; zeros for objects without them.
+    has_uvs : (O,) bool
     """
 
     positions: np.ndarray
@@ -65,6 +68,8 @@ class WorldMesh:
     vertex_offset: np.ndarray
     has_normals: np.ndarray
     degenerate: np.ndarray
+    uvs: np.ndarray
+    has_uvs: np.ndarray
 
     def object_faces(self, k):
         """(m, 3) int32 faces of object ``k`` with *local* vertex indices."""
@@ -82,7 +87,7 @@ class WorldMesh:
 
 def build_world(scene):
     """Transform every object of ``scene`` to world space and concatenate."""
-    positions, faces, normals, face_object, has_normals = [], [], [], [], []
+    positions, faces, normals, face_object, has_normals, uvs = [], [], [], [], [], []
     vertex_offset, face_offset = [0], [0]
     for k, obj in enumerate(scene.objects):
         p = obj.world_positions()
@@ -90,6 +95,7 @@ def build_world(scene):
         positions.append(p)
         normals.append(np.zeros_like(p) if n is None else n)
         has_normals.append(n is not None)
+        uvs.append(np.zeros((len(p), 2)) if obj.mesh.uvs is None else obj.mesh.uvs)
         local = obj.mesh.faces.astype(np.int64)
         if np.linalg.det(obj.world_from_model.matrix[:3, :3]) < 0:  # a mirror: keep the front outside
             local = local[:, [0, 2, 1]]
@@ -107,7 +113,8 @@ def build_world(scene):
     face_normals = np.divide(cross, length, out=np.zeros_like(cross), where=~degenerate[:, None])
     return WorldMesh(positions, faces, np.concatenate(normals), face_normals,
                      np.concatenate(face_object), np.array(face_offset), np.array(vertex_offset),
-                     np.array(has_normals), degenerate)
+                     np.array(has_normals), degenerate, np.concatenate(uvs),
+                     np.array([o.mesh.uvs is not None for o in scene.objects]))
 
 
 def dropped_faces(world, camera, closed):

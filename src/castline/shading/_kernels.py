@@ -1,4 +1,4 @@
-"""numba kernels of the shading library (private: callers go through classic/interpolate).
+"""numba kernels of the shading library (private: callers go through shader/interpolate).
 
 Per-sample work runs over *all* samples in one prange and skips misses, so no
 compaction copies are made; samples write only their own row (deterministic).
@@ -8,34 +8,12 @@ import numpy as np
 from numba import prange
 
 from castline._numba import inline_kernel, kernel, parallel_kernel
+from castline.shading import classic, models
+from castline.shading.context import MATERIAL, surface_in_lighting_space, tangent_in_lighting_space
+from castline.shading.frame import tangent_frame
 
 # An interpolated normal shorter than this is "cancelled": use the geometric normal.
 NORMAL_FALLBACK = 1e-12
-
-# Columns of the material table.
-KA, KD, KS, SPEC, EYE_CONSTANT = 0, 3, 6, 9, 10
-# Columns of the per-object table: material index, eye point (3), constant eye vector (3),
-# 1 when the lighting space is the world itself (no transform needed).
-MATERIAL, EYE_POINT, EYE_DIRECTION, IN_WORLD = 0, 1, 4, 7
-# Integer exponents up to this are raised by repeated squaring; each squaring doubles the relative
-# rounding error, so the result is within about n eps (<= 1.5e-11 here) of pow's.
-MAX_SQUARING_EXPONENT = 2.0**16
-
-
-@inline_kernel
-def power(x, n):
-    """x ** n for 0 < x <= 1: repeated squaring for integer n (a few multiplies), else pow."""
-    if n != np.floor(n) or n > MAX_SQUARING_EXPONENT:
-        return x ** n
-    k = int(n)
-    result = 1.0
-    while k > 0:
-        if k & 1:
-            result *= x
-        x *= x
-        k >>= 1
-    return result
-
 
 @inline_kernel
 def vertex_weights(b0, b1, b2, f, faces, w_vertex, screen):
@@ -63,95 +41,78 @@ def shading_normal(f, w0, w1, w2, faces, normals, face_normals):
 
 
 @inline_kernel
-def classic(px, py, pz, nx, ny, nz, obj, materials, objects, space_from_world, normal_matrix,
-            light_dirs, light_colors, ambient, out, row):
-    """The note's HW4 model at one world point with a world normal; writes ``out[row]``.
+def physical(px, py, pz, nx, ny, nz, tx, ty, tz, obj, model, params, constant_eye, objects, space_from_world,
+             normal_matrix, light_dirs, light_colors, ambient, out, row):
+    """A physically based material at one world point: ``sum_l f(L, V) pi c_l max(N.L, 0) + albedo La``.
 
-    ``Color = Ks sum Le (R.E)^s + Kd sum Le (N.L) + Ka La``, ``R = 2(N.L)N - L``.
-    Per light: N.L and N.E both > 0 shade; both < 0 flip N and shade; else skip.
-    Point and normal are first moved into the object's lighting space, where
-    ``light_dirs[obj]`` and the eye are given.  Result clamped to [0, 1].
+    A directional light of colour c delivers irradiance pi c, so Lambert's
+    albedo kd gives the classic diffuse term exactly.  Two-sided like Mitsuba's
+    ``twosided``: a normal facing away from the eye is flipped.  No clamping
+    (linear radiance).  ``(tx, ty, tz)`` is a world tangent guess (zero: none).
     """
-    if objects[obj, IN_WORLD] != 0.0:
-        x, y, z = px, py, pz
-        ax, ay, az = nx, ny, nz
-    else:
-        m = space_from_world[obj]
-        q = normal_matrix[obj]
-        x = m[0, 0] * px + m[0, 1] * py + m[0, 2] * pz + m[0, 3]
-        y = m[1, 0] * px + m[1, 1] * py + m[1, 2] * pz + m[1, 3]
-        z = m[2, 0] * px + m[2, 1] * py + m[2, 2] * pz + m[2, 3]
-        ax = q[0, 0] * nx + q[0, 1] * ny + q[0, 2] * nz
-        ay = q[1, 0] * nx + q[1, 1] * ny + q[1, 2] * nz
-        az = q[2, 0] * nx + q[2, 1] * ny + q[2, 2] * nz
-    length = np.sqrt(ax * ax + ay * ay + az * az)
-    if length > 0.0:  # a degenerate face has no normal: it gets the ambient term only
-        length = 1.0 / length
-    nx, ny, nz = ax * length, ay * length, az * length
-    mat = materials[int(objects[obj, MATERIAL])]
-    if mat[EYE_CONSTANT] != 0.0:
-        ex, ey, ez = objects[obj, EYE_DIRECTION], objects[obj, EYE_DIRECTION + 1], objects[obj, EYE_DIRECTION + 2]
-    else:
-        ex = objects[obj, EYE_POINT] - x
-        ey = objects[obj, EYE_POINT + 1] - y
-        ez = objects[obj, EYE_POINT + 2] - z
-        length = np.sqrt(ex * ex + ey * ey + ez * ez)
-        if length > 0.0:
-            ex, ey, ez = ex / length, ey / length, ez / length
-    ne = nx * ex + ny * ey + nz * ez
-    s_r = s_g = s_b = 0.0
-    d_r = d_g = d_b = 0.0
+    nx, ny, nz, ex, ey, ez = surface_in_lighting_space(px, py, pz, nx, ny, nz, obj, constant_eye, objects,
+                                                       space_from_world, normal_matrix)
+    m = int(objects[obj, MATERIAL])
+    p = params[m]
+    r = g = b = 0.0
+    if ambient.shape[0] == 3:
+        ar, ag, ab = models.diffuse_albedo(model[m], p)
+        r, g, b = ar * ambient[0], ag * ambient[1], ab * ambient[2]
+    if nx * ex + ny * ey + nz * ez < 0.0:
+        nx, ny, nz = -nx, -ny, -nz
+    if nx == 0.0 and ny == 0.0 and nz == 0.0:  # a degenerate face: the ambient term only
+        out[row, 0], out[row, 1], out[row, 2] = r, g, b
+        return
+    tx, ty, tz = tangent_in_lighting_space(tx, ty, tz, obj, objects, space_from_world)
+    xx, xy, xz, yx, yy, yz = tangent_frame(nx, ny, nz, tx, ty, tz)
+    vx, vy, vz = ex * xx + ey * xy + ez * xz, ex * yx + ey * yy + ez * yz, ex * nx + ey * ny + ez * nz
     lights = light_dirs[obj]
     for k in range(lights.shape[0]):
-        lx, ly, lz = lights[k, 0], lights[k, 1], lights[k, 2]
-        nl = nx * lx + ny * ly + nz * lz
-        if nl > 0.0 and ne > 0.0:
-            sign = 1.0
-        elif nl < 0.0 and ne < 0.0:
-            sign = -1.0  # both on the back: flip N
-            nl = -nl
-        else:
+        wx, wy, wz = lights[k, 0], lights[k, 1], lights[k, 2]
+        lz = wx * nx + wy * ny + wz * nz
+        if not (lz > 0.0 and vz > 0.0):
             continue
-        # R = 2 (N.L) N - L with the (possibly flipped) N, so R.E = 2 (N.L)(N.E) - L.E
-        re = min(2.0 * nl * (sign * ne) - (lx * ex + ly * ey + lz * ez), 1.0)
-        p = power(re, mat[SPEC]) if re > 0.0 else 0.0
-        s_r += light_colors[k, 0] * p
-        s_g += light_colors[k, 1] * p
-        s_b += light_colors[k, 2] * p
-        d_r += light_colors[k, 0] * nl
-        d_g += light_colors[k, 1] * nl
-        d_b += light_colors[k, 2] * nl
-    r = mat[KS] * s_r + mat[KD] * d_r
-    g = mat[KS + 1] * s_g + mat[KD + 1] * d_g
-    b = mat[KS + 2] * s_b + mat[KD + 2] * d_b
-    if ambient.shape[0] == 3:  # empty when the scene has no ambient light
-        r += mat[KA] * ambient[0]
-        g += mat[KA + 1] * ambient[1]
-        b += mat[KA + 2] * ambient[2]
-    out[row, 0] = min(max(r, 0.0), 1.0)
-    out[row, 1] = min(max(g, 0.0), 1.0)
-    out[row, 2] = min(max(b, 0.0), 1.0)
+        lx, ly = wx * xx + wy * xy + wz * xz, wx * yx + wy * yy + wz * yz
+        fr, fg, fb = models.evaluate(model[m], p, lx, ly, lz, vx, vy, vz)
+        w = np.pi * lz
+        r += fr * w * light_colors[k, 0]
+        g += fg * w * light_colors[k, 1]
+        b += fb * w * light_colors[k, 2]
+    out[row, 0], out[row, 1], out[row, 2] = r, g, b
+
+
+@inline_kernel
+def shade_point(px, py, pz, nx, ny, nz, tx, ty, tz, obj, model, params, constant_eye, objects, space_from_world,
+                normal_matrix, light_dirs, light_colors, ambient, out, row):
+    """The one dispatch point: the classic model, or a physically based one, by the object's material."""
+    if model[int(objects[obj, MATERIAL])] == models.CLASSIC:
+        classic.shade(px, py, pz, nx, ny, nz, obj, params, constant_eye, objects, space_from_world, normal_matrix,
+                      light_dirs, light_colors, ambient, out, row)
+    else:
+        physical(px, py, pz, nx, ny, nz, tx, ty, tz, obj, model, params, constant_eye, objects, space_from_world,
+                 normal_matrix, light_dirs, light_colors, ambient, out, row)
 
 
 @parallel_kernel
-def shade_points(points, normals, obj, materials, objects, space_from_world, normal_matrix,
-                 light_dirs, light_colors, ambient, out):
-    """Classic colour of (p, 3) world points with (p, 3) world normals of objects ``obj``."""
+def shade_points(points, normals, tangents, obj, model, params, constant_eye, objects, space_from_world,
+                 normal_matrix, light_dirs, light_colors, ambient, out):
+    """Colour of (p, 3) world points with (p, 3) world normals and tangent guesses of objects ``obj``."""
     for s in prange(points.shape[0]):
-        classic(points[s, 0], points[s, 1], points[s, 2], normals[s, 0], normals[s, 1], normals[s, 2],
-                obj[s], materials, objects, space_from_world, normal_matrix, light_dirs, light_colors,
-                ambient, out, s)
+        shade_point(points[s, 0], points[s, 1], points[s, 2], normals[s, 0], normals[s, 1], normals[s, 2],
+                    tangents[s, 0], tangents[s, 1], tangents[s, 2], obj[s], model, params, constant_eye, objects,
+                    space_from_world, normal_matrix, light_dirs, light_colors, ambient, out, s)
 
 
 @parallel_kernel
 def shade_samples(object_id, prim_id, bary, world_position, object_mode, face_offset, faces, normals,
-                  face_normals, w_vertex, screen, face_slot, corner_colors, background, materials, objects,
-                  space_from_world, normal_matrix, light_dirs, light_colors, ambient, out):
+                  face_normals, face_tangent, w_vertex, screen, face_slot, corner_colors, background, model, params,
+                  constant_eye, objects, space_from_world, normal_matrix, light_dirs, light_colors, ambient, out):
     """Colour of every sample in one pass: background, flat, Gouraud or Phong by its object's mode.
 
     Phong (mode 2) interpolates the normal and shades the sample; flat (0)
     copies and Gouraud (1) blends the precomputed ``corner_colors[face_slot[f]]``
-    (3 corners, rgb; a flat face stores its colour thrice).
+    (3 corners, rgb; a flat face stores its colour thrice).  ``face_tangent``
+    (F, 3) holds dp/du per face where some material is anisotropic, else (0, 3).
     """
     for s in prange(object_id.shape[0]):
         obj = object_id[s]
@@ -171,8 +132,12 @@ def shade_samples(object_id, prim_id, bary, world_position, object_mode, face_of
                 out[s, k] = w0 * c[0, k] + w1 * c[1, k] + w2 * c[2, k]
             continue
         nx, ny, nz = shading_normal(f, w0, w1, w2, faces, normals, face_normals)
-        classic(world_position[s, 0], world_position[s, 1], world_position[s, 2], nx, ny, nz, obj,
-                materials, objects, space_from_world, normal_matrix, light_dirs, light_colors, ambient, out, s)
+        tx = ty = tz = 0.0
+        if face_tangent.shape[0] > 0:
+            tx, ty, tz = face_tangent[f, 0], face_tangent[f, 1], face_tangent[f, 2]
+        shade_point(world_position[s, 0], world_position[s, 1], world_position[s, 2], nx, ny, nz, tx, ty, tz, obj,
+                    model, params, constant_eye, objects, space_from_world, normal_matrix, light_dirs, light_colors,
+                    ambient, out, s)
 
 
 # The same body compiled serially, for shading sample ranges inside the ray caster's worker threads

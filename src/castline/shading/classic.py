@@ -1,144 +1,89 @@
-"""The classic model of the note (HW4) in its three modes: flat, Gouraud, Phong.
+"""The classic model of the note (HW4): ``Color = Ks sum Le (R.E)^s + Kd sum Le (N.L) + Ka La``.
 
-* flat: one colour per face, shaded at the face centroid with the geometric
-  normal (turned to the side of the vertex normals when the mesh has them);
-* gouraud: shaded at each face corner with the vertex normal (the geometric
-  normal for meshes without normals), colours interpolated per sample;
-* phong: normals interpolated and shaded per sample.
-
-Only faces that some sample sees are shaded in flat and Gouraud modes, and
-only objects of a mode run that mode's kernel.
+Not a BRDF: no 1/pi, no cosine on the specular term, colours clamped to
+[0, 1].  Its material row is ``ka (3), kd (3), ks (3), spec``.
 """
 
 import numpy as np
 
-from castline.camera import IDENTITY
-from castline.shading import _kernels
-from castline.shading.interpolate import clip_w
-from castline.shading.lights import frames_for_objects
+from castline._numba import inline_kernel
+from castline.shading.context import MATERIAL, surface_in_lighting_space
 
-MODES = {"flat": 0, "gouraud": 1, "phong": 2}
-
-
-class ShadingTables:
-    """The scene's materials, lights and lighting frames as flat arrays for the kernels."""
-
-    def __init__(self, scene):
-        names = list(scene.materials)
-        self.materials = np.array([
-            [*m.ka, *m.kd, *m.ks, m.spec, float(m.eye == "constant")]
-            for m in (scene.materials[n] for n in names)])
-        frames = frames_for_objects(scene)
-        self.objects = np.array([[names.index(o.material), *f.eye_point, *f.eye_direction,
-                                  float(f.space_from_world is IDENTITY)]
-                                 for o, f in zip(scene.objects, frames)])
-        self.space_from_world = np.stack([f.space_from_world.matrix for f in frames])
-        self.normal_matrix = np.stack([f.space_from_world.normal_matrix() for f in frames])
-        n_lights = len(scene.lights)
-        self.light_dirs = np.stack([f.light_dirs.reshape(n_lights, 3) for f in frames])
-        self.light_colors = frames[0].light_colors.reshape(n_lights, 3)
-        self.ambient = frames[0].ambient
-        self.object_mode = np.array([MODES[scene.materials[o.material].shading] for o in scene.objects],
-                                    dtype=np.int32)
-
-    def args(self):
-        return (self.materials, self.objects, self.space_from_world, self.normal_matrix,
-                self.light_dirs, self.light_colors, self.ambient)
+# Columns of the classic model's row of the material table.
+KA, KD, KS, SPEC = 0, 3, 6, 9
 
 
-class ClassicShader:
-    """Shades samples of one scene with the classic model.
+def lobes(material, has_ambient):
+    """(lobe, None or the reason it does not run), for the plan."""
+    return (("ambient", None if has_ambient and (material.ka > 0).any() else
+             ("no ambient light" if not has_ambient else "ka = 0")),
+            ("diffuse", None if (material.kd > 0).any() else "kd = 0"),
+            ("specular", None if (material.ks > 0).any() else "ks = 0"))
 
-    Flat and Gouraud objects need the set of visible faces before any sample
-    can be shaded (their colours are computed per face or corner, once); a
-    scene of Phong objects only does not, so its samples can be shaded in
-    independent ranges as soon as visibility delivers them (``streamable``).
+
+# Integer exponents up to this are raised by repeated squaring; each squaring doubles the relative
+# rounding error, so the result is within about n eps (<= 1.5e-11 here) of pow's.
+MAX_SQUARING_EXPONENT = 2.0**16
+
+
+@inline_kernel
+def power(x, n):
+    """x ** n for 0 < x <= 1: repeated squaring for integer n (a few multiplies), else pow."""
+    if n != np.floor(n) or n > MAX_SQUARING_EXPONENT:
+        return x ** n
+    k = int(n)
+    result = 1.0
+    while k > 0:
+        if k & 1:
+            result *= x
+        x *= x
+        k >>= 1
+    return result
+
+
+@inline_kernel
+def shade(px, py, pz, nx, ny, nz, obj, params, constant_eye, objects, space_from_world, normal_matrix,
+            light_dirs, light_colors, ambient, out, row):
+    """The note's HW4 model at one world point with a world normal; writes ``out[row]``.
+
+    ``Color = Ks sum Le (R.E)^s + Kd sum Le (N.L) + Ka La``, ``R = 2(N.L)N - L``.
+    Per light: N.L and N.E both > 0 shade; both < 0 flip N and shade; else skip.
+    Point and normal are first moved into the object's lighting space, where
+    ``light_dirs[obj]`` and the eye are given.  Result clamped to [0, 1].
     """
-
-    def __init__(self, scene, world):
-        self.world = world
-        self.tables = ShadingTables(scene)
-        self.screen = scene.render.interpolation == "screen"
-        self.w_vertex = clip_w(world, scene.camera) if self.screen else np.ones(1)
-        self.background = np.asarray(scene.render.background, float)
-        self.per_face_modes = sorted(set(self.tables.object_mode.tolist()) - {MODES["phong"]})
-        self.face_slot = np.zeros(0, np.int64)
-        self.corner_colors = np.zeros((0, 3, 3))
-
-    @property
-    def streamable(self):
-        return not self.per_face_modes
-
-    def shade(self, samples, out):
-        """Colour every sample (background where nothing was hit) into ``out`` (n, 3)."""
-        if self.per_face_modes:  # shade the visible faces (flat) or their corners (Gouraud) first
-            self._shade_visible_faces(samples)
-        self._run(_kernels.shade_samples, samples, out, 0, samples.count)
-
-    def shade_range(self, samples, out, lo, hi):
-        """Colour samples ``lo:hi`` on the calling thread (``streamable`` scenes only)."""
-        self._run(_kernels.shade_samples_serial, samples, out, lo, hi)
-
-    def _run(self, kernel, samples, out, lo, hi):
-        world, tables = self.world, self.tables
-        kernel(samples.object_id[lo:hi], samples.prim_id[lo:hi], samples.bary[lo:hi],
-               samples.world_position[lo:hi], tables.object_mode, world.face_offset, world.faces, world.normals,
-               world.face_normals, self.w_vertex, self.screen, self.face_slot, self.corner_colors,
-               self.background, *tables.args(), out[lo:hi])
-
-    def _shade_visible_faces(self, samples):
-        world, tables = self.world, self.tables
-        self.face_slot = np.full(len(world.faces), -1, np.int64)
-        blocks = []
-        for mode in self.per_face_modes:
-            visible = _visible_faces(samples, tables, world, mode)
-            self.face_slot[visible] = np.arange(len(visible)) + sum(len(b) for b in blocks)
-            blocks.append(_flat_colors(world, tables, visible) if mode == MODES["flat"]
-                          else _corner_colors(world, tables, visible))
-        self.corner_colors = np.concatenate(blocks)
-
-
-def shade_classic(scene, world, samples, out):
-    """Write the colour of every sample (the background where nothing was hit) into ``out``.
-
-    Parameters
-    ----------
-    scene : Scene
-    world : WorldMesh
-    samples : SurfaceSamples
-    out : (n, 3) float32 or float64
-    """
-    ClassicShader(scene, world).shade(samples, out)
-
-
-def _visible_faces(samples, tables, world, mode):
-    marked = np.zeros(len(world.faces), np.bool_)
-    _kernels.mark_faces(samples.object_id, samples.prim_id, tables.object_mode, world.face_offset, mode, marked)
-    return np.flatnonzero(marked)
-
-
-def _shade(tables, points, normals, obj):
-    colors = np.empty((len(points), 3))
-    _kernels.shade_points(np.ascontiguousarray(points), np.ascontiguousarray(normals),
-                          np.ascontiguousarray(obj, np.int32), *tables.args(), colors)
-    return colors
-
-
-def _flat_colors(world, tables, faces):
-    """(m, 3, 3): one colour per face at its centroid, repeated for the three corners."""
-    corners = world.faces[faces]
-    normal = world.face_normals[faces].copy()
-    flip = np.einsum("ij,ij->i", normal, world.normals[corners].sum(axis=1)) < 0
-    normal[flip] *= -1.0  # the geometric normal on the side of the vertex normals
-    colors = _shade(tables, world.positions[corners].mean(axis=1), normal, world.face_object[faces])
-    return np.repeat(colors[:, None, :], 3, axis=1)
-
-
-def _corner_colors(world, tables, faces):
-    """(m, 3, 3): each face corner shaded with its vertex normal (geometric if none)."""
-    corners = world.faces[faces].ravel()
-    normals = world.normals[corners]
-    missing = ~np.repeat(world.has_normals[world.face_object[faces]], 3)
-    normals[missing] = np.repeat(world.face_normals[faces], 3, axis=0)[missing]
-    obj = np.repeat(world.face_object[faces], 3)
-    return _shade(tables, world.positions[corners], normals, obj).reshape(-1, 3, 3)
+    nx, ny, nz, ex, ey, ez = surface_in_lighting_space(px, py, pz, nx, ny, nz, obj, constant_eye, objects,
+                                                       space_from_world, normal_matrix)
+    mat = params[int(objects[obj, MATERIAL])]
+    ne = nx * ex + ny * ey + nz * ez
+    s_r = s_g = s_b = 0.0
+    d_r = d_g = d_b = 0.0
+    lights = light_dirs[obj]
+    for k in range(lights.shape[0]):
+        lx, ly, lz = lights[k, 0], lights[k, 1], lights[k, 2]
+        nl = nx * lx + ny * ly + nz * lz
+        if nl > 0.0 and ne > 0.0:
+            sign = 1.0
+        elif nl < 0.0 and ne < 0.0:
+            sign = -1.0  # both on the back: flip N
+            nl = -nl
+        else:
+            continue
+        # R = 2 (N.L) N - L with the (possibly flipped) N, so R.E = 2 (N.L)(N.E) - L.E
+        re = min(2.0 * nl * (sign * ne) - (lx * ex + ly * ey + lz * ez), 1.0)
+        p = power(re, mat[SPEC]) if re > 0.0 else 0.0
+        s_r += light_colors[k, 0] * p
+        s_g += light_colors[k, 1] * p
+        s_b += light_colors[k, 2] * p
+        d_r += light_colors[k, 0] * nl
+        d_g += light_colors[k, 1] * nl
+        d_b += light_colors[k, 2] * nl
+    r = mat[KS] * s_r + mat[KD] * d_r
+    g = mat[KS + 1] * s_g + mat[KD + 1] * d_g
+    b = mat[KS + 2] * s_b + mat[KD + 2] * d_b
+    if ambient.shape[0] == 3:  # empty when the scene has no ambient light
+        r += mat[KA] * ambient[0]
+        g += mat[KA + 1] * ambient[1]
+        b += mat[KA + 2] * ambient[2]
+    out[row, 0] = min(max(r, 0.0), 1.0)
+    out[row, 1] = min(max(g, 0.0), 1.0)
+    out[row, 2] = min(max(b, 0.0), 1.0)

@@ -1,0 +1,46 @@
+"""GGX conductor (Mitsuba's ``roughconductor``, ``distribution = "ggx"``): f = F(V.H) D(H) G1(L) G1(V) / (4 N.L N.V).
+
+Cosine not included.  F is the exact conductor Fresnel of eta + i k per
+channel; D the GGX distribution of ``alpha`` (``roughness`` r means alpha =
+r^2), clamped to at least 1e-4 as Mitsuba does; G1 Smith's masking.  The lobe's
+white-furnace albedo is at most 1 (F = 1: eta = 0, k = 1).  Diffuse albedo: 0.
+"""
+
+import numpy as np
+
+from castline._numba import inline_kernel
+from castline.shading.microfacet import ALPHA_MIN, fresnel_conductor, ggx_d, half_vector, smith_g1
+from castline.shading.parameters import Parameter, columns
+
+NAME = "ggx"
+PARAMETERS = (Parameter("alpha", 1, 0.1, ALPHA_MIN, 1.0),
+              Parameter("eta", 3, (0.0, 0.0, 0.0), 0.0, np.inf),
+              Parameter("k", 3, (1.0, 1.0, 1.0), 0.0, np.inf))
+_COLUMN = columns(PARAMETERS)
+ALPHA, ETA, K = _COLUMN["alpha"], _COLUMN["eta"], _COLUMN["k"]
+ALIASES = {"roughness": ("alpha", lambda r: r * r)}  # roughness r stands for alpha = r^2
+
+
+def lobes(values):
+    return (("specular", None),)
+
+
+@inline_kernel
+def diffuse_albedo(p):
+    return 0.0, 0.0, 0.0
+
+
+@inline_kernel
+def evaluate(p, lx, ly, lz, vx, vy, vz):
+    """f(L, V) in the local frame (both above the surface); cosine not included."""
+    hx, hy, hz, exists = half_vector(lx, ly, lz, vx, vy, vz)
+    if not exists:
+        return 0.0, 0.0, 0.0
+    a = p[ALPHA]
+    d = ggx_d(hx, hy, hz, a, a)
+    h_dot_v = min(hx * vx + hy * vy + hz * vz, 1.0)  # = H.L >= 0 for a reflection pair
+    g = smith_g1(lx, ly, lz, hx * lx + hy * ly + hz * lz, a, a) * smith_g1(vx, vy, vz, h_dot_v, a, a)
+    common = d * g / (4.0 * lz * vz)
+    return (common * fresnel_conductor(h_dot_v, p[ETA], p[K]),
+            common * fresnel_conductor(h_dot_v, p[ETA + 1], p[K + 1]),
+            common * fresnel_conductor(h_dot_v, p[ETA + 2], p[K + 2]))

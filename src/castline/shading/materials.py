@@ -1,0 +1,56 @@
+"""Physically based materials: a model, its checked parameters, and their row of the material table."""
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from castline.shading import models
+from castline.shading.parameters import pack
+
+
+@dataclass(frozen=True)
+class PhysicalMaterial:
+    """A material of one of :data:`castline.shading.models.MODELS`.
+
+    Attributes
+    ----------
+    model : str
+    values : dict
+        Parameter name -> float, (3,) float64 array or choice string, clamped to range.
+    shading : {"phong", "gouraud", "flat"}
+    eye : {"per_point", "constant"}
+    """
+
+    model: str
+    values: dict = field(compare=False)
+    shading: str = "phong"
+    eye: str = "per_point"
+
+    @property
+    def module(self):
+        return models.MODELS[self.model]
+
+    @property
+    def model_id(self):
+        return models.MODEL_IDS[self.model]
+
+    @property
+    def row(self):
+        """(ROW_WIDTH,) float64 parameters in the model's column layout."""
+        return pack(self.module.PARAMETERS, self.values)
+
+    def lobes(self):
+        """((lobe, None or the reason it does not run), ...)."""
+        return self.module.lobes(self.values)
+
+
+def make_material(model, shading="phong", eye="per_point", **values):
+    """A :class:`PhysicalMaterial` with defaults for the parameters not given (no range checks: tests, tools)."""
+    module = models.MODELS[model]
+    full = {}
+    for p in module.PARAMETERS:
+        value = values.pop(p.name, p.default)
+        full[p.name] = value if p.choices else (np.asarray(value, np.float64) if p.size == 3 else float(value))
+    if values:
+        raise TypeError(f"model {model!r} has no parameter(s) {', '.join(values)}")
+    return PhysicalMaterial(model, full, shading, eye)

@@ -1,0 +1,27 @@
+"""A perfect mirror: a delta lobe, f = 0 for every pair of directions (cosine not included).
+
+Directional lights never reach the eye through it; it shows the environment
+(the environment issue).  Diffuse albedo: 0.  Mitsuba: ``conductor`` of
+``specular_reflectance`` (no Fresnel falloff).
+"""
+
+from castline._numba import inline_kernel
+from castline.shading.parameters import Parameter, columns
+
+NAME = "mirror"
+PARAMETERS = (Parameter("specular_reflectance", 3, (1.0, 1.0, 1.0)),)
+SPECULAR_REFLECTANCE = columns(PARAMETERS)["specular_reflectance"]
+
+
+def lobes(values):
+    return (("mirror", "a delta lobe: no response to directional lights"),)
+
+
+@inline_kernel
+def diffuse_albedo(p):
+    return 0.0, 0.0, 0.0
+
+
+@inline_kernel
+def evaluate(p, lx, ly, lz, vx, vy, vz):
+    return 0.0, 0.0, 0.0

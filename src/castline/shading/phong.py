@@ -1,0 +1,47 @@
+"""Normalised Phong: f = kd / pi + ks (n + 2) / (2 pi) max(R.V, 0)^n, R = 2 (N.L) N - L (cosine not included).
+
+The lobe's albedo is exactly 1 at normal incidence (ks = 1, kd = 0) and less
+off-normal.  Diffuse albedo: ``kd``.  ``exponent`` may be huge (1e6): the
+power of a base in [0, 1] underflows to 0, never to NaN, and 0^0 is 1.
+"""
+
+import numpy as np
+
+from castline._numba import inline_kernel
+from castline.shading.parameters import Parameter, columns
+
+NAME = "phong"
+PARAMETERS = (Parameter("kd", 3, (0.5, 0.5, 0.5)), Parameter("ks", 3, (0.3, 0.3, 0.3)),
+              Parameter("exponent", 1, 32.0, 0.0, np.inf))
+_COLUMN = columns(PARAMETERS)
+KD, KS, EXPONENT = _COLUMN["kd"], _COLUMN["ks"], _COLUMN["exponent"]
+INV_PI = 0.3183098861837907
+
+
+def lobes(values):
+    return (("diffuse", None if np.any(values["kd"] > 0) else "kd = 0"),
+            ("specular", None if np.any(values["ks"] > 0) else "ks = 0"))
+
+
+@inline_kernel
+def power(base, n):
+    """base^n for base in [0, 1]: 1 for n = 0 (also at base 0), else exp(n log base) (0 at base 0)."""
+    if n == 0.0:
+        return 1.0
+    if base <= 0.0:
+        return 0.0
+    return np.exp(n * np.log(min(base, 1.0)))
+
+
+@inline_kernel
+def diffuse_albedo(p):
+    return p[KD], p[KD + 1], p[KD + 2]
+
+
+@inline_kernel
+def evaluate(p, lx, ly, lz, vx, vy, vz):
+    """f(L, V) in the local frame (both above the surface); cosine not included."""
+    r_dot_v = 2.0 * lz * vz - (lx * vx + ly * vy + lz * vz)
+    lobe = (p[EXPONENT] + 2.0) * 0.5 * INV_PI * power(max(r_dot_v, 0.0), p[EXPONENT])
+    return (p[KD] * INV_PI + p[KS] * lobe, p[KD + 1] * INV_PI + p[KS + 1] * lobe,
+            p[KD + 2] * INV_PI + p[KS + 2] * lobe)

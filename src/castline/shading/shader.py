@@ -1,0 +1,180 @@
+"""The shader both pipelines hand their samples to: the material table and the three shading modes.
+
+Every material, classic or physically based, is shaded in one of three modes:
+
+* flat: one colour per face, shaded at the face centroid with the geometric
+  normal (turned to the side of the vertex normals when the mesh has them);
+* gouraud: shaded at each face corner with the vertex normal (the geometric
+  normal for meshes without normals), colours interpolated per sample;
+* phong: normals interpolated and shaded per sample.
+
+Only faces that some sample sees are shaded in flat and Gouraud modes, and
+only objects of a mode run that mode's kernel.  The model itself is chosen
+at one dispatch point (``_kernels.shade_point``).
+"""
+
+import numpy as np
+
+from castline.camera import IDENTITY
+from castline.shading import _kernels, models
+from castline.shading.frame import face_tangents
+from castline.shading.interpolate import clip_w
+from castline.shading.lights import frames_for_objects
+from castline.shading.parameters import ROW_WIDTH
+
+MODES = {"flat": 0, "gouraud": 1, "phong": 2}
+
+
+def material_row(material):
+    """The (ROW_WIDTH,) parameter row of a material: the classic ``ka, kd, ks, spec``, or the model's own."""
+    if material.model == "classic":
+        row = np.zeros(ROW_WIDTH)
+        row[:10] = [*material.ka, *material.kd, *material.ks, material.spec]
+        return row
+    return material.row
+
+
+def is_anisotropic(material):
+    """Whether the material needs a tangent frame."""
+    return material.model == "disney" and material.values["anisotropic"] > 0.0
+
+
+class ShadingTables:
+    """The scene's material table, lights and lighting frames as flat arrays for the kernels.
+
+    The material table is built once per scene: ``model`` (M,) int32 (ids of
+    :mod:`castline.shading.models`), ``params`` (M, ROW_WIDTH) float64 (each
+    model's column layout) and ``constant_eye`` (M,) float64.
+    """
+
+    def __init__(self, scene):
+        names = list(scene.materials)
+        materials = [scene.materials[n] for n in names]
+        self.model = np.array([models.MODEL_IDS[m.model] for m in materials], np.int32)
+        self.params = np.stack([material_row(m) for m in materials])
+        self.constant_eye = np.array([float(m.eye == "constant") for m in materials])
+        self.anisotropic = any(is_anisotropic(m) for m in materials)
+        frames = frames_for_objects(scene)
+        self.objects = np.array([[names.index(o.material), *f.eye_point, *f.eye_direction,
+                                  float(f.space_from_world is IDENTITY)]
+                                 for o, f in zip(scene.objects, frames)])
+        self.space_from_world = np.stack([f.space_from_world.matrix for f in frames])
+        self.normal_matrix = np.stack([f.space_from_world.normal_matrix() for f in frames])
+        n_lights = len(scene.lights)
+        self.light_dirs = np.stack([f.light_dirs.reshape(n_lights, 3) for f in frames])
+        self.light_colors = frames[0].light_colors.reshape(n_lights, 3)
+        self.ambient = frames[0].ambient
+        self.object_mode = np.array([MODES[scene.materials[o.material].shading] for o in scene.objects],
+                                    dtype=np.int32)
+
+    def args(self):
+        return (self.model, self.params, self.constant_eye, self.objects, self.space_from_world, self.normal_matrix,
+                self.light_dirs, self.light_colors, self.ambient)
+
+
+class Shader:
+    """Shades samples of one scene with its materials.
+
+    Flat and Gouraud objects need the set of visible faces before any sample
+    can be shaded (their colours are computed per face or corner, once); a
+    scene of Phong objects only does not, so its samples can be shaded in
+    independent ranges as soon as visibility delivers them (``streamable``).
+    """
+
+    def __init__(self, scene, world):
+        self.world = world
+        self.tables = ShadingTables(scene)
+        # dp/du per face, only where some material is anisotropic (isotropic models ignore the tangent)
+        self.face_tangent = face_tangents(world) if self.tables.anisotropic else np.zeros((0, 3))
+        self.screen = scene.render.interpolation == "screen"
+        self.w_vertex = clip_w(world, scene.camera) if self.screen else np.ones(1)
+        self.background = np.asarray(scene.render.background, float)
+        self.per_face_modes = sorted(set(self.tables.object_mode.tolist()) - {MODES["phong"]})
+        self.face_slot = np.zeros(0, np.int64)
+        self.corner_colors = np.zeros((0, 3, 3))
+
+    @property
+    def streamable(self):
+        return not self.per_face_modes
+
+    def shade(self, samples, out):
+        """Colour every sample (background where nothing was hit) into ``out`` (n, 3)."""
+        if self.per_face_modes:  # shade the visible faces (flat) or their corners (Gouraud) first
+            self._shade_visible_faces(samples)
+        self._run(_kernels.shade_samples, samples, out, 0, samples.count)
+
+    def shade_range(self, samples, out, lo, hi):
+        """Colour samples ``lo:hi`` on the calling thread (``streamable`` scenes only)."""
+        self._run(_kernels.shade_samples_serial, samples, out, lo, hi)
+
+    def _run(self, kernel, samples, out, lo, hi):
+        world, tables = self.world, self.tables
+        kernel(samples.object_id[lo:hi], samples.prim_id[lo:hi], samples.bary[lo:hi],
+               samples.world_position[lo:hi], tables.object_mode, world.face_offset, world.faces, world.normals,
+               world.face_normals, self.face_tangent, self.w_vertex, self.screen, self.face_slot,
+               self.corner_colors, self.background, *tables.args(), out[lo:hi])
+
+    def _shade_visible_faces(self, samples):
+        world, tables = self.world, self.tables
+        self.face_slot = np.full(len(world.faces), -1, np.int64)
+        blocks = []
+        for mode in self.per_face_modes:
+            visible = _visible_faces(samples, tables, world, mode)
+            self.face_slot[visible] = np.arange(len(visible)) + sum(len(b) for b in blocks)
+            blocks.append(_flat_colors(world, tables, visible, self.face_tangent) if mode == MODES["flat"]
+                          else _corner_colors(world, tables, visible, self.face_tangent))
+        self.corner_colors = np.concatenate(blocks)
+
+
+def shade_scene(scene, world, samples, out):
+    """Write the colour of every sample (the background where nothing was hit) into ``out``.
+
+    Parameters
+    ----------
+    scene : Scene
+    world : WorldMesh
+    samples : SurfaceSamples
+    out : (n, 3) float32 or float64
+    """
+    Shader(scene, world).shade(samples, out)
+
+
+def _visible_faces(samples, tables, world, mode):
+    marked = np.zeros(len(world.faces), np.bool_)
+    _kernels.mark_faces(samples.object_id, samples.prim_id, tables.object_mode, world.face_offset, mode, marked)
+    return np.flatnonzero(marked)
+
+
+def _shade(tables, points, normals, tangents, obj):
+    colors = np.empty((len(points), 3))
+    _kernels.shade_points(np.ascontiguousarray(points), np.ascontiguousarray(normals), np.ascontiguousarray(tangents),
+                          np.ascontiguousarray(obj, np.int32), *tables.args(), colors)
+    return colors
+
+
+def _tangents(face_tangent, faces, repeat=1):
+    """Tangent guesses for points of ``faces`` (each repeated): dp/du, or zeros when none is needed."""
+    if len(face_tangent) == 0:
+        return np.zeros((len(faces) * repeat, 3))
+    return np.repeat(face_tangent[faces], repeat, axis=0)
+
+
+def _flat_colors(world, tables, faces, face_tangent):
+    """(m, 3, 3): one colour per face at its centroid, repeated for the three corners."""
+    corners = world.faces[faces]
+    normal = world.face_normals[faces].copy()
+    flip = np.einsum("ij,ij->i", normal, world.normals[corners].sum(axis=1)) < 0
+    normal[flip] *= -1.0  # the geometric normal on the side of the vertex normals
+    colors = _shade(tables, world.positions[corners].mean(axis=1), normal, _tangents(face_tangent, faces),
+                    world.face_object[faces])
+    return np.repeat(colors[:, None, :], 3, axis=1)
+
+
+def _corner_colors(world, tables, faces, face_tangent):
+    """(m, 3, 3): each face corner shaded with its vertex normal (geometric if none)."""
+    corners = world.faces[faces].ravel()
+    normals = world.normals[corners]
+    missing = ~np.repeat(world.has_normals[world.face_object[faces]], 3)
+    normals[missing] = np.repeat(world.face_normals[faces], 3, axis=0)[missing]
+    obj = np.repeat(world.face_object[faces], 3)
+    return _shade(tables, world.positions[corners], normals, _tangents(face_tangent, faces, 3), obj).reshape(-1, 3, 3)
