@@ -61,6 +61,8 @@ def _load(args):
         raise CastlineError(f"no scene given and {DEFAULT_SCENE} not found here: run from the castline "
                             "repository root or name a scene file")
     scene = load_scene(args.scene or DEFAULT_SCENE)
+    for warning in scene.warnings:
+        print(f"castline: warning: {warning}", file=sys.stderr)
     return scene.with_overrides(width=getattr(args, "width", None), height=getattr(args, "height", None),
                                 spp=getattr(args, "spp", None), pipeline=getattr(args, "pipeline", None),
                                 raster=getattr(args, "raster", None),

@@ -6,6 +6,8 @@
 from dataclasses import dataclass
 
 from castline.film import FRAME_BUFFER_FORMATS
+from castline.shading import classic
+from castline.shading.shader import is_anisotropic
 
 
 @dataclass(frozen=True)
@@ -16,13 +18,29 @@ class Stage:
 
 
 @dataclass(frozen=True)
+class MaterialLobes:
+    """The lobes one material runs, and why the others do not."""
+
+    name: str
+    model: str
+    runs: tuple
+    skips: tuple  # (lobe, reason) pairs
+    used: bool
+
+
+@dataclass(frozen=True)
 class Plan:
-    """Stages in execution order, plus the frame-buffer formats of the view."""
+    """Stages in execution order, the lobes of each material, and the frame-buffer formats of the view."""
 
     stages: tuple
     width: int
     height: int
     samples_per_pixel: int
+    materials: tuple = ()
+
+    def lobes(self, material):
+        """The :class:`MaterialLobes` of the material named ``material``."""
+        return next(m for m in self.materials if m.name == material)
 
     def runs(self, name):
         return any(stage.name == name and stage.runs for stage in self.stages)
@@ -34,6 +52,12 @@ class Plan:
         for stage in self.stages:
             mark = "run " if stage.runs else "skip"
             lines.append(f"  [{mark}] {stage.name:<{width}}  {stage.why}")
+        if self.materials:
+            lines.append("materials (lobes run; lobes left out, and why):")
+        for m in self.materials:
+            skipped = "; ".join(f"{lobe} ({why})" for lobe, why in m.skips)
+            lines.append(f"  {m.name} ({m.model}{'' if m.used else ', no object uses it'}): "
+                         f"runs {', '.join(m.runs) or 'nothing'}" + (f"; leaves out {skipped}" if skipped else ""))
         lines.append(f"frame buffer: {self.width} x {self.height} pixels, "
                      f"{self.samples_per_pixel} sample(s) per pixel")
         for fmt in FRAME_BUFFER_FORMATS:
@@ -59,7 +83,10 @@ def build_plan(scene):
     """
     render = scene.render
     pattern = render.pattern
+    used = {o.material for o in scene.objects}
     modes = {scene.materials[o.material].shading for o in scene.objects}
+    model_names = sorted({_model_label(scene.materials[name]) for name in used})
+    anisotropic = [name for name in sorted(used) if is_anisotropic(scene.materials[name])]
     closed = [o.name for o in scene.objects if o.closed]
     wanted = PIPELINE_STAGES[render.pipeline]
     raster_kind = "scan-line" if render.raster == "scanline" else "LEE"
@@ -80,13 +107,17 @@ def build_plan(scene):
         Stage("screen-linear weights", render.interpolation == "screen",
               "interpolation = 'screen' (classic Gouraud)" if render.interpolation == "screen"
               else "interpolation is perspective-correct: barycentrics used as they are"),
-        Stage("shading", shading, "classic model" if shading else "wireframe 'only': lines over the background"),
+        Stage("shading", shading, f"models: {', '.join(model_names)}" if shading
+              else "wireframe 'only': lines over the background"),
         Stage("streamed shading", streamed,
               "phong-only scene: each ray chunk is shaded on its worker thread beside Embree" if streamed
               else _why_not_streamed(wanted, modes, shading)),
         Stage("flat shading (per face)", shading and "flat" in modes, _who(scene, "flat")),
         Stage("gouraud shading (per corner)", shading and "gouraud" in modes, _who(scene, "gouraud")),
         Stage("phong shading (per sample)", shading and "phong" in modes, _who(scene, "phong")),
+        Stage("tangent frames", shading and bool(anisotropic),
+              f"anisotropic materials: {', '.join(anisotropic)} (uv dp/du per face)" if anisotropic
+              else "no material is anisotropic: isotropic models need no tangent"),
         Stage("directional lights", bool(scene.lights),
               f"{len(scene.lights)} light(s), lighting in {render.lighting_space} space" if scene.lights
               else "the scene has no directional light"),
@@ -104,7 +135,23 @@ def build_plan(scene):
               "compare the two pipelines' samples and images" if "difference" in wanted
               else "only one pipeline runs"),
     ]
-    return Plan(tuple(stages), scene.camera.width, scene.camera.height, pattern.count)
+    materials = tuple(_material_lobes(name, scene.materials[name], scene, name in used) for name in scene.materials)
+    return Plan(tuple(stages), scene.camera.width, scene.camera.height, pattern.count, materials)
+
+
+def _model_label(material):
+    if material.model == "disney":
+        return f"disney {material.values['variant']}"
+    return material.model
+
+
+def _material_lobes(name, material, scene, used):
+    if material.model == "classic":
+        lobes = classic.lobes(material, scene.ambient is not None)
+    else:
+        lobes = material.lobes()
+    return MaterialLobes(name, _model_label(material), tuple(lobe for lobe, why in lobes if why is None),
+                         tuple((lobe, why) for lobe, why in lobes if why is not None), used)
 
 
 def _why_not_streamed(wanted, modes, shading):

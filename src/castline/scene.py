@@ -212,7 +212,7 @@ class Scene:
                 render = replace(render, **{flag: value})
         _check(_samples_problem(camera, render.pattern), self.source, "--width x --height x --spp")
         return Scene(self.source, camera, settings, render, self.lights, self.ambient,
-                     self.materials, self.objects)
+                     self.materials, self.objects, self.warnings)
 
 
 def _check(problem, source, field):

@@ -49,6 +49,7 @@ class Reference:
 
 def reference_key(mi, variant, scene, world, integrator, spp):
     """SHA-256 hex digest of what a reference render depends on."""
+    from castline.reference.materials import bsdf_dict
     from castline.reference.mitsuba import sensor_dict
 
     h = hashlib.sha256()
@@ -58,7 +59,7 @@ def reference_key(mi, variant, scene, world, integrator, spp):
                  "integrator": {k: (list(v) if not isinstance(v, (str, bool, int, float)) else v)
                                 for k, v in integrator.items()},
                  "lights": [[light.direction.tolist(), light.color.tolist()] for light in scene.lights],
-                 "materials": [[scene.materials[o.material].kd.tolist(), scene.materials[o.material].shading]
+                 "materials": [[bsdf_dict(scene.materials[o.material]), scene.materials[o.material].shading]
                                for o in scene.objects]}
     h.update(json.dumps(described, sort_keys=True, default=str).encode())
     for array in (world.positions, world.faces, world.normals, world.face_offset):

@@ -10,6 +10,7 @@ import os
 
 import numpy as np
 
+from castline.reference.materials import bsdf_dict, material_notes
 from castline.reference.local import register as register_local
 from castline.sampling import pixel_centre_offset
 
@@ -120,26 +121,14 @@ def translation_notes(scene, integrator="direct"):
         notes.append(f"render.background {scene.render.background.tolist()}: Mitsuba's {integrator} "
                      "integrator shows black where nothing is hit")
     for name, material in scene.materials.items():
-        if material.shading == "flat" and (material.ks > 0).any():  # diffuse N.L is constant on a face
-            notes.append(f"materials.{name}.shading 'flat': castline shades each face once at its centroid "
-                         "(specular included), Mitsuba each point")
-        if material.eye == "constant" and (material.ks > 0).any():
-            notes.append(f"materials.{name}.eye 'constant': the classic constant eye vector has no counterpart")
-        if (material.ks > 0).any():
-            notes.append(f"materials.{name}.ks: the classic specular term is not in the reference (diffuse Kd only)")
-        if scene.ambient is not None and (material.ka > 0).any() and integrator != "local":
-            notes.append(f"materials.{name}.ka: the ambient term Ka La is not in the reference")
-        if scene.ambient is not None and integrator == "local" and not np.array_equal(material.ka, material.kd):
-            notes.append(f"materials.{name}.ka: the reference's ambient term is Kd La (albedo x ambient), "
-                         f"castline's Ka La with Ka = {material.ka.tolist()} != Kd = {material.kd.tolist()}")
+        notes.extend(material_notes(name, material, scene, integrator))
     return notes
 
 
 def mesh_objects(mi, world, scene):
     """One ``mi.Mesh`` per object, world space; vertex normals only for phong/gouraud objects.
 
-    Materials become ``diffuse`` with reflectance Kd: the classic model's
-    specular and ambient terms have no Mitsuba counterpart here.
+    Materials become the BSDFs of :mod:`castline.reference.materials`.
     """
     shapes = {}
     for k, obj in enumerate(scene.objects):
@@ -154,9 +143,7 @@ def mesh_objects(mi, world, scene):
             lo, hi = world.vertex_offset[k], world.vertex_offset[k + 1]
             params["vertex_normals"] = mi.Float(world.normals[lo:hi].astype(np.float32).ravel())
         params.update()
-        bsdf = mi.load_dict({"type": "twosided", "bsdf": {"type": "diffuse", "reflectance": {
-            "type": "rgb", "value": material.kd.tolist()}}})
-        mesh.set_bsdf(bsdf)
+        mesh.set_bsdf(mi.load_dict(bsdf_dict(material)))
         shapes[f"shape{k}"] = mesh
     return shapes
 
