@@ -326,7 +326,24 @@ def test_14_the_stable_gtr1_keeps_float32_precision_at_clearcoat_gloss_one():
     assert abs(naive / exact - 1) > 0.01 and abs(stable / exact - 1) < 1e-5
 
 
-def test_15_every_model_has_the_parts_a_model_needs():
+@pytest.mark.parametrize("variant", VARIANTS)
+def test_15_the_disney_lobes_add_up_to_the_whole(variant):
+    rng = np.random.default_rng(10)
+    light, view = hard_directions(rng)
+    for value in (0.0, 0.4, 1.0):
+        material = make_material("disney", variant=variant, metallic=value, sheen=1 - value, clearcoat=0.7,
+                                 subsurface=value, roughness=0.6)
+        total = sum(f_local_lobe(material, light, view, lobe) for lobe in ("diffuse", "sheen", "specular",
+                                                                           "clearcoat"))
+        np.testing.assert_allclose(total, f_local(material, light, view), rtol=1e-12, atol=1e-300)
+
+
+def f_local_lobe(material, light, view, lobe):
+    return evaluate(material, light, view, np.broadcast_to(Z, light.shape), np.broadcast_to(X, light.shape),
+                    lobe=lobe)
+
+
+def test_16_every_model_has_the_parts_a_model_needs():
     """Adding a model is one module and one registry entry: each module carries the same parts."""
     for name, module in MODELS.items():
         assert module.NAME == name

@@ -372,7 +372,7 @@ def test_09_results_do_not_depend_on_the_thread_count(scene_from):
 
     import numba
 
-    from castline.raycast.embree import run_chunks
+    from castline.threads import run_chunks
 
     scene = curved_scene(scene_from, "gz", "integer")
     results = []

@@ -4,7 +4,8 @@ import numpy as np
 
 from castline.camera import MAXINT
 from castline.raycast import _kernels
-from castline.raycast.embree import EmbreeWorld, run_chunks
+from castline.raycast.embree import EmbreeWorld
+from castline.threads import run_chunks
 from castline.sampling import SamplePattern
 from castline.surface import SurfaceSamples
 

@@ -1,7 +1,10 @@
 """numba kernels of the shading library (private: callers go through shader/interpolate).
 
-Per-sample work runs over *all* samples in one prange and skips misses, so no
+Per-sample work runs over *all* samples of a range and skips misses, so no
 compaction copies are made; samples write only their own row (deterministic).
+The shading kernels are serial and nogil: the shader runs ranges of samples
+on Python threads (:mod:`castline.threads`), so the model code is compiled
+once, not again inside a parallel kernel.
 """
 
 import numpy as np
@@ -40,15 +43,15 @@ def shading_normal(f, w0, w1, w2, faces, normals, face_normals):
     return face_normals[f, 0], face_normals[f, 1], face_normals[f, 2]
 
 
-@inline_kernel
+@kernel
 def physical(px, py, pz, nx, ny, nz, tx, ty, tz, obj, model, params, constant_eye, objects, space_from_world,
-             normal_matrix, light_dirs, light_colors, ambient, out, row):
+             normal_matrix, light_dirs, light_colors, ambient):
     """A physically based material at one world point: ``sum_l f(L, V) pi c_l max(N.L, 0) + albedo La``.
 
     A directional light of colour c delivers irradiance pi c, so Lambert's
     albedo kd gives the classic diffuse term exactly.  Two-sided like Mitsuba's
     ``twosided``: a normal facing away from the eye is flipped.  No clamping
-    (linear radiance).  ``(tx, ty, tz)`` is a world tangent guess (zero: none).
+    (linear radiance).  ``(tx, ty, tz)`` is a world tangent guess (zero: none).  Returns (r, g, b).
     """
     nx, ny, nz, ex, ey, ez = surface_in_lighting_space(px, py, pz, nx, ny, nz, obj, constant_eye, objects,
                                                        space_from_world, normal_matrix)
@@ -61,8 +64,7 @@ def physical(px, py, pz, nx, ny, nz, tx, ty, tz, obj, model, params, constant_ey
     if nx * ex + ny * ey + nz * ez < 0.0:
         nx, ny, nz = -nx, -ny, -nz
     if nx == 0.0 and ny == 0.0 and nz == 0.0:  # a degenerate face: the ambient term only
-        out[row, 0], out[row, 1], out[row, 2] = r, g, b
-        return
+        return r, g, b
     tx, ty, tz = tangent_in_lighting_space(tx, ty, tz, obj, objects, space_from_world)
     xx, xy, xz, yx, yy, yz = tangent_frame(nx, ny, nz, tx, ty, tz)
     vx, vy, vz = ex * xx + ey * xy + ez * xz, ex * yx + ey * yy + ez * yz, ex * nx + ey * ny + ez * nz
@@ -78,32 +80,32 @@ def physical(px, py, pz, nx, ny, nz, tx, ty, tz, obj, model, params, constant_ey
         r += fr * w * light_colors[k, 0]
         g += fg * w * light_colors[k, 1]
         b += fb * w * light_colors[k, 2]
-    out[row, 0], out[row, 1], out[row, 2] = r, g, b
+    return r, g, b
 
 
-@inline_kernel
+@kernel
 def shade_point(px, py, pz, nx, ny, nz, tx, ty, tz, obj, model, params, constant_eye, objects, space_from_world,
-                normal_matrix, light_dirs, light_colors, ambient, out, row):
-    """The one dispatch point: the classic model, or a physically based one, by the object's material."""
+                normal_matrix, light_dirs, light_colors, ambient):
+    """The one dispatch point: the classic model, or a physically based one, by the object's material: (r, g, b)."""
     if model[int(objects[obj, MATERIAL])] == models.CLASSIC:
-        classic.shade(px, py, pz, nx, ny, nz, obj, params, constant_eye, objects, space_from_world, normal_matrix,
-                      light_dirs, light_colors, ambient, out, row)
-    else:
-        physical(px, py, pz, nx, ny, nz, tx, ty, tz, obj, model, params, constant_eye, objects, space_from_world,
-                 normal_matrix, light_dirs, light_colors, ambient, out, row)
+        return classic.shade(px, py, pz, nx, ny, nz, obj, params, constant_eye, objects, space_from_world,
+                             normal_matrix, light_dirs, light_colors, ambient)
+    return physical(px, py, pz, nx, ny, nz, tx, ty, tz, obj, model, params, constant_eye, objects, space_from_world,
+                    normal_matrix, light_dirs, light_colors, ambient)
 
 
-@parallel_kernel
+@kernel
 def shade_points(points, normals, tangents, obj, model, params, constant_eye, objects, space_from_world,
                  normal_matrix, light_dirs, light_colors, ambient, out):
     """Colour of (p, 3) world points with (p, 3) world normals and tangent guesses of objects ``obj``."""
-    for s in prange(points.shape[0]):
-        shade_point(points[s, 0], points[s, 1], points[s, 2], normals[s, 0], normals[s, 1], normals[s, 2],
-                    tangents[s, 0], tangents[s, 1], tangents[s, 2], obj[s], model, params, constant_eye, objects,
-                    space_from_world, normal_matrix, light_dirs, light_colors, ambient, out, s)
+    for s in range(points.shape[0]):
+        out[s, 0], out[s, 1], out[s, 2] = shade_point(
+            points[s, 0], points[s, 1], points[s, 2], normals[s, 0], normals[s, 1], normals[s, 2], tangents[s, 0],
+            tangents[s, 1], tangents[s, 2], obj[s], model, params, constant_eye, objects, space_from_world,
+            normal_matrix, light_dirs, light_colors, ambient)
 
 
-@parallel_kernel
+@kernel
 def shade_samples(object_id, prim_id, bary, world_position, object_mode, face_offset, faces, normals,
                   face_normals, face_tangent, w_vertex, screen, face_slot, corner_colors, background, model, params,
                   constant_eye, objects, space_from_world, normal_matrix, light_dirs, light_colors, ambient, out):
@@ -114,7 +116,7 @@ def shade_samples(object_id, prim_id, bary, world_position, object_mode, face_of
     (3 corners, rgb; a flat face stores its colour thrice).  ``face_tangent``
     (F, 3) holds dp/du per face where some material is anisotropic, else (0, 3).
     """
-    for s in prange(object_id.shape[0]):
+    for s in range(object_id.shape[0]):
         obj = object_id[s]
         if obj < 0:
             out[s, 0], out[s, 1], out[s, 2] = background[0], background[1], background[2]
@@ -135,14 +137,10 @@ def shade_samples(object_id, prim_id, bary, world_position, object_mode, face_of
         tx = ty = tz = 0.0
         if face_tangent.shape[0] > 0:
             tx, ty, tz = face_tangent[f, 0], face_tangent[f, 1], face_tangent[f, 2]
-        shade_point(world_position[s, 0], world_position[s, 1], world_position[s, 2], nx, ny, nz, tx, ty, tz, obj,
-                    model, params, constant_eye, objects, space_from_world, normal_matrix, light_dirs, light_colors,
-                    ambient, out, s)
+        out[s, 0], out[s, 1], out[s, 2] = shade_point(
+            world_position[s, 0], world_position[s, 1], world_position[s, 2], nx, ny, nz, tx, ty, tz, obj, model,
+            params, constant_eye, objects, space_from_world, normal_matrix, light_dirs, light_colors, ambient)
 
-
-# The same body compiled serially, for shading sample ranges inside the ray caster's worker threads
-# (parallel numba kernels must not be entered from several Python threads at once).
-shade_samples_serial = kernel(shade_samples.py_func)
 
 
 @kernel

@@ -8,7 +8,7 @@ albedo: ``kd``.
 
 import numpy as np
 
-from castline._numba import inline_kernel
+from castline._numba import inline_kernel, kernel
 from castline.shading.microfacet import half_vector
 from castline.shading.parameters import Parameter, columns
 from castline.shading.phong import power
@@ -36,12 +36,12 @@ def normalization(n, approximate):
     return (n + 2.0) * (n + 4.0) * 0.125 * INV_PI / (2.0 ** (-0.5 * n) + n)
 
 
-@inline_kernel
+@kernel
 def diffuse_albedo(p):
     return p[KD], p[KD + 1], p[KD + 2]
 
 
-@inline_kernel
+@kernel
 def evaluate(p, lx, ly, lz, vx, vy, vz):
     """f(L, V) in the local frame (both above the surface); cosine not included."""
     hx, hy, hz, exists = half_vector(lx, ly, lz, vx, vy, vz)

@@ -6,7 +6,7 @@ Not a BRDF: no 1/pi, no cosine on the specular term, colours clamped to
 
 import numpy as np
 
-from castline._numba import inline_kernel
+from castline._numba import inline_kernel, kernel
 from castline.shading.context import MATERIAL, surface_in_lighting_space
 
 # Columns of the classic model's row of the material table.
@@ -41,10 +41,10 @@ def power(x, n):
     return result
 
 
-@inline_kernel
+@kernel
 def shade(px, py, pz, nx, ny, nz, obj, params, constant_eye, objects, space_from_world, normal_matrix,
-            light_dirs, light_colors, ambient, out, row):
-    """The note's HW4 model at one world point with a world normal; writes ``out[row]``.
+          light_dirs, light_colors, ambient):
+    """The note's HW4 model at one world point with a world normal: (r, g, b).
 
     ``Color = Ks sum Le (R.E)^s + Kd sum Le (N.L) + Ka La``, ``R = 2(N.L)N - L``.
     Per light: N.L and N.E both > 0 shade; both < 0 flip N and shade; else skip.
@@ -84,6 +84,4 @@ def shade(px, py, pz, nx, ny, nz, obj, params, constant_eye, objects, space_from
         r += mat[KA] * ambient[0]
         g += mat[KA + 1] * ambient[1]
         b += mat[KA + 2] * ambient[2]
-    out[row, 0] = min(max(r, 0.0), 1.0)
-    out[row, 1] = min(max(g, 0.0), 1.0)
-    out[row, 2] = min(max(b, 0.0), 1.0)
+    return min(max(r, 0.0), 1.0), min(max(g, 0.0), 1.0), min(max(b, 0.0), 1.0)

@@ -24,7 +24,7 @@ subsurface ``1 / (N.L + N.V)`` is only formed with both positive.
 
 import numpy as np
 
-from castline._numba import inline_kernel
+from castline._numba import inline_kernel, kernel
 from castline.shading.microfacet import (fresnel_dielectric, ggx_d, gtr1, half_vector, schlick_weight,
                                          smith_g1)
 from castline.shading.parameters import Parameter, columns
@@ -48,6 +48,9 @@ SHEEN, SHEEN_TINT, CLEARCOAT, CLEARCOAT_GLOSS = _COLUMN["sheen"], _COLUMN["sheen
 VARIANT = _COLUMN["variant"]
 INV_PI = 0.3183098861837907
 ALPHA_FLOOR = 0.001  # the reference's (and Mitsuba's) smallest alpha along either axis
+# Lobes for evaluate_lobe (diffuse includes the retro-reflection and the subsurface blend).
+LOBE_ALL, LOBE_DIFFUSE, LOBE_SHEEN, LOBE_SPECULAR, LOBE_CLEARCOAT = -1, 0, 1, 2, 3
+LOBES = {"diffuse": LOBE_DIFFUSE, "sheen": LOBE_SHEEN, "specular": LOBE_SPECULAR, "clearcoat": LOBE_CLEARCOAT}
 
 
 def lobes(values):
@@ -68,7 +71,7 @@ def mix(a, b, t):
     return a * (1.0 - t) + b * t
 
 
-@inline_kernel
+@kernel
 def diffuse_albedo(p):
     w = 1.0 - p[METALLIC]
     return w * p[BASE], w * p[BASE + 1], w * p[BASE + 2]
@@ -108,11 +111,23 @@ LUMINANCE_REFERENCE = np.array([0.3, 0.6, 0.1])
 LUMINANCE_709 = np.array([0.212671, 0.715160, 0.072169])
 
 
-@inline_kernel
+@kernel
 def evaluate(p, lx, ly, lz, vx, vy, vz):
     """f(L, V) in the local frame (both above the surface: the caller checks); cosine not included."""
+    return evaluate_lobe(p, LOBE_ALL, lx, ly, lz, vx, vy, vz)
+
+
+@kernel
+def evaluate_lobe(p, lobe, lx, ly, lz, vx, vy, vz):
+    """One lobe of f (``LOBES``), or all of them (``LOBE_ALL``); cosine not included."""
     if p[VARIANT] == VMITSUBA:
-        return _evaluate_mitsuba(p, lx, ly, lz, vx, vy, vz)
+        return _evaluate_mitsuba(p, lobe, lx, ly, lz, vx, vy, vz)
+    return _evaluate_reference(p, lobe, lx, ly, lz, vx, vy, vz)
+
+
+@kernel
+def _evaluate_reference(p, lobe, lx, ly, lz, vx, vy, vz):
+    """The 2014 and 2012 variants."""
     hx, hy, hz, exists = half_vector(lx, ly, lz, vx, vy, vz)
     if not exists:
         return 0.0, 0.0, 0.0
@@ -126,7 +141,7 @@ def evaluate(p, lx, ly, lz, vx, vy, vz):
     c0g = mix(s * mix(1.0, tg, spec_tint), p[BASE + 1], metallic)
     c0b = mix(s * mix(1.0, tb, spec_tint), p[BASE + 2], metallic)
     r = g = b = 0.0
-    if metallic < 1.0:
+    if metallic < 1.0 and (lobe == LOBE_ALL or lobe == LOBE_DIFFUSE or lobe == LOBE_SHEEN):
         fd90 = 0.5 + 2.0 * roughness * l_dot_h * l_dot_h
         diffuse = mix(1.0, fd90, fl) * mix(1.0, fd90, fv)
         if p[SUBSURFACE] > 0.0:
@@ -134,22 +149,25 @@ def evaluate(p, lx, ly, lz, vx, vy, vz):
             fss = mix(1.0, fss90, fl) * mix(1.0, fss90, fv)
             ss = 1.25 * (fss * (1.0 / (lz + vz) - 0.5) + 0.5)
             diffuse = mix(diffuse, ss, p[SUBSURFACE])
-        sheen = fh * p[SHEEN]
+        if lobe == LOBE_SHEEN:
+            diffuse = 0.0
+        sheen = fh * p[SHEEN] if lobe != LOBE_DIFFUSE else 0.0
         w = 1.0 - metallic
         r += w * (INV_PI * diffuse * p[BASE] + sheen * mix(1.0, tr, p[SHEEN_TINT]))
         g += w * (INV_PI * diffuse * p[BASE + 1] + sheen * mix(1.0, tg, p[SHEEN_TINT]))
         b += w * (INV_PI * diffuse * p[BASE + 2] + sheen * mix(1.0, tb, p[SHEEN_TINT]))
-    ax, ay = _alphas(p)
-    ds = ggx_d(hx, hy, hz, ax, ay)
-    if p[VARIANT] == V2012:
-        ag = (0.5 + 0.5 * roughness) ** 2
-        gs = _sg_isotropic(lz, ag) * _sg_isotropic(vz, ag)
-    else:
-        gs = _sga(lx, ly, lz, ax, ay) * _sga(vx, vy, vz, ax, ay)
-    r += gs * ds * mix(c0r, 1.0, fh)
-    g += gs * ds * mix(c0g, 1.0, fh)
-    b += gs * ds * mix(c0b, 1.0, fh)
-    if p[CLEARCOAT] > 0.0:
+    if lobe == LOBE_ALL or lobe == LOBE_SPECULAR:
+        ax, ay = _alphas(p)
+        ds = ggx_d(hx, hy, hz, ax, ay)
+        if p[VARIANT] == V2012:
+            ag = (0.5 + 0.5 * roughness) ** 2
+            gs = _sg_isotropic(lz, ag) * _sg_isotropic(vz, ag)
+        else:
+            gs = _sga(lx, ly, lz, ax, ay) * _sga(vx, vy, vz, ax, ay)
+        r += gs * ds * mix(c0r, 1.0, fh)
+        g += gs * ds * mix(c0g, 1.0, fh)
+        b += gs * ds * mix(c0b, 1.0, fh)
+    if p[CLEARCOAT] > 0.0 and (lobe == LOBE_ALL or lobe == LOBE_CLEARCOAT):
         coat = 0.25 * p[CLEARCOAT] * _sg_isotropic(lz, 0.25) * _sg_isotropic(vz, 0.25) * mix(0.04, 1.0, fh) \
             * gtr1(hz, mix(0.1, 0.001, p[CLEARCOAT_GLOSS]))
         r += coat
@@ -167,8 +185,8 @@ def _schlick_mitsuba(r0, cos_i, eta):
     return mix(schlick_weight(cos_t), 1.0, r0)
 
 
-@inline_kernel
-def _evaluate_mitsuba(p, lx, ly, lz, vx, vy, vz):
+@kernel
+def _evaluate_mitsuba(p, lobe, lx, ly, lz, vx, vy, vz):
     """Mitsuba 3's principled (no transmission) for V = si.wi, L = wo, divided by N.L."""
     hx, hy, hz, exists = half_vector(lx, ly, lz, vx, vy, vz)
     if not exists:
@@ -180,7 +198,7 @@ def _evaluate_mitsuba(p, lx, ly, lz, vx, vy, vz):
     tr, tg, tb = _tint(p, LUMINANCE_709)
     r = g = b = 0.0
     f_dielectric = fresnel_dielectric(v_dot_h, eta)
-    if f_dielectric > 0.0:
+    if f_dielectric > 0.0 and (lobe == LOBE_ALL or lobe == LOBE_SPECULAR):
         ax, ay = _alphas(p)
         common = ggx_d(hx, hy, hz, ax, ay) * smith_g1(vx, vy, vz, v_dot_h, ax, ay) \
             * smith_g1(lx, ly, lz, l_dot_h, ax, ay) / (4.0 * vz * lz)
@@ -194,7 +212,7 @@ def _evaluate_mitsuba(p, lx, ly, lz, vx, vy, vz):
                        + tinted * _schlick_mitsuba(tg * r0, v_dot_h, eta))
         b += common * (plain + metallic * _schlick_mitsuba(p[BASE + 2], v_dot_h, eta)
                        + tinted * _schlick_mitsuba(tb * r0, v_dot_h, eta))
-    if p[CLEARCOAT] > 0.0:
+    if p[CLEARCOAT] > 0.0 and (lobe == LOBE_ALL or lobe == LOBE_CLEARCOAT):
         alpha = 0.25
         coat = 0.25 * p[CLEARCOAT] * _schlick_mitsuba(0.04, v_dot_h, eta) \
             * gtr1(hz, mix(0.1, 0.001, p[CLEARCOAT_GLOSS])) \
@@ -203,7 +221,7 @@ def _evaluate_mitsuba(p, lx, ly, lz, vx, vy, vz):
         g += coat
         b += coat
     w = 1.0 - metallic
-    if w > 0.0:
+    if w > 0.0 and (lobe == LOBE_ALL or lobe == LOBE_DIFFUSE):
         fo, fi = schlick_weight(lz), schlick_weight(vz)
         diffuse = (1.0 - 0.5 * fi) * (1.0 - 0.5 * fo)
         rr = 2.0 * roughness * l_dot_h * l_dot_h
@@ -214,11 +232,11 @@ def _evaluate_mitsuba(p, lx, ly, lz, vx, vy, vz):
         r += w * p[BASE] * INV_PI * diffuse
         g += w * p[BASE + 1] * INV_PI * diffuse
         b += w * p[BASE + 2] * INV_PI * diffuse
-        if p[SHEEN] > 0.0:
-            sheen = p[SHEEN] * w * schlick_weight(abs(l_dot_h))
-            r += sheen * mix(1.0, tr, p[SHEEN_TINT])
-            g += sheen * mix(1.0, tg, p[SHEEN_TINT])
-            b += sheen * mix(1.0, tb, p[SHEEN_TINT])
+    if w > 0.0 and p[SHEEN] > 0.0 and (lobe == LOBE_ALL or lobe == LOBE_SHEEN):
+        sheen = p[SHEEN] * w * schlick_weight(abs(l_dot_h))
+        r += sheen * mix(1.0, tr, p[SHEEN_TINT])
+        g += sheen * mix(1.0, tg, p[SHEEN_TINT])
+        b += sheen * mix(1.0, tb, p[SHEEN_TINT])
     return r, g, b
 
 

@@ -8,7 +8,7 @@ white-furnace albedo is at most 1 (F = 1: eta = 0, k = 1).  Diffuse albedo: 0.
 
 import numpy as np
 
-from castline._numba import inline_kernel
+from castline._numba import kernel
 from castline.shading.microfacet import ALPHA_MIN, fresnel_conductor, ggx_d, half_vector, smith_g1
 from castline.shading.parameters import Parameter, columns
 
@@ -25,12 +25,12 @@ def lobes(values):
     return (("specular", None),)
 
 
-@inline_kernel
+@kernel
 def diffuse_albedo(p):
     return 0.0, 0.0, 0.0
 
 
-@inline_kernel
+@kernel
 def evaluate(p, lx, ly, lz, vx, vy, vz):
     """f(L, V) in the local frame (both above the surface); cosine not included."""
     hx, hy, hz, exists = half_vector(lx, ly, lz, vx, vy, vz)

@@ -3,7 +3,7 @@
 White furnace: the albedo exactly.  Diffuse albedo (for the ambient light): ``albedo``.
 """
 
-from castline._numba import inline_kernel
+from castline._numba import kernel
 from castline.shading.parameters import Parameter, columns
 
 NAME = "lambert"
@@ -17,12 +17,12 @@ def lobes(values):
     return (("diffuse", None),)
 
 
-@inline_kernel
+@kernel
 def diffuse_albedo(p):
     return p[ALBEDO], p[ALBEDO + 1], p[ALBEDO + 2]
 
 
-@inline_kernel
+@kernel
 def evaluate(p, lx, ly, lz, vx, vy, vz):
     """f(L, V) in the local frame (both above the surface: the caller checks); cosine not included."""
     return p[ALBEDO] * INV_PI, p[ALBEDO + 1] * INV_PI, p[ALBEDO + 2] * INV_PI

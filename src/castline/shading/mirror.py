@@ -5,7 +5,7 @@ Directional lights never reach the eye through it; it shows the environment
 ``specular_reflectance`` (no Fresnel falloff).
 """
 
-from castline._numba import inline_kernel
+from castline._numba import kernel
 from castline.shading.parameters import Parameter, columns
 
 NAME = "mirror"
@@ -17,11 +17,11 @@ def lobes(values):
     return (("mirror", "a delta lobe: no response to directional lights"),)
 
 
-@inline_kernel
+@kernel
 def diffuse_albedo(p):
     return 0.0, 0.0, 0.0
 
 
-@inline_kernel
+@kernel
 def evaluate(p, lx, ly, lz, vx, vy, vz):
     return 0.0, 0.0, 0.0

@@ -7,7 +7,7 @@ classic model, which is shaded by :mod:`castline.shading.classic` (it is
 not a BRDF: no pi, no cosine on its specular term).
 """
 
-from castline._numba import inline_kernel
+from castline._numba import kernel
 from castline.shading import blinn_phong, disney, ggx, lambert, mirror, phong
 
 CLASSIC, LAMBERT, PHONG, BLINN_PHONG, GGX, MIRROR, DISNEY = range(7)
@@ -18,7 +18,7 @@ MODEL_IDS = {"classic": CLASSIC, "lambert": LAMBERT, "phong": PHONG, "blinn_phon
 NAMES = tuple(MODEL_IDS)  # the scene key ``model`` takes these
 
 
-@inline_kernel
+@kernel
 def evaluate(model, p, lx, ly, lz, vx, vy, vz):
     """f(L, V) of model ``model`` with parameter row ``p``, directions in the local frame (both z > 0).
 
@@ -37,7 +37,7 @@ def evaluate(model, p, lx, ly, lz, vx, vy, vz):
     return mirror.evaluate(p, lx, ly, lz, vx, vy, vz)
 
 
-@inline_kernel
+@kernel
 def diffuse_albedo(model, p):
     """The colour the ambient light is multiplied by (each model's docstring defines it)."""
     if model == LAMBERT:

@@ -7,7 +7,7 @@ power of a base in [0, 1] underflows to 0, never to NaN, and 0^0 is 1.
 
 import numpy as np
 
-from castline._numba import inline_kernel
+from castline._numba import inline_kernel, kernel
 from castline.shading.parameters import Parameter, columns
 
 NAME = "phong"
@@ -33,12 +33,12 @@ def power(base, n):
     return np.exp(n * np.log(min(base, 1.0)))
 
 
-@inline_kernel
+@kernel
 def diffuse_albedo(p):
     return p[KD], p[KD + 1], p[KD + 2]
 
 
-@inline_kernel
+@kernel
 def evaluate(p, lx, ly, lz, vx, vy, vz):
     """f(L, V) in the local frame (both above the surface); cosine not included."""
     r_dot_v = 2.0 * lz * vz - (lx * vx + ly * vy + lz * vz)

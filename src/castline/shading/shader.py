@@ -21,6 +21,7 @@ from castline.shading.frame import face_tangents
 from castline.shading.interpolate import clip_w
 from castline.shading.lights import frames_for_objects
 from castline.shading.parameters import ROW_WIDTH
+from castline.threads import run_chunks
 
 MODES = {"flat": 0, "gouraud": 1, "phong": 2}
 
@@ -89,6 +90,7 @@ class Shader:
         self.screen = scene.render.interpolation == "screen"
         self.w_vertex = clip_w(world, scene.camera) if self.screen else np.ones(1)
         self.background = np.asarray(scene.render.background, float)
+        self.threads = scene.render.threads
         self.per_face_modes = sorted(set(self.tables.object_mode.tolist()) - {MODES["phong"]})
         self.face_slot = np.zeros(0, np.int64)
         self.corner_colors = np.zeros((0, 3, 3))
@@ -101,15 +103,15 @@ class Shader:
         """Colour every sample (background where nothing was hit) into ``out`` (n, 3)."""
         if self.per_face_modes:  # shade the visible faces (flat) or their corners (Gouraud) first
             self._shade_visible_faces(samples)
-        self._run(_kernels.shade_samples, samples, out, 0, samples.count)
+        run_chunks(lambda lo, hi: self._run(samples, out, lo, hi), samples.count, threads=self.threads)
 
     def shade_range(self, samples, out, lo, hi):
         """Colour samples ``lo:hi`` on the calling thread (``streamable`` scenes only)."""
-        self._run(_kernels.shade_samples_serial, samples, out, lo, hi)
+        self._run(samples, out, lo, hi)
 
-    def _run(self, kernel, samples, out, lo, hi):
+    def _run(self, samples, out, lo, hi):
         world, tables = self.world, self.tables
-        kernel(samples.object_id[lo:hi], samples.prim_id[lo:hi], samples.bary[lo:hi],
+        _kernels.shade_samples(samples.object_id[lo:hi], samples.prim_id[lo:hi], samples.bary[lo:hi],
                samples.world_position[lo:hi], tables.object_mode, world.face_offset, world.faces, world.normals,
                world.face_normals, self.face_tangent, self.w_vertex, self.screen, self.face_slot,
                self.corner_colors, self.background, *tables.args(), out[lo:hi])
