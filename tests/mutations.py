@@ -304,6 +304,88 @@ MUTATIONS = [
                             _depth_test""",
          killer="tests/test_jitter.py::test_05_both_pipelines_hit_the_surface_at_the_jittered_positions",
          why="scan-line depth of a jittered sample taken at its row's grid y"),
+    # --- issue 8: physically based shading ------------------------------------------------------------
+    dict(name="disney-fd90-angle-n-dot-h", file="shading/disney.py",
+         old="fd90 = 0.5 + 2.0 * roughness * l_dot_h * l_dot_h", new="fd90 = 0.5 + 2.0 * roughness * hz * hz",
+         killer="tests/test_brdf.py::test_01_disney_2014_matches_the_spot_values_of_brdf_md",
+         why="BRDF.md item 1: Fd90 uses theta_d = angle(L, H)"),
+    dict(name="disney-sga-axes-swapped", file="shading/disney.py",
+         old="return 1.0 / (wz + np.sqrt((wx * ax) ** 2 + (wy * ay) ** 2 + wz * wz))",
+         new="return 1.0 / (wz + np.sqrt((wx * ay) ** 2 + (wy * ax) ** 2 + wz * wz))",
+         killer="tests/test_brdf.py::test_17_at_metallic_one_the_reference_specular_is_mitsubas_anisotropic_lobe",
+         why="the 2014 G projects each axis's alpha"),
+    dict(name="disney-clearcoat-gtr1-n-dot-v", file="shading/disney.py",
+         old="""            * gtr1(hz, mix(0.1, 0.001, p[CLEARCOAT_GLOSS]))
+        r += coat
+        g += coat
+        b += coat
+    return r, g, b
+
+
+@inline_kernel
+def _schlick_mitsuba""",
+         new="""            * gtr1(vz, mix(0.1, 0.001, p[CLEARCOAT_GLOSS]))
+        r += coat
+        g += coat
+        b += coat
+    return r, g, b
+
+
+@inline_kernel
+def _schlick_mitsuba""",
+         killer="tests/test_brdf.py::test_05_every_model_is_reciprocal_non_negative_and_finite_on_parameter_grids_and_hard_directions",
+         why="BRDF.md item 4: the clearcoat D uses N.H (N.V breaks reciprocity)"),
+    dict(name="mitsuba-clearcoat-divided-by-cos", file="shading/disney.py",
+         old="            * _g1_clearcoat(vz, v_dot_h, alpha) * _g1_clearcoat(lz, l_dot_h, alpha)\n",
+         new="            * _g1_clearcoat(vz, v_dot_h, alpha) * _g1_clearcoat(lz, l_dot_h, alpha) / lz\n",
+         killer="tests/test_brdf.py::test_03_disney_variant_mitsuba_is_mitsubas_principled_value_for_value",
+         why="Mitsuba's clearcoat lacks 1/(4 N.L N.V): no extra cosine to divide out"),
+    dict(name="phong-normalisation", file="shading/phong.py",
+         old="lobe = (p[EXPONENT] + 2.0) * 0.5 * INV_PI", new="lobe = (p[EXPONENT] + 1.0) * 0.5 * INV_PI",
+         killer="tests/test_brdf.py::test_06_white_furnace_lobes_reflect_exactly_their_albedo",
+         why="normalised Phong: (n + 2) / (2 pi)"),
+    dict(name="blinn-exact-normalisation", file="shading/blinn_phong.py",
+         old="/ (2.0 ** (-0.5 * n) + n)", new="/ (2.0 ** (-n) + n)",
+         killer="tests/test_brdf.py::test_06_white_furnace_lobes_reflect_exactly_their_albedo",
+         why="the exact Blinn-Phong constant has 2^(-n/2)"),
+    dict(name="ggx-eta-k-swapped", file="shading/ggx.py",
+         old="return (common * fresnel_conductor(h_dot_v, p[ETA], p[K]),",
+         new="return (common * fresnel_conductor(h_dot_v, p[K], p[ETA]),",
+         killer="tests/test_brdf.py::test_04_ggx_is_roughconductor_and_lambert_is_diffuse_value_for_value",
+         why="the complex index is eta + i k"),
+    dict(name="radiometry-without-pi", file="shading/_kernels.py",
+         old="w = np.pi * lz", new="w = lz",
+         killer="tests/test_physical.py::test_02_lambert_with_albedo_kd_is_the_classic_diffuse_and_ambient_term",
+         why="a directional light of colour c delivers irradiance pi c"),
+    dict(name="one-sided-physical", file="shading/_kernels.py",
+         old="""    if nx * ex + ny * ey + nz * ez < 0.0:
+        nx, ny, nz = -nx, -ny, -nz""",
+         new="""    if nx * ex + ny * ey + nz * ez < -2.0:
+        nx, ny, nz = -nx, -ny, -nz""",
+         killer="tests/test_physical.py::test_08_two_sided_a_quad_seen_and_lit_from_its_back_is_shaded",
+         why="physically based materials are two-sided, like Mitsuba's twosided"),
+    dict(name="disney-ambient-albedo-ignores-metallic", file="shading/disney.py",
+         old="    w = 1.0 - p[METALLIC]\n    return w * p[BASE], w * p[BASE + 1], w * p[BASE + 2]",
+         new="    w = 1.0\n    return w * p[BASE], w * p[BASE + 1], w * p[BASE + 2]",
+         killer="tests/test_physical.py::test_09_the_ambient_light_adds_each_models_diffuse_albedo",
+         why="the diffuse albedo of a Disney material is (1 - metallic) base_color"),
+    dict(name="tangent-dp-dv", file="shading/frame.py",
+         old="out[f, k] = (dv2 * e1 - dv1 * e2) / det", new="out[f, k] = (du1 * e2 - du2 * e1) / det",
+         killer="tests/test_brdf.py::test_18_tangent_frames_are_right_handed_orthonormal_and_follow_dp_du",
+         why="the tangent is dp/du, not dp/dv"),
+    dict(name="principled-tints-swapped", file="reference/materials.py",
+         old='"specular_tint": "spec_tint",', new='"specular_tint": "sheen_tint",',
+         killer="tests/test_brdf.py::test_03_disney_variant_mitsuba_is_mitsubas_principled_value_for_value",
+         why="castline's specular_tint is Mitsuba's spec_tint"),
+    dict(name="clamping-silent", file="scene.py",
+         old="    if clamped:\n        warnings.append(", new="    if clamped and False:\n        warnings.append(",
+         killer="tests/test_physical.py::test_06_bad_material_values_are_clamped_with_one_warning_or_named_errors",
+         why="clamped parameters are reported, one warning per material"),
+    dict(name="plan-lobe-reason", file="shading/disney.py",
+         old='("clearcoat", None if values["clearcoat"] > 0 else "clearcoat = 0"),',
+         new='("clearcoat", None),',
+         killer="tests/test_physical.py::test_05_the_plan_lists_each_materials_lobes_and_why_the_others_do_not_run",
+         why="the plan leaves out the clearcoat lobe at clearcoat 0"),
 ]
 
 REPO = Path(__file__).resolve().parents[1]

@@ -349,3 +349,34 @@ def test_16_every_model_has_the_parts_a_model_needs():
         assert module.NAME == name
         assert callable(module.evaluate) and callable(module.diffuse_albedo) and callable(module.lobes)
         assert "cosine not included" in module.__doc__.lower() or "cosine" in module.evaluate.__doc__.lower()
+
+
+def test_17_at_metallic_one_the_reference_specular_is_mitsubas_anisotropic_lobe():
+    """Both use Schlick of base_color at L.H (eta > 1), the same GGX D, and the 2014 SGa equals Smith's
+    G1 G1 / (4 N.L N.V): their metal lobes agree value for value, anisotropy included."""
+    rng = np.random.default_rng(11)
+    light, view = random_hemisphere(rng, 200), random_hemisphere(rng, 200)
+    for anisotropic in (0.0, 0.5, 1.0):
+        values = dict(metallic=1.0, roughness=0.45, anisotropic=anisotropic, base_color=[0.9, 0.6, 0.3])
+        reference, port = (make_material("disney", variant=v, **values) for v in ("2014", "mitsuba"))
+        np.testing.assert_allclose(f_local_lobe(reference, light, view, "specular"),
+                                   f_local_lobe(port, light, view, "specular"), rtol=1e-12)
+
+
+def test_18_tangent_frames_are_right_handed_orthonormal_and_follow_dp_du():
+    from castline.shading.frame import face_tangents, orthonormal_basis, tangent_frame
+    from castline.world import WorldMesh
+
+    rng = np.random.default_rng(12)
+    for n in [*rng.normal(size=(50, 3)), [0, 0, -1.0], [0, 0, 1.0], [1.0, 0, 0]]:
+        n = np.asarray(n) / np.linalg.norm(n)
+        for frame in (orthonormal_basis(*n), tangent_frame(*n, *rng.normal(size=3)), tangent_frame(*n, 0, 0, 0)):
+            x, y = np.array(frame[:3]), np.array(frame[3:])
+            np.testing.assert_allclose([x @ x, y @ y, x @ y, x @ n, y @ n], [1, 1, 0, 0, 0], atol=1e-12)
+            np.testing.assert_allclose(np.cross(x, y), n, atol=1e-12)
+    # one triangle p0 + u a + v b with uvs (0, 0), (1, 0), (0, 1): dp/du = a
+    p0, a, b = np.array([0.3, -1.0, 2.0]), np.array([0.5, 0.2, 0.1]), np.array([-0.1, 0.4, 0.3])
+    world = WorldMesh(np.array([p0, p0 + a, p0 + b]), np.array([[0, 1, 2]], np.int32), np.zeros((3, 3)),
+                      np.zeros((1, 3)), np.zeros(1, np.int32), np.array([0, 1]), np.array([0, 3]),
+                      np.array([False]), np.zeros(1, bool), np.array([[0, 0], [1, 0], [0, 1.0]]), np.array([True]))
+    np.testing.assert_allclose(face_tangents(world)[0], a, atol=1e-15)

@@ -279,3 +279,62 @@ def test_07_the_cli_prints_the_clamping_warning_as_one_line(write_scene, capsys)
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("castline: warning: ") and "materials.m" in err[0]
     assert "sheen 2.0 -> 1.0" in err[0]
+
+
+BACKLIT = """
+[render]
+lighting_space = "world"
+[[lights]]
+type = "directional"
+direction = [0, 0, -1]
+color = [0.6, 0.5, 0.4]
+space = "world"
+[materials.m]
+model = "lambert"
+albedo = [0.5, 0.6, 0.7]
+[[objects]]
+primitive = "quad"
+size = [8, 8]
+material = "m"
+transform = [{ rotate_y = 180 }]
+"""
+
+
+@pytest.mark.parametrize("pipeline", ["raycast", "scanline"])
+def test_08_two_sided_a_quad_seen_and_lit_from_its_back_is_shaded(scene_from, pipeline):
+    """The quad's front (-z, turned 180 deg) faces +z, away from the eye at -z; the light shines from the eye's
+    side (towards it: -z).  Two-sided shading flips N towards the eye, so N.L = 1 and every covered pixel is
+    albedo x colour (Lambert); one-sided shading would leave it black."""
+    scene = scene_from(camera_toml(position="[0, 0, -10]") + BACKLIT)
+    result = render(scene, pipeline=pipeline)
+    hit = result.samples.hit.reshape(result.image.shape[:2])
+    assert hit.mean() > 0.5
+    expected = np.array([0.5, 0.6, 0.7]) * [0.6, 0.5, 0.4]
+    np.testing.assert_allclose(result.image[hit], np.broadcast_to(expected, (hit.sum(), 3)), rtol=1e-6)
+
+
+@pytest.mark.parametrize("material, albedo", [
+    ('model = "lambert"\nalbedo = [0.5, 0.6, 0.7]', [0.5, 0.6, 0.7]),
+    ('model = "phong"\nkd = [0.2, 0.3, 0.4]', [0.2, 0.3, 0.4]),
+    ('model = "blinn_phong"\nkd = [0.2, 0.3, 0.4]', [0.2, 0.3, 0.4]),
+    ('model = "disney"\nbase_color = [0.8, 0.6, 0.4]\nmetallic = 0.25', [0.6, 0.45, 0.3]),
+    ('model = "ggx"', [0, 0, 0]),
+    ('model = "mirror"', [0, 0, 0]),
+])
+def test_09_the_ambient_light_adds_each_models_diffuse_albedo(scene_from, material, albedo):
+    """No directional light: every covered pixel is (diffuse albedo, as the README defines it) x ambient."""
+    scene = scene_from(camera_toml() + f"""
+    [[lights]]
+    type = "ambient"
+    color = [0.5, 0.4, 0.3]
+    [materials.m]
+    {material}
+    [[objects]]
+    primitive = "sphere"
+    material = "m"
+    """)
+    result = render(scene, pipeline="scanline")
+    hit = result.samples.hit.reshape(result.image.shape[:2])
+    assert hit.sum() > 100
+    expected = np.array(albedo) * [0.5, 0.4, 0.3]
+    np.testing.assert_allclose(result.image[hit], np.broadcast_to(expected, (hit.sum(), 3)), rtol=1e-6, atol=1e-7)

@@ -120,9 +120,24 @@ def translation_notes(scene, integrator="direct"):
     if integrator != "local" and (scene.render.background > 0).any():
         notes.append(f"render.background {scene.render.background.tolist()}: Mitsuba's {integrator} "
                      "integrator shows black where nothing is hit")
-    for name, material in scene.materials.items():
-        notes.extend(material_notes(name, material, scene, integrator))
+    notes.extend(_grouped([(name, note) for name, material in scene.materials.items()
+                           for note in material_notes(name, material, scene, integrator)]))
     return notes
+
+
+def _grouped(named_notes, shown=6):
+    """One line per distinct note: ``materials.{a,b,c}.key: ...`` for notes that differ only in the name."""
+    groups = {}
+    for name, note in named_notes:
+        groups.setdefault(note[len(f"materials.{name}"):], []).append(name)
+    lines = []
+    for rest, names in groups.items():
+        if len(names) == 1:
+            lines.append(f"materials.{names[0]}{rest}")
+            continue
+        listed = ",".join(names[:shown]) + (f",... {len(names) - shown} more" if len(names) > shown else "")
+        lines.append(f"materials.{{{listed}}}{rest}")
+    return lines
 
 
 def mesh_objects(mi, world, scene):
