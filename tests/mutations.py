@@ -10,7 +10,9 @@
 For each mutation the repository's ``src/`` and ``tests/`` (plus ``pyproject.toml``
 and ``scenes/``) are copied with their modification times, so numba's on-disk
 cache in ``__pycache__`` (keyed by source mtime and size) still serves every
-unmutated file and only the mutated one recompiles.  The one edit is applied
+file the mutation cannot reach; the caches of the mutated module and of every
+module importing it are deleted, since a cached kernel holds the code of the
+functions it calls from other modules.  The one edit is applied
 (the old text must occur exactly once, else "pattern not found"), then
 
     python -m pytest -q -x -m "not slow" -p no:cacheprovider
@@ -403,6 +405,39 @@ def apply(root, mutation):
         where = "pattern not found" if count == 0 else f"pattern found {count} times"
         raise SystemExit(f"{mutation['name']}: {where} in src/castline/{mutation['file']}: {mutation['old']!r}")
     path.write_text(text.replace(mutation["old"], mutation["new"]))
+    invalidate_numba_caches(root, path)
+
+
+IMPORT = re.compile(r"^\s*from castline((?:\.\w+)*) import (?:\(([^)]*)\)|([\w, ]+))", re.M)
+
+
+def invalidate_numba_caches(root, mutated):
+    """Delete the numba caches of ``mutated`` and of every module that imports it, directly or not.
+
+    numba's cache checks only a function's own file, but a kernel's cached machine code holds the code of
+    the njit functions it calls from other modules: without this, a mutated model would reach no test.
+    """
+    package = root / "src" / "castline"
+    modules = {".".join(p.relative_to(package).with_suffix("").parts): p for p in package.rglob("*.py")}
+    importers = {name: set() for name in modules}
+    for name, path in modules.items():
+        for base, grouped, names in IMPORT.findall(path.read_text()):
+            base, names = base.lstrip("."), grouped or names
+            targets = [f"{base}.{n.strip()}".lstrip(".") for n in names.split(",") if n.strip()] + [base]
+            for target in targets:
+                for candidate in (target, f"{target}.__init__"):
+                    if candidate in importers:
+                        importers[candidate].add(name)
+    start = ".".join(mutated.relative_to(package).with_suffix("").parts)
+    affected, todo = {start}, [start]
+    while todo:
+        for importer in importers[todo.pop()] - affected:
+            affected.add(importer)
+            todo.append(importer)
+    for name in affected:
+        path = modules[name]
+        for cached in (path.parent / "__pycache__").glob(f"{path.stem}.*.nb[ic]"):
+            cached.unlink()
 
 
 def check_patterns(mutations, root=REPO):
