@@ -195,13 +195,17 @@ def test_mutated_scene_is_one_error_line_or_a_finite_image(index, tmp_path, capf
     seconds = time.perf_counter() - start
     err = capfd.readouterr().err
     assert seconds < 20, f"{description}: took {seconds:.1f} s"
-    if status == 0:
-        assert err == "", f"{description}: stderr {err!r}"
+    if status == 0:  # success prints nothing on stderr but one warning line per clamped material
+        for line in err.splitlines():
+            assert line.startswith(f"castline: warning: {path}: materials."), f"{description}: stderr {err!r}"
         images = sorted(out.parent.glob("*.exr"))
         assert images, description
         for image in images:
             assert np.isfinite(read_image(image)).all(), f"{description}: {image.name} is not finite"
     else:
         assert status == 2, f"{description}: status {status}, stderr {err!r}"
-        assert err.startswith("castline: error: ") and err.count("\n") == 1, f"{description}: {err!r}"
-        assert "Traceback" not in err and len(err) < 500, f"{description}: {err!r}"
+        lines = err.splitlines()  # clamping warnings (read before the error), then one error line
+        assert all(line.startswith(f"castline: warning: {path}: materials.") for line in lines[:-1]), err
+        error = lines[-1] + "\n"
+        assert error.startswith("castline: error: ") and err.endswith(error), f"{description}: {err!r}"
+        assert "Traceback" not in err and len(error) < 500, f"{description}: {err!r}"

@@ -1,5 +1,8 @@
 """Physically based materials rendered: both pipelines against Mitsuba's local integrator and each other."""
 
+import json
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -199,8 +202,6 @@ def test_04_anisotropic_materials_get_one_tangent_frame_in_both_pipelines(scene_
     material = "brushed"
     transform = [{{ rotate_y = 30 }}]
     """
-    from pathlib import Path
-
     spot = Path(__file__).parent / "data" / "spot.obj"
     scene = scene_from(text.replace("{mesh}", str(spot)).replace("{{", "{").replace("}}", "}"))
     plan = build_plan(scene)
@@ -248,8 +249,8 @@ def test_05_the_plan_lists_each_materials_lobes_and_why_the_others_do_not_run(sc
 
 
 @pytest.mark.parametrize("lines, field, words", [
-    ('model = "disney"\nroughness = 1.5\nmetallic = -0.5', None, "roughness 1.5 -> 1.0"),
-    ('model = "ggx"\nalpha = 0.0', None, "alpha 0.0 -> 0.0001"),
+    ('model = "disney"\nroughness = 1.5\nmetallic = -0.5', None, "roughness 1.5 -> 1 (range [0, 1])"),
+    ('model = "ggx"\nalpha = 0.0', None, "alpha 0 -> 0.0001"),
     ('model = "ggx"\nroughness = 0.5\nalpha = 0.1', "materials.m.roughness", "not both"),
     ('model = "velvet"', "materials.m.model", "velvet"),
     ('model = "disney"\nbase_color = [1, 2]', "materials.m.base_color", "list of 3 numbers"),
@@ -278,7 +279,7 @@ def test_07_the_cli_prints_the_clamping_warning_as_one_line(write_scene, capsys)
     assert main(["plan", str(path)]) == 0
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("castline: warning: ") and "materials.m" in err[0]
-    assert "sheen 2.0 -> 1.0" in err[0]
+    assert "sheen 2 -> 1 (range [0, 1])" in err[0]
 
 
 BACKLIT = """
@@ -338,3 +339,28 @@ def test_09_the_ambient_light_adds_each_models_diffuse_albedo(scene_from, materi
     assert hit.sum() > 100
     expected = np.array(albedo) * [0.5, 0.4, 0.3]
     np.testing.assert_allclose(result.image[hit], np.broadcast_to(expected, (hit.sum(), 3)), rtol=1e-6, atol=1e-7)
+
+
+SCENES = Path(__file__).resolve().parents[1] / "scenes"
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name, exact", [("disney-balls", False), ("disney-rows", False), ("conductors", True),
+                                         ("phong-blinn", False)])
+def test_10_castline_compare_runs_on_every_models_scene(tmp_path, capsys, monkeypatch, name, exact):
+    """Each shipped material scene goes through `castline compare`; the ones Mitsuba can express exactly
+    (GGX conductors) agree with it to float32 precision, the others say what they approximate."""
+    from castline import cli
+
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
+    code = cli.main(["compare", str(SCENES / f"{name}.toml"), "-o", str(tmp_path), "--width", "64", "--height",
+                     "48", "--no-cache"])
+    out = capsys.readouterr().out
+    assert code == 0 and (tmp_path / f"{name}-compare.png").is_file()
+    table = json.loads((tmp_path / f"{name}-compare.json").read_text())
+    pairs = {(p["a"], p["b"]): p for p in table["pairs"]}
+    assert pairs["raycast", "scanline"]["rmse"] < 1e-3
+    if exact:
+        assert pairs["raycast", "mitsuba"]["rmse"] < 1e-4 and "not in the reference" not in out
+    else:
+        assert "not in the reference" in out

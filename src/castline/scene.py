@@ -558,8 +558,8 @@ def _read_physical(m, model, warnings):
             value = m.get(p.name, "number", float(p.default))
         inside = np.clip(value, p.low, p.high)
         if np.any(inside != value):
-            shown = np.round(np.asarray(value, float), 6).tolist()
-            clamped.append(f"{p.name} {shown} -> {np.asarray(inside).tolist()} (range [{p.low:g}, {p.high:g}])")
+            shown, kept = (" ".join(f"{x:.6g}" for x in np.atleast_1d(v)) for v in (value, inside))
+            clamped.append(f"{p.name} {shown} -> {kept} (range [{p.low:g}, {p.high:g}])")
         values[p.name] = inside if p.size == 3 else float(inside)
     if clamped:
         warnings.append(f"{m.source}: {m.path}: clamped to range: " + "; ".join(clamped))
