@@ -83,7 +83,7 @@ def physical(px, py, pz, nx, ny, nz, tx, ty, tz, obj, model, params, constant_ey
     return r, g, b
 
 
-@kernel
+@inline_kernel
 def shade_point(px, py, pz, nx, ny, nz, tx, ty, tz, obj, model, params, constant_eye, objects, space_from_world,
                 normal_matrix, light_dirs, light_colors, ambient):
     """The one dispatch point: the classic model, or a physically based one, by the object's material: (r, g, b)."""

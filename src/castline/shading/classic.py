@@ -6,7 +6,7 @@ Not a BRDF: no 1/pi, no cosine on the specular term, colours clamped to
 
 import numpy as np
 
-from castline._numba import inline_kernel, kernel
+from castline._numba import inline_kernel
 from castline.shading.context import MATERIAL, surface_in_lighting_space
 
 # Columns of the classic model's row of the material table.
@@ -41,7 +41,7 @@ def power(x, n):
     return result
 
 
-@kernel
+@inline_kernel
 def shade(px, py, pz, nx, ny, nz, obj, params, constant_eye, objects, space_from_world, normal_matrix,
           light_dirs, light_colors, ambient):
     """The note's HW4 model at one world point with a world normal: (r, g, b).
