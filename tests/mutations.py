@@ -406,6 +406,15 @@ def _schlick_mitsuba""",
          old="    starts[-1] = n\n", new="",
          killer="tests/test_textures.py::test_05_mip_levels_are_exact_block_means",
          why="odd sides fold the leftover row or column into the last block"),
+    dict(name="obj-uvs-not-flipped", file="meshes.py",
+         old="mesh = replace(mesh, uvs=np.column_stack([mesh.uvs[:, 0], 1.0 - mesh.uvs[:, 1]]))",
+         new="mesh = replace(mesh, uvs=np.column_stack([mesh.uvs[:, 0], mesh.uvs[:, 1]]))",
+         killer="tests/test_textures.py::test_07_obj_and_ply_uvs_are_flipped_to_texture_space_on_load",
+         why="texture space has v = 0 at the image's top row; OBJ's v points up"),
+    dict(name="texture-srgb-ignored", file="shading/textures.py",
+         old="    if srgb and not floating:\n", new="    if False:\n",
+         killer="tests/test_textures.py::test_08_8_bit_files_are_srgb_decoded_unless_srgb_is_false_and_float_files_stay_linear",
+         why="8-bit texture files are sRGB-encoded"),
 ]
 
 REPO = Path(__file__).resolve().parents[1]

@@ -80,3 +80,41 @@ def test_06_the_summed_area_table_equals_brute_force_box_sums():
         j0, j1 = sorted(rng.choice(8, 2, replace=False))
         np.testing.assert_allclose(box_mean(table, i0, j0, i1, j1), texels[j0:j1, i0:i1].mean(axis=(0, 1)),
                                    rtol=1e-12)
+
+
+def test_07_obj_and_ply_uvs_are_flipped_to_texture_space_on_load(tmp_path):
+    """(u, v) = (0, 0) is the image's top-left texel; OBJ's vt has v up, so vt (0.25, 0.1) becomes (0.25, 0.9)."""
+    from castline.meshes import read_mesh_file
+
+    path = tmp_path / "tri.obj"
+    path.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0.25 0.1\nvt 1 0\nvt 0 1\nf 1/1 2/2 3/3\n")
+    uvs = read_mesh_file(path).uvs  # trimesh may reorder vertices: compare as sets
+    np.testing.assert_allclose(sorted(map(tuple, uvs)), sorted([(0.25, 0.9), (1.0, 1.0), (0.0, 0.0)]), atol=1e-12)
+
+
+def test_08_8_bit_files_are_srgb_decoded_unless_srgb_is_false_and_float_files_stay_linear(tmp_path):
+    from castline.film import write_image
+    from castline.shading.textures import load_texture
+
+    values = np.array([[[0.0, 0.04045, 0.5], [128 / 255, 64 / 255, 1.0]]], np.float32)  # on the 8-bit grid or not
+    png, exr = tmp_path / "t.png", tmp_path / "t.exr"
+    write_image(png, values)
+    write_image(exr, values)
+    stored = np.round(values * 255) / 255  # what the PNG holds
+
+    def srgb_to_linear(c):  # IEC 61966-2-1
+        return np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
+
+    np.testing.assert_allclose(load_texture(png), srgb_to_linear(stored), atol=3e-5)  # OpenImageIO's curve
+    np.testing.assert_allclose(load_texture(png, srgb=False), stored, atol=1e-7)
+    np.testing.assert_allclose(load_texture(exr), values, atol=1e-7)
+
+
+def test_09_an_unreadable_texture_is_one_error_naming_the_file(tmp_path):
+    from castline.errors import CastlineError
+    from castline.shading.textures import load_texture
+
+    bad = tmp_path / "broken.png"
+    bad.write_bytes(b"not a png")
+    with pytest.raises(CastlineError, match="broken.png: cannot read texture"):
+        load_texture(bad)

@@ -6,7 +6,7 @@ Every unreadable, empty, truncated or non-finite file ends in a one-line
 """
 
 import logging
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -146,7 +146,14 @@ def read_mesh_file(path, *, field="mesh"):
     except Exception as error:  # trimesh raises many types for unreadable files
         detail = " ".join(str(error).split())[:200]
         raise SceneError(path, field, f"cannot read mesh ({type(error).__name__}: {detail})") from None
-    return from_trimesh(loaded, source=path, field=field)
+    mesh = from_trimesh(loaded, source=path, field=field)
+    if mesh.uvs is not None and path.suffix.lower() in V_UP_FORMATS:
+        # castline's texture space has v = 0 at the image's first (top) row; OBJ and PLY put v = 0 at the bottom
+        mesh = replace(mesh, uvs=np.column_stack([mesh.uvs[:, 0], 1.0 - mesh.uvs[:, 1]]))
+    return mesh
+
+
+V_UP_FORMATS = (".obj", ".ply")  # files whose uvs have v pointing up, flipped on load (glTF's are not)
 
 
 def from_trimesh(mesh, *, source, field, smooth=True):

@@ -14,11 +14,18 @@ each of its texels is the mean of the 2 x 2 block below it, and where a side
 is odd the last block takes the leftover row or column too (2 x 3, 3 x 2 or
 3 x 3 texels), so no texel is lost.  The summed-area table holds float64
 prefix sums (one zero row and column first), so a box mean costs four reads.
+
+Files are read with OpenImageIO: integer formats (8- and 16-bit PNG, PPM,
+JPEG) are sRGB-decoded to linear unless ``srgb = False`` (the raw values, as
+GzRender reads them); float formats (EXR, HDR) are linear already.  The
+decoding is OpenImageIO's ``colorconvert("sRGB", "linear")``, within 3e-5 of
+the exact sRGB curve.
 """
 
 import numpy as np
 
 from castline._numba import inline_kernel, kernel
+from castline.errors import CastlineError
 
 WRAPS = ("repeat", "clamp", "mirror")
 ADDRESSES = ("gz", "gl")
@@ -146,3 +153,23 @@ def box_mean(table, i0, j0, i1, j1):
     """Mean of texels[j0:j1, i0:i1] (0 <= i0 < i1 <= w, 0 <= j0 < j1 <= h) from the summed-area table: four reads."""
     total = table[j1, i1] - table[j0, i1] - table[j1, i0] + table[j0, i0]
     return total / ((i1 - i0) * (j1 - j0))
+
+
+def load_texture(path, *, srgb=True):
+    """The texels of an image file as linear (h, w, c) float64, row 0 the file's first row.
+
+    Raises
+    ------
+    CastlineError
+        When OpenImageIO cannot read the file; the message names it.
+    """
+    import OpenImageIO as oiio
+
+    buf = oiio.ImageBuf(str(path))
+    if buf.has_error or buf.spec().width == 0:
+        raise CastlineError(f"{path}: cannot read texture: {buf.geterror() or 'no image'}")
+    floating = buf.spec().format.basetype in (oiio.FLOAT, oiio.HALF, oiio.DOUBLE)
+    pixels = oiio.ImageBufAlgo.copy(buf, oiio.FLOAT)  # float first: converting 8-bit in place would requantise
+    if srgb and not floating:
+        pixels = oiio.ImageBufAlgo.colorconvert(pixels, "sRGB", "linear")
+    return np.asarray(pixels.get_pixels(oiio.FLOAT), np.float64)
