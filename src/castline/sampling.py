@@ -225,5 +225,5 @@ def sample_positions(pattern, width, height, pixel_center):
     """
     s, j, i = (a.ravel() for a in np.meshgrid(np.arange(pattern.count), np.arange(height), np.arange(width),
                                                indexing="ij"))
-    points = np.stack([i, j], axis=1) + offsets_at(pattern, pixel_center, s, i, j, width)
-    return points.reshape(pattern.count, height, width, 2)
+    offsets = offsets_at(pattern, pixel_center, s, i, j, width).reshape(pattern.count, height, width, 2)
+    return pixel_centres(width, height, "integer")[None] + offsets

@@ -536,16 +536,20 @@ def _read_physical(m, model, warnings):
     """
     module = MODELS[model]
     values, clamped = {}, []
-    given = dict(m.data)
+
+    def within(name, value, low, high):
+        """``value`` clamped to [low, high], noting in ``clamped`` when that changed it."""
+        inside = np.clip(value, low, high)
+        if np.any(inside != value):
+            shown, kept = (" ".join(f"{x:.6g}" for x in np.atleast_1d(v)) for v in (value, inside))
+            clamped.append(f"{name} {shown} -> {kept} (range [{low:g}, {high:g}])")
+        return inside
+
     for alias, (target, convert) in getattr(module, "ALIASES", {}).items():
-        if alias in given:
-            if target in given:
+        if alias in m.data:
+            if target in m.data:
                 m.fail(alias, f"give {alias!r} or {target!r}, not both")
-            value = m.get(alias, "number")
-            if not 0.0 <= value <= 1.0:
-                clamped.append(f"{alias} {value:g} -> {min(max(value, 0.0), 1.0):g}")
-                value = min(max(value, 0.0), 1.0)
-            values[target] = convert(value)
+            values[target] = convert(float(within(alias, m.get(alias, "number"), 0.0, 1.0)))
     for p in module.PARAMETERS:
         if p.choices:
             values[p.name] = m.get(p.name, "str", p.default, choices=p.choices)
@@ -556,10 +560,7 @@ def _read_physical(m, model, warnings):
             value = m.get(p.name, "vec3", np.array(p.default, np.float64))
         else:
             value = m.get(p.name, "number", float(p.default))
-        inside = np.clip(value, p.low, p.high)
-        if np.any(inside != value):
-            shown, kept = (" ".join(f"{x:.6g}" for x in np.atleast_1d(v)) for v in (value, inside))
-            clamped.append(f"{p.name} {shown} -> {kept} (range [{p.low:g}, {p.high:g}])")
+        inside = within(p.name, value, p.low, p.high)
         values[p.name] = inside if p.size == 3 else float(inside)
     if clamped:
         warnings.append(f"{m.source}: {m.path}: clamped to range: " + "; ".join(clamped))

@@ -9,7 +9,7 @@ albedo: ``kd``.
 import numpy as np
 
 from castline._numba import inline_kernel, kernel
-from castline.shading.microfacet import half_vector
+from castline.shading.microfacet import INV_PI, half_vector
 from castline.shading.parameters import Parameter, columns
 from castline.shading.phong import power
 
@@ -20,7 +20,6 @@ PARAMETERS = (Parameter("kd", 3, (0.5, 0.5, 0.5)), Parameter("ks", 3, (0.3, 0.3,
               Parameter("normalization", 1, "exact", choices=NORMALIZATIONS))
 _COLUMN = columns(PARAMETERS)
 KD, KS, EXPONENT, NORMALIZATION = _COLUMN["kd"], _COLUMN["ks"], _COLUMN["exponent"], _COLUMN["normalization"]
-INV_PI = 0.3183098861837907
 
 
 def lobes(values):

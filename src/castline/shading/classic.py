@@ -8,9 +8,17 @@ import numpy as np
 
 from castline._numba import inline_kernel
 from castline.shading.context import MATERIAL, surface_in_lighting_space
+from castline.shading.parameters import ROW_WIDTH
 
 # Columns of the classic model's row of the material table.
 KA, KD, KS, SPEC = 0, 3, 6, 9
+
+
+def row(material):
+    """The (ROW_WIDTH,) material-table row of a ClassicMaterial in the columns above."""
+    out = np.zeros(ROW_WIDTH)
+    out[KA:KA + 3], out[KD:KD + 3], out[KS:KS + 3], out[SPEC] = material.ka, material.kd, material.ks, material.spec
+    return out
 
 
 def lobes(material, has_ambient):

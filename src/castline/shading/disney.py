@@ -25,7 +25,7 @@ subsurface ``1 / (N.L + N.V)`` is only formed with both positive.
 import numpy as np
 
 from castline._numba import inline_kernel, kernel
-from castline.shading.microfacet import (fresnel_dielectric, ggx_d, gtr1, half_vector, schlick_weight,
+from castline.shading.microfacet import (INV_PI, fresnel_dielectric, ggx_d, gtr1, half_vector, schlick_weight,
                                          smith_g1)
 from castline.shading.parameters import Parameter, columns
 
@@ -46,7 +46,6 @@ SPECULAR_TINT, ROUGHNESS, ANISOTROPIC = _COLUMN["specular_tint"], _COLUMN["rough
 SHEEN, SHEEN_TINT, CLEARCOAT, CLEARCOAT_GLOSS = _COLUMN["sheen"], _COLUMN["sheen_tint"], _COLUMN["clearcoat"], \
     _COLUMN["clearcoat_gloss"]
 VARIANT = _COLUMN["variant"]
-INV_PI = 0.3183098861837907
 ALPHA_FLOOR = 0.001  # the reference's (and Mitsuba's) smallest alpha along either axis
 # Lobes for evaluate_lobe (diffuse includes the retro-reflection and the subsurface blend).
 LOBE_ALL, LOBE_DIFFUSE, LOBE_SHEEN, LOBE_SPECULAR, LOBE_CLEARCOAT = -1, 0, 1, 2, 3

@@ -4,12 +4,12 @@ White furnace: the albedo exactly.  Diffuse albedo (for the ambient light): ``al
 """
 
 from castline._numba import kernel
+from castline.shading.microfacet import INV_PI
 from castline.shading.parameters import Parameter, columns
 
 NAME = "lambert"
 PARAMETERS = (Parameter("albedo", 3, (0.7, 0.7, 0.7)),)
 ALBEDO = columns(PARAMETERS)["albedo"]
-INV_PI = 0.3183098861837907
 
 
 def lobes(values):

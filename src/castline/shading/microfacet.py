@@ -1,4 +1,4 @@
-"""Shared pieces of the microfacet models: Schlick weights, Fresnel, GGX, GTR1.
+"""Shared pieces of the models: 1/pi, Schlick weights, Fresnel, GGX, GTR1.
 
 Directions are in the local shading frame (N = +z, X = +x, Y = +y), unit length.
 """
@@ -7,6 +7,7 @@ import numpy as np
 
 from castline._numba import inline_kernel
 
+INV_PI = 1.0 / np.pi
 ALPHA_MIN = 1e-4  # smallest GGX alpha (Mitsuba's clamp); the Disney mapping clamps at 0.001 first
 
 

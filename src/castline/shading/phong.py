@@ -8,6 +8,7 @@ power of a base in [0, 1] underflows to 0, never to NaN, and 0^0 is 1.
 import numpy as np
 
 from castline._numba import inline_kernel, kernel
+from castline.shading.microfacet import INV_PI
 from castline.shading.parameters import Parameter, columns
 
 NAME = "phong"
@@ -15,7 +16,6 @@ PARAMETERS = (Parameter("kd", 3, (0.5, 0.5, 0.5)), Parameter("ks", 3, (0.3, 0.3,
               Parameter("exponent", 1, 32.0, 0.0, np.inf))
 _COLUMN = columns(PARAMETERS)
 KD, KS, EXPONENT = _COLUMN["kd"], _COLUMN["ks"], _COLUMN["exponent"]
-INV_PI = 0.3183098861837907
 
 
 def lobes(values):

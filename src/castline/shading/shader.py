@@ -16,11 +16,10 @@ at one dispatch point (``_kernels.shade_point``).
 import numpy as np
 
 from castline.camera import IDENTITY
-from castline.shading import _kernels, models
+from castline.shading import _kernels, classic, models
 from castline.shading.frame import face_tangents
 from castline.shading.interpolate import clip_w
 from castline.shading.lights import frames_for_objects
-from castline.shading.parameters import ROW_WIDTH
 from castline.threads import run_chunks
 
 MODES = {"flat": 0, "gouraud": 1, "phong": 2}
@@ -28,11 +27,7 @@ MODES = {"flat": 0, "gouraud": 1, "phong": 2}
 
 def material_row(material):
     """The (ROW_WIDTH,) parameter row of a material: the classic ``ka, kd, ks, spec``, or the model's own."""
-    if material.model == "classic":
-        row = np.zeros(ROW_WIDTH)
-        row[:10] = [*material.ka, *material.kd, *material.ks, material.spec]
-        return row
-    return material.row
+    return classic.row(material) if material.model == "classic" else material.row
 
 
 def is_anisotropic(material):
