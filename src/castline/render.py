@@ -66,11 +66,12 @@ class Prepared:
         return self._embree
 
 
-def visibility(scene, prepared, pipeline, *, progress=None, on_chunk=None):
+def visibility(scene, prepared, pipeline, *, progress=None, on_chunk=None, derivatives=False):
     """SurfaceSamples of ``scene`` from one pipeline ("raycast" or "scanline").
 
     The object-order pipeline traverses with ``scene.render.raster`` ("scanline" or "lee").
     ``on_chunk(samples, lo, hi)`` (ray caster only) sees each finished range of samples.
+    ``derivatives``: also the barycentrics' screen derivatives (texture footprints).
     """
     camera = scene.camera
     pattern = scene.render.pattern
@@ -80,12 +81,12 @@ def visibility(scene, prepared, pipeline, *, progress=None, on_chunk=None):
 
         return trace_primary(prepared.world, camera, pattern, shape, closed=prepared.closed,
                              threads=scene.render.threads,
-                             progress=progress, embree=prepared.embree, on_chunk=on_chunk)
+                             progress=progress, embree=prepared.embree, on_chunk=on_chunk, derivatives=derivatives)
     if pipeline == "scanline":
         from castline.raster import rasterize
 
         return rasterize(prepared.world, camera, pattern, prepared.closed, algorithm=scene.render.raster,
-                         triangles=prepared.triangles, fill_rule=scene.render.fill_rule)
+                         triangles=prepared.triangles, fill_rule=scene.render.fill_rule, derivatives=derivatives)
     raise CastlineError(f"pipeline {pipeline!r} is not available")
 
 
@@ -136,7 +137,8 @@ def render(scene, *, pipeline=None, progress=None, prepared=None):
         def on_chunk(samples, lo, hi):
             shader.shade_range(samples, colors, lo, hi)
     start = time.perf_counter()
-    samples = visibility(scene, prepared, pipeline, progress=progress, on_chunk=on_chunk)
+    samples = visibility(scene, prepared, pipeline, progress=progress, on_chunk=on_chunk,
+                         derivatives=plan.runs("uv derivatives"))
     timings["visibility+shading" if on_chunk else "visibility"] = time.perf_counter() - start
     start = time.perf_counter()
     if shader is None:

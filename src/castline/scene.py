@@ -36,7 +36,9 @@ from castline.meshes import (MAX_COORDINATE, MAX_SIZE, MIN_SIZE, PRIMITIVE_LIMIT
                              make_primitive, read_mesh_file, unit_rows)
 from castline.filters import FILTERS, ReconstructionFilter, make_filter
 from castline.sampling import SamplePattern, make_pattern
+from castline.scene_textures import read_textures
 from castline.shading.materials import PhysicalMaterial
+from castline.shading.texture_slots import COLOR_PARAMETER, NO_TEXTURES, ROUGH_MODELS, MaterialTextures
 from castline.shading.models import MODELS, NAMES as MODEL_NAMES
 
 PIPELINES = ("raycast", "scanline", "both")
@@ -76,6 +78,7 @@ class ClassicMaterial:
     shading: str
     eye: str
     model: str = "classic"
+    textures: MaterialTextures = NO_TEXTURES
 
 
 @dataclass(frozen=True)
@@ -508,9 +511,13 @@ def _read_materials(t, warnings):
     for name in t.data:
         m = t.table(name)
         model = m.get("model", "str", "classic", choices=MODEL_NAMES)
+        textures = read_textures(m, roughness=model in ROUGH_MODELS)
+        if textures.color is not None and model not in COLOR_PARAMETER:
+            m.fail("texture", f"model {model!r} has no colour parameter to texture")
         if model != "classic":
-            materials[name] = _read_physical(m, model, warnings)
+            materials[name] = _read_physical(m, model, warnings, textures)
             m.finish()
+            _warn_per_sample_textures(materials[name], m, warnings)
             continue
         material = ClassicMaterial(
             ka=_color(m, "ka", np.full(3, 0.1)),
@@ -520,15 +527,24 @@ def _read_materials(t, warnings):
             shading=m.get("shading", "str", "phong", choices=("flat", "gouraud", "phong")),
             eye=m.get("eye", "str", "per_point", choices=("per_point", "constant")),
             model=model,
+            textures=textures,
         )
         if material.spec < 0:
             m.fail("spec", f"must be >= 0, got {material.spec}")
         m.finish()
+        _warn_per_sample_textures(material, m, warnings)
         materials[name] = material
     return materials
 
 
-def _read_physical(m, model, warnings):
+def _warn_per_sample_textures(material, m, warnings):
+    """Roughness, bump and normal maps act per sample: under flat or Gouraud shading they are left out."""
+    if material.textures.per_sample and material.shading != "phong":
+        warnings.append(f"{m.source}: {m.path}: roughness, bump and normal maps need shading = \"phong\"; "
+                        f"left out under {material.shading!r} shading")
+
+
+def _read_physical(m, model, warnings, textures=NO_TEXTURES):
     """A :class:`PhysicalMaterial`: each of the model's parameters read, checked and clamped to its range.
 
     Out-of-range values are clamped and reported in one warning naming the
@@ -545,8 +561,9 @@ def _read_physical(m, model, warnings):
             clamped.append(f"{name} {shown} -> {kept} (range [{low:g}, {high:g}])")
         return inside
 
+    textured = {"roughness"} if textures.roughness is not None else set()
     for alias, (target, convert) in getattr(module, "ALIASES", {}).items():
-        if alias in m.data:
+        if alias in m.data and alias not in textured:
             if target in m.data:
                 m.fail(alias, f"give {alias!r} or {target!r}, not both")
             values[target] = convert(float(within(alias, m.get(alias, "number"), 0.0, 1.0)))
@@ -556,6 +573,8 @@ def _read_physical(m, model, warnings):
             continue
         if p.name in values:  # set through an alias
             value = values[p.name]
+        elif p.name in textured:  # a texture drives it: the default stands in where no texture is looked up
+            value = float(p.default)
         elif p.size == 3:
             value = m.get(p.name, "vec3", np.array(p.default, np.float64))
         else:
@@ -566,7 +585,7 @@ def _read_physical(m, model, warnings):
         warnings.append(f"{m.source}: {m.path}: clamped to range: " + "; ".join(clamped))
     shading = m.get("shading", "str", "phong", choices=("flat", "gouraud", "phong"))
     eye = m.get("eye", "str", "per_point", choices=("per_point", "constant"))
-    return PhysicalMaterial(model, values, shading, eye)
+    return PhysicalMaterial(model, values, shading, eye, textures)
 
 
 def _read_transform(t, key, entries):

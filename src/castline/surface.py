@@ -4,7 +4,7 @@ Everything after this record (shading, film, output) is shared, so a difference
 between the two pipelines' images is a difference in these arrays.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -31,6 +31,11 @@ class SurfaceSamples:
         [0, MAXINT] or float32 of the same value); MAXINT on a miss.
     world_position : (n, 3) float64
         Hit point rebuilt from the barycentrics and the world-space vertices.
+    bary_derivatives : (n, 4) float64 or (0, 4)
+        Screen derivatives of the barycentrics (db1/dx, db2/dx, db1/dy, db2/dy
+        per pixel) for texture footprints, where the scene's filters need
+        them: analytic per triangle in the rasterizer, ray differentials in
+        the ray caster.  (0, 4) otherwise.
     """
 
     shape: tuple
@@ -40,6 +45,7 @@ class SurfaceSamples:
     bary: np.ndarray
     screen_z: np.ndarray
     world_position: np.ndarray
+    bary_derivatives: np.ndarray = field(default_factory=lambda: np.zeros((0, 4)))
 
     @property
     def count(self):

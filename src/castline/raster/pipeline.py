@@ -5,6 +5,7 @@ import numpy as np
 
 from castline.raster import _kernels
 from castline.raster.clip import vertex_stage
+from castline.raster.derivatives import screen_bary_derivatives
 from castline.sampling import POSITION_STEPS
 from castline.surface import SurfaceSamples
 
@@ -64,7 +65,8 @@ def traverse(tris, camera, pattern, *, algorithm="lee", count=False, fill_rule="
     return tri_buf, (zbuf_i if int_depth else zbuf_f)
 
 
-def rasterize(world, camera, pattern, closed, *, algorithm="lee", triangles=None, fill_rule="top-left"):
+def rasterize(world, camera, pattern, closed, *, algorithm="lee", triangles=None, fill_rule="top-left",
+              derivatives=False):
     """Visibility by rasterization: the :class:`SurfaceSamples` of every sample.
 
     Parameters
@@ -78,6 +80,8 @@ def rasterize(world, camera, pattern, closed, *, algorithm="lee", triangles=None
     triangles : ScreenTriangles, optional
         A vertex-stage result to reuse.
     fill_rule : {"top-left", "none"}
+    derivatives : bool
+        Also fill ``bary_derivatives``, analytic per triangle.
 
     Returns
     -------
@@ -95,6 +99,9 @@ def rasterize(world, camera, pattern, closed, *, algorithm="lee", triangles=None
                              world.face_offset, *pattern.kernel_arguments(camera.pixel_center), world.faces,
                              world.positions,
                              object_id, prim_id, bary, world_position)
-    return SurfaceSamples(
+    samples = SurfaceSamples(
         shape=(k, height, width), hit=object_id >= 0, object_id=object_id, prim_id=prim_id, bary=bary,
         screen_z=zbuf.reshape(-1), world_position=world_position)
+    if derivatives:
+        samples.bary_derivatives = screen_bary_derivatives(samples, world, camera, pattern)
+    return samples

@@ -4,6 +4,7 @@ import numpy as np
 
 from castline.camera import MAXINT
 from castline.raycast import _kernels
+from castline.raycast.differentials import ray_bary_derivatives
 from castline.raycast.embree import EmbreeWorld
 from castline.threads import run_chunks
 from castline.sampling import SamplePattern
@@ -44,7 +45,7 @@ def camera_rays(camera, positions, *, dtype=np.float64, frame=None):
 
 
 def trace_primary(world, camera, samples, shape, *, closed=None, threads=0, progress=None, embree=None,
-                  on_chunk=None):
+                  on_chunk=None, derivatives=False):
     """Visibility by ray casting: the :class:`SurfaceSamples` of every sample.
 
     Parameters
@@ -65,6 +66,8 @@ def trace_primary(world, camera, samples, shape, *, closed=None, threads=0, prog
     on_chunk : callable(SurfaceSamples, lo, hi) or None
         Called on the worker thread as soon as samples ``lo:hi`` are final
         (streamed shading); it must touch only that range.
+    derivatives : bool
+        Also fill ``bary_derivatives`` from ray differentials (``samples`` must be a pattern).
     """
     if embree is None:
         closed = np.zeros(len(world.face_offset) - 1, bool) if closed is None else closed
@@ -86,7 +89,8 @@ def trace_primary(world, camera, samples, shape, *, closed=None, threads=0, prog
     z_int = np.empty(n if int_depth else 0, np.int32)
     z_float = np.empty(0 if int_depth else n, np.float32)
     result = SurfaceSamples(shape=shape, hit=np.empty(n, np.bool_), object_id=object_id, prim_id=prim_id,
-                             bary=bary, screen_z=z_int if int_depth else z_float, world_position=world_position)
+                             bary=bary, screen_z=z_int if int_depth else z_float, world_position=world_position,
+                             bary_derivatives=np.empty((n if derivatives else 0, 4)))
 
     def task(lo, hi):
         origins = np.empty((hi - lo, 3), np.float32)
@@ -104,6 +108,10 @@ def trace_primary(world, camera, samples, shape, *, closed=None, threads=0, prog
                               z_float[lo:hi] if not int_depth else z_float,
                               z_int[lo:hi] if int_depth else z_int)
         np.greater_equal(object_id[lo:hi], 0, out=result.hit[lo:hi])
+        if derivatives:
+            ray_bary_derivatives(lo, camera.width, camera.height, *pattern_arguments, world_from_screen, AIM_DEPTH,
+                                 object_id[lo:hi], prim_id[lo:hi], world_position[lo:hi], world.face_offset,
+                                 world.faces, world.positions, result.bary_derivatives[lo:hi])
         if on_chunk is not None:
             on_chunk(result, lo, hi)
 

@@ -14,6 +14,10 @@ from castline._numba import inline_kernel, kernel, parallel_kernel
 from castline.shading import classic, models
 from castline.shading.context import MATERIAL, surface_in_lighting_space, tangent_in_lighting_space
 from castline.shading.frame import tangent_frame
+from castline.shading.microfacet import ALPHA_MIN
+from castline.shading.texture_table import (AMBIENT_COLUMN, BUMP, COLOR, COLOR_COLUMN, FIRST_LEVEL, GL, IMAGE, KIND,
+                                            NORMAL_MAP, ROUGHNESS, ROUGHNESS_COLUMN, ROUGHNESS_SQUARED, sample)
+from castline.shading.textures import WIDTH, HEIGHT, texel_scale
 
 # An interpolated normal shorter than this is "cancelled": use the geometric normal.
 NORMAL_FALLBACK = 1e-12
@@ -44,9 +48,9 @@ def shading_normal(f, w0, w1, w2, faces, normals, face_normals):
 
 
 @kernel
-def physical(px, py, pz, nx, ny, nz, tx, ty, tz, obj, model, params, constant_eye, objects, space_from_world,
+def physical(px, py, pz, nx, ny, nz, tx, ty, tz, obj, model_id, p, constant_eye, objects, space_from_world,
              normal_matrix, light_dirs, light_colors, ambient):
-    """A physically based material at one world point: ``sum_l f(L, V) pi c_l max(N.L, 0) + albedo La``.
+    """A physically based material (row ``p``) at one world point: ``sum_l f(L, V) pi c_l max(N.L, 0) + albedo La``.
 
     A directional light of colour c delivers irradiance pi c, so Lambert's
     albedo kd gives the classic diffuse term exactly.  Two-sided like Mitsuba's
@@ -55,11 +59,9 @@ def physical(px, py, pz, nx, ny, nz, tx, ty, tz, obj, model, params, constant_ey
     """
     nx, ny, nz, ex, ey, ez = surface_in_lighting_space(px, py, pz, nx, ny, nz, obj, constant_eye, objects,
                                                        space_from_world, normal_matrix)
-    m = int(objects[obj, MATERIAL])
-    p = params[m]
     r = g = b = 0.0
     if ambient.shape[0] == 3:
-        ar, ag, ab = models.diffuse_albedo(model[m], p)
+        ar, ag, ab = models.diffuse_albedo(model_id, p)
         r, g, b = ar * ambient[0], ag * ambient[1], ab * ambient[2]
     if nx * ex + ny * ey + nz * ez < 0.0:
         nx, ny, nz = -nx, -ny, -nz
@@ -75,7 +77,7 @@ def physical(px, py, pz, nx, ny, nz, tx, ty, tz, obj, model, params, constant_ey
         if not (lz > 0.0 and vz > 0.0):
             continue
         lx, ly = wx * xx + wy * xy + wz * xz, wx * yx + wy * yy + wz * yz
-        fr, fg, fb = models.evaluate(model[m], p, lx, ly, lz, vx, vy, vz)
+        fr, fg, fb = models.evaluate(model_id, p, lx, ly, lz, vx, vy, vz)
         w = np.pi * lz
         r += fr * w * light_colors[k, 0]
         g += fg * w * light_colors[k, 1]
@@ -84,13 +86,13 @@ def physical(px, py, pz, nx, ny, nz, tx, ty, tz, obj, model, params, constant_ey
 
 
 @inline_kernel
-def shade_point(px, py, pz, nx, ny, nz, tx, ty, tz, obj, model, params, constant_eye, objects, space_from_world,
+def shade_point(px, py, pz, nx, ny, nz, tx, ty, tz, obj, model_id, row, constant_eye, objects, space_from_world,
                 normal_matrix, light_dirs, light_colors, ambient):
-    """The one dispatch point: the classic model, or a physically based one, by the object's material: (r, g, b)."""
-    if model[int(objects[obj, MATERIAL])] == models.CLASSIC:
-        return classic.shade(px, py, pz, nx, ny, nz, obj, params, constant_eye, objects, space_from_world,
+    """The one dispatch point: the classic model, or a physically based one, with material row ``row``: (r, g, b)."""
+    if model_id == models.CLASSIC:
+        return classic.shade(px, py, pz, nx, ny, nz, obj, row, constant_eye, objects, space_from_world,
                              normal_matrix, light_dirs, light_colors, ambient)
-    return physical(px, py, pz, nx, ny, nz, tx, ty, tz, obj, model, params, constant_eye, objects, space_from_world,
+    return physical(px, py, pz, nx, ny, nz, tx, ty, tz, obj, model_id, row, constant_eye, objects, space_from_world,
                     normal_matrix, light_dirs, light_colors, ambient)
 
 
@@ -99,23 +101,129 @@ def shade_points(points, normals, tangents, obj, model, params, constant_eye, ob
                  normal_matrix, light_dirs, light_colors, ambient, out):
     """Colour of (p, 3) world points with (p, 3) world normals and tangent guesses of objects ``obj``."""
     for s in range(points.shape[0]):
+        m = int(objects[obj[s], MATERIAL])
         out[s, 0], out[s, 1], out[s, 2] = shade_point(
             points[s, 0], points[s, 1], points[s, 2], normals[s, 0], normals[s, 1], normals[s, 2], tangents[s, 0],
-            tangents[s, 1], tangents[s, 2], obj[s], model, params, constant_eye, objects, space_from_world,
+            tangents[s, 1], tangents[s, 2], obj[s], model[m], params[m], constant_eye, objects, space_from_world,
             normal_matrix, light_dirs, light_colors, ambient)
 
 
+@inline_kernel
+def sample_uv(f, w0, w1, w2, faces, uvs, bary_derivatives, s, footprint):
+    """(u, v) blended with the attribute weights, and its screen derivatives (zero without any): 6 floats.
+
+    ``bary_derivatives[s]`` = d(b1, b2)/dx, d(b1, b2)/dy of the perspective-correct barycentrics per pixel,
+    scaled by ``footprint``; with b0 = 1 - b1 - b2, du/dx = db1/dx (u1 - u0) + db2/dx (u2 - u0).
+    """
+    a, b, c = faces[f, 0], faces[f, 1], faces[f, 2]
+    u = w0 * uvs[a, 0] + w1 * uvs[b, 0] + w2 * uvs[c, 0]
+    v = w0 * uvs[a, 1] + w1 * uvs[b, 1] + w2 * uvs[c, 1]
+    if bary_derivatives.shape[0] == 0:
+        return u, v, 0.0, 0.0, 0.0, 0.0
+    d = bary_derivatives[s]
+    u1, u2, v1, v2 = uvs[b, 0] - uvs[a, 0], uvs[c, 0] - uvs[a, 0], uvs[b, 1] - uvs[a, 1], uvs[c, 1] - uvs[a, 1]
+    return (u, v, footprint * (d[0] * u1 + d[1] * u2), footprint * (d[0] * v1 + d[1] * v2),
+            footprint * (d[2] * u1 + d[3] * u2), footprint * (d[2] * v1 + d[3] * v2))
+
+
 @kernel
-def shade_samples(object_id, prim_id, bary, world_position, object_mode, face_offset, faces, normals,
-                  face_normals, face_tangent, w_vertex, screen, face_slot, corner_colors, background, model, params,
-                  constant_eye, objects, space_from_world, normal_matrix, light_dirs, light_colors, ambient, out):
+def bumped_normal(nx, ny, nz, frames, f, hu, hv):
+    """The normal of p + h N for height slopes (hu, hv) = dh/du, dh/dv: pu x pv + hv pu x N + hu N x pv, N's side.
+
+    Unchanged where the face has no uv frame (pu x pv = 0).
+    """
+    ux, uy, uz, wx, wy, wz = frames[f, 0], frames[f, 1], frames[f, 2], frames[f, 3], frames[f, 4], frames[f, 5]
+    cx, cy, cz = uy * wz - uz * wy, uz * wx - ux * wz, ux * wy - uy * wx
+    side = cx * nx + cy * ny + cz * nz
+    if side == 0.0:
+        return nx, ny, nz
+    sign = 1.0 if side > 0.0 else -1.0
+    bx = cx + hv * (uy * nz - uz * ny) + hu * (ny * wz - nz * wy)
+    by = cy + hv * (uz * nx - ux * nz) + hu * (nz * wx - nx * wz)
+    bz = cz + hv * (ux * ny - uy * nx) + hu * (nx * wy - ny * wx)
+    length = sign * np.sqrt(bx * bx + by * by + bz * bz)
+    return bx / length, by / length, bz / length
+
+
+@kernel
+def height_slopes(tex, t, obj, u, v, px, py, pz, scale):
+    """scale dh/du, scale dh/dv by central differences half a texel (1/1024 for procedurals) each way."""
+    info, colors, levels, texels, permutations = tex[0], tex[1], tex[2], tex[3], tex[4]
+    du = dv = 1.0 / 1024.0
+    if info[t, KIND] == IMAGE:
+        base = levels[int(info[t, FIRST_LEVEL])]
+        gl = info[t, GL] == 1.0
+        du, dv = 1.0 / texel_scale(base[WIDTH], gl), 1.0 / texel_scale(base[HEIGHT], gl)
+    m2w = tex[7]
+    h_u1 = sample(info, colors, levels, texels, permutations, m2w, t, obj, u + 0.5 * du, v, px, py, pz,
+                  0.0, 0.0, 0.0, 0.0)[0]
+    h_u0 = sample(info, colors, levels, texels, permutations, m2w, t, obj, u - 0.5 * du, v, px, py, pz,
+                  0.0, 0.0, 0.0, 0.0)[0]
+    h_v1 = sample(info, colors, levels, texels, permutations, m2w, t, obj, u, v + 0.5 * dv, px, py, pz,
+                  0.0, 0.0, 0.0, 0.0)[0]
+    h_v0 = sample(info, colors, levels, texels, permutations, m2w, t, obj, u, v - 0.5 * dv, px, py, pz,
+                  0.0, 0.0, 0.0, 0.0)[0]
+    return scale * (h_u1 - h_u0) / du, scale * (h_v1 - h_v0) / dv
+
+
+@kernel
+def mapped_normal(nx, ny, nz, frames, f, r, g, b):
+    """A tangent-space normal map texel: n = 2 rgb - 1 in the frame (X = dp/du made normal to N, Y = N x X, N)."""
+    mx, my, mz = 2.0 * r - 1.0, 2.0 * g - 1.0, 2.0 * b - 1.0
+    xx, xy, xz, yx, yy, yz = tangent_frame(nx, ny, nz, frames[f, 0], frames[f, 1], frames[f, 2])
+    ax, ay, az = mx * xx + my * yx + mz * nx, mx * xy + my * yy + mz * ny, mx * xz + my * yz + mz * nz
+    length = np.sqrt(ax * ax + ay * ay + az * az)
+    if not length > NORMAL_FALLBACK:
+        return nx, ny, nz
+    return ax / length, ay / length, az / length
+
+
+@kernel
+def textured_sample(tex, m, f, obj, u, v, dudx, dvdx, dudy, dvdy, px, py, pz, nx, ny, nz, frames, row):
+    """Fill ``row`` (the material's parameters) with its textured values; returns the (bumped) normal.
+
+    The colour texture replaces the colour column(s), the roughness texture
+    the roughness (alpha = r^2 for GGX); a bump or normal map bends N.
+    """
+    info, colors, levels, texels, permutations, slots, bump_scale, m2w = tex
+    slot = slots[m]
+    if slot[COLOR] >= 0:
+        r, g, b = sample(info, colors, levels, texels, permutations, m2w, slot[COLOR], obj, u, v, px, py, pz,
+                         dudx, dvdx, dudy, dvdy)
+        for column in (slot[COLOR_COLUMN], slot[AMBIENT_COLUMN]):
+            if column >= 0:
+                row[column], row[column + 1], row[column + 2] = r, g, b
+    if slot[ROUGHNESS] >= 0:
+        rough = min(max(sample(info, colors, levels, texels, permutations, m2w, slot[ROUGHNESS], obj, u, v, px, py,
+                               pz, dudx, dvdx, dudy, dvdy)[0], 0.0), 1.0)
+        row[slot[ROUGHNESS_COLUMN]] = max(rough * rough, ALPHA_MIN) if slot[ROUGHNESS_SQUARED] else rough
+    if slot[BUMP] >= 0:
+        hu, hv = height_slopes(tex, slot[BUMP], obj, u, v, px, py, pz, bump_scale[m])
+        nx, ny, nz = bumped_normal(nx, ny, nz, frames, f, hu, hv)
+    if slot[NORMAL_MAP] >= 0:
+        r, g, b = sample(info, colors, levels, texels, permutations, m2w, slot[NORMAL_MAP], obj, u, v, px, py, pz,
+                         0.0, 0.0, 0.0, 0.0)
+        nx, ny, nz = mapped_normal(nx, ny, nz, frames, f, r, g, b)
+    return nx, ny, nz
+
+
+@kernel
+def shade_samples(object_id, prim_id, bary, world_position, bary_derivatives, object_mode, face_offset, faces,
+                  normals, face_normals, frames, uvs, w_vertex, screen, footprint, face_slot, corner_colors,
+                  background, model, params, constant_eye, objects, space_from_world, normal_matrix, light_dirs,
+                  light_colors, ambient, tex, out):
     """Colour of every sample in one pass: background, flat, Gouraud or Phong by its object's mode.
 
     Phong (mode 2) interpolates the normal and shades the sample; flat (0)
     copies and Gouraud (1) blends the precomputed ``corner_colors[face_slot[f]]``
-    (3 corners, rgb; a flat face stores its colour thrice).  ``face_tangent``
-    (F, 3) holds dp/du per face where some material is anisotropic, else (0, 3).
+    (3 corners, rgb; a flat face stores its colour thrice), times the colour
+    texture where the material has one.  ``frames`` (F, 6) holds dp/du, dp/dv
+    per face where some material is anisotropic or bump or normal mapped, else
+    (0, 6).  ``tex`` is :meth:`TextureTable.args`; a textured material's row
+    is copied to a scratch row and its textured columns filled per sample.
     """
+    slots = tex[5]
+    scratch = np.empty(params.shape[1])
     for s in range(object_id.shape[0]):
         obj = object_id[s]
         if obj < 0:
@@ -123,24 +231,39 @@ def shade_samples(object_id, prim_id, bary, world_position, object_mode, face_of
             continue
         f = face_offset[obj] + prim_id[s]
         mode = object_mode[obj]
-        if mode == 0:
-            c = corner_colors[face_slot[f]]
-            out[s, 0], out[s, 1], out[s, 2] = c[0, 0], c[0, 1], c[0, 2]
-            continue
+        m = int(objects[obj, MATERIAL])
+        textured = slots[m, COLOR] >= 0 or slots[m, ROUGHNESS] >= 0 or slots[m, BUMP] >= 0 or slots[m, NORMAL_MAP] >= 0
         w0, w1, w2 = vertex_weights(bary[s, 0], bary[s, 1], bary[s, 2], f, faces, w_vertex, screen)
-        if mode == 1:
+        u = v = dudx = dvdx = dudy = dvdy = 0.0
+        if textured:
+            u, v, dudx, dvdx, dudy, dvdy = sample_uv(f, w0, w1, w2, faces, uvs, bary_derivatives, s, footprint)
+        if mode != 2:
             c = corner_colors[face_slot[f]]
-            for k in range(3):
-                out[s, k] = w0 * c[0, k] + w1 * c[1, k] + w2 * c[2, k]
+            if mode == 0:
+                w0, w1, w2 = 1.0, 0.0, 0.0
+            tr = tg = tb = 1.0
+            if slots[m, COLOR] >= 0:
+                tr, tg, tb = sample(tex[0], tex[1], tex[2], tex[3], tex[4], tex[7], slots[m, COLOR], obj, u, v,
+                                    world_position[s, 0], world_position[s, 1], world_position[s, 2],
+                                    dudx, dvdx, dudy, dvdy)
+            out[s, 0] = tr * (w0 * c[0, 0] + w1 * c[1, 0] + w2 * c[2, 0])
+            out[s, 1] = tg * (w0 * c[0, 1] + w1 * c[1, 1] + w2 * c[2, 1])
+            out[s, 2] = tb * (w0 * c[0, 2] + w1 * c[1, 2] + w2 * c[2, 2])
             continue
         nx, ny, nz = shading_normal(f, w0, w1, w2, faces, normals, face_normals)
         tx = ty = tz = 0.0
-        if face_tangent.shape[0] > 0:
-            tx, ty, tz = face_tangent[f, 0], face_tangent[f, 1], face_tangent[f, 2]
+        if frames.shape[0] > 0:
+            tx, ty, tz = frames[f, 0], frames[f, 1], frames[f, 2]
+        row = params[m]
+        if textured:
+            scratch[:] = params[m]
+            nx, ny, nz = textured_sample(tex, m, f, obj, u, v, dudx, dvdx, dudy, dvdy, world_position[s, 0],
+                                         world_position[s, 1], world_position[s, 2], nx, ny, nz, frames, scratch)
+            row = scratch
         out[s, 0], out[s, 1], out[s, 2] = shade_point(
-            world_position[s, 0], world_position[s, 1], world_position[s, 2], nx, ny, nz, tx, ty, tz, obj, model,
-            params, constant_eye, objects, space_from_world, normal_matrix, light_dirs, light_colors, ambient)
-
+            world_position[s, 0], world_position[s, 1], world_position[s, 2], nx, ny, nz, tx, ty, tz, obj,
+            model[m], row, constant_eye, objects, space_from_world, normal_matrix, light_dirs, light_colors,
+            ambient)
 
 
 @kernel

@@ -7,7 +7,7 @@ Not a BRDF: no 1/pi, no cosine on the specular term, colours clamped to
 import numpy as np
 
 from castline._numba import inline_kernel
-from castline.shading.context import MATERIAL, surface_in_lighting_space
+from castline.shading.context import surface_in_lighting_space
 from castline.shading.parameters import ROW_WIDTH
 
 # Columns of the classic model's row of the material table.
@@ -50,9 +50,9 @@ def power(x, n):
 
 
 @inline_kernel
-def shade(px, py, pz, nx, ny, nz, obj, params, constant_eye, objects, space_from_world, normal_matrix,
+def shade(px, py, pz, nx, ny, nz, obj, mat, constant_eye, objects, space_from_world, normal_matrix,
           light_dirs, light_colors, ambient):
-    """The note's HW4 model at one world point with a world normal: (r, g, b).
+    """The note's HW4 model at one world point with a world normal and material row ``mat``: (r, g, b).
 
     ``Color = Ks sum Le (R.E)^s + Kd sum Le (N.L) + Ka La``, ``R = 2(N.L)N - L``.
     Per light: N.L and N.E both > 0 shade; both < 0 flip N and shade; else skip.
@@ -61,7 +61,6 @@ def shade(px, py, pz, nx, ny, nz, obj, params, constant_eye, objects, space_from
     """
     nx, ny, nz, ex, ey, ez = surface_in_lighting_space(px, py, pz, nx, ny, nz, obj, constant_eye, objects,
                                                        space_from_world, normal_matrix)
-    mat = params[int(objects[obj, MATERIAL])]
     ne = nx * ex + ny * ey + nz * ez
     s_r = s_g = s_b = 0.0
     d_r = d_g = d_b = 0.0

@@ -37,9 +37,10 @@ def tangent_frame(nx, ny, nz, tx, ty, tz):
 
 
 @parallel_kernel
-def _face_tangents(positions, uvs, faces, face_object, has_uvs, out):
+def _face_uv_derivatives(positions, uvs, faces, face_object, has_uvs, out):
     for f in prange(faces.shape[0]):
-        out[f, 0] = out[f, 1] = out[f, 2] = 0.0
+        for k in range(6):
+            out[f, k] = 0.0
         if not has_uvs[face_object[f]]:
             continue
         a, b, c = faces[f, 0], faces[f, 1], faces[f, 2]
@@ -48,14 +49,20 @@ def _face_tangents(positions, uvs, faces, face_object, has_uvs, out):
         det = du1 * dv2 - dv1 * du2
         if det == 0.0:
             continue
-        for k in range(3):  # dp/du = (dv2 e1 - dv1 e2) / det
+        for k in range(3):  # e1 = du1 pu + dv1 pv, e2 = du2 pu + dv2 pv, solved for pu and pv
             e1 = positions[b, k] - positions[a, k]
             e2 = positions[c, k] - positions[a, k]
             out[f, k] = (dv2 * e1 - dv1 * e2) / det
+            out[f, 3 + k] = (du1 * e2 - du2 * e1) / det
+
+
+def face_uv_derivatives(world):
+    """(F, 6) float64 world dp/du and dp/dv of every face (zeros where the object has no uvs or they are degenerate)."""
+    out = np.empty((len(world.faces), 6))
+    _face_uv_derivatives(world.positions, world.uvs, world.faces, world.face_object, world.has_uvs, out)
+    return out
 
 
 def face_tangents(world):
     """(F, 3) float64 dp/du of every face (zeros where the object has no uvs or they are degenerate)."""
-    out = np.empty((len(world.faces), 3))
-    _face_tangents(world.positions, world.uvs, world.faces, world.face_object, world.has_uvs, out)
-    return out
+    return np.ascontiguousarray(face_uv_derivatives(world)[:, :3])

@@ -6,6 +6,7 @@ import numpy as np
 
 from castline.shading import models
 from castline.shading.parameters import pack
+from castline.shading.texture_slots import NO_TEXTURES, MaterialTextures
 
 
 @dataclass(frozen=True)
@@ -19,12 +20,14 @@ class PhysicalMaterial:
         Parameter name -> float, (3,) float64 array or choice string, clamped to range.
     shading : {"phong", "gouraud", "flat"}
     eye : {"per_point", "constant"}
+    textures : MaterialTextures
     """
 
     model: str
     values: dict = field(compare=False)
     shading: str = "phong"
     eye: str = "per_point"
+    textures: MaterialTextures = NO_TEXTURES
 
     @property
     def module(self):

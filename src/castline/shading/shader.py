@@ -13,11 +13,15 @@ only objects of a mode run that mode's kernel.  The model itself is chosen
 at one dispatch point (``_kernels.shade_point``).
 """
 
+from dataclasses import replace
+
 import numpy as np
 
 from castline.camera import IDENTITY
 from castline.shading import _kernels, classic, models
-from castline.shading.frame import face_tangents
+from castline.shading.frame import face_uv_derivatives
+from castline.shading.texture_slots import COLOR_PARAMETER
+from castline.shading.texture_table import TextureTable
 from castline.shading.interpolate import clip_w
 from castline.shading.lights import frames_for_objects
 from castline.threads import run_chunks
@@ -28,6 +32,21 @@ MODES = {"flat": 0, "gouraud": 1, "phong": 2}
 def material_row(material):
     """The (ROW_WIDTH,) parameter row of a material: the classic ``ka, kd, ks, spec``, or the model's own."""
     return classic.row(material) if material.model == "classic" else material.row
+
+
+def unit_color_row(material):
+    """The row a colour-textured material's corners are shaded with under Gouraud or flat shading: colour = 1.
+
+    The classic model sets Ka = Kd = Ks = 1 (the note's K = 1); the others set
+    the parameter the texture replaces.  Each sample's colour is then
+    multiplied by the texture's.
+    """
+    if material.model == "classic":
+        row = classic.row(material)
+        row[classic.KA:classic.KS + 3] = 1.0
+        return row
+    values = dict(material.values, **{COLOR_PARAMETER[material.model]: np.ones(3)})
+    return replace(material, values=values).row
 
 
 def is_anisotropic(material):
@@ -62,10 +81,16 @@ class ShadingTables:
         self.ambient = frames[0].ambient
         self.object_mode = np.array([MODES[scene.materials[o.material].shading] for o in scene.objects],
                                     dtype=np.int32)
+        self.textures = TextureTable(scene)
+        colored = self.textures.slots[:, 0] >= 0
+        self.corner_params = np.stack([unit_color_row(m) if t else material_row(m)
+                                       for m, t in zip(materials, colored)])
+        self.needs_frames = self.anisotropic or bool((self.textures.slots[:, 2:4] >= 0).any())
 
-    def args(self):
-        return (self.model, self.params, self.constant_eye, self.objects, self.space_from_world, self.normal_matrix,
-                self.light_dirs, self.light_colors, self.ambient)
+    def args(self, params=None):
+        """The kernels' material and light arguments; ``params`` replaces the material rows (corner shading)."""
+        return (self.model, self.params if params is None else params, self.constant_eye, self.objects,
+                self.space_from_world, self.normal_matrix, self.light_dirs, self.light_colors, self.ambient)
 
 
 class Shader:
@@ -80,8 +105,11 @@ class Shader:
     def __init__(self, scene, world):
         self.world = world
         self.tables = ShadingTables(scene)
-        # dp/du per face, only where some material is anisotropic (isotropic models ignore the tangent)
-        self.face_tangent = face_tangents(world) if self.tables.anisotropic else np.zeros((0, 3))
+        # dp/du, dp/dv per face, only for anisotropic materials (their tangent) and bump and normal maps
+        self.frames = face_uv_derivatives(world) if self.tables.needs_frames else np.zeros((0, 6))
+        self.face_tangent = np.ascontiguousarray(self.frames[:, :3])
+        # texture footprints: a pixel's derivatives shrunk to one sample's share (as pbrt scales ray differentials)
+        self.footprint = 1.0 / np.sqrt(scene.render.pattern.count)
         self.screen = scene.render.interpolation == "screen"
         self.w_vertex = clip_w(world, scene.camera) if self.screen else np.ones(1)
         self.background = np.asarray(scene.render.background, float)
@@ -106,10 +134,13 @@ class Shader:
 
     def _run(self, samples, out, lo, hi):
         world, tables = self.world, self.tables
+        derivatives = samples.bary_derivatives
         _kernels.shade_samples(samples.object_id[lo:hi], samples.prim_id[lo:hi], samples.bary[lo:hi],
-               samples.world_position[lo:hi], tables.object_mode, world.face_offset, world.faces, world.normals,
-               world.face_normals, self.face_tangent, self.w_vertex, self.screen, self.face_slot,
-               self.corner_colors, self.background, *tables.args(), out[lo:hi])
+                               samples.world_position[lo:hi], derivatives[lo:hi] if len(derivatives) else derivatives,
+                               tables.object_mode, world.face_offset, world.faces, world.normals, world.face_normals,
+                               self.frames, world.uvs, self.w_vertex, self.screen, self.footprint, self.face_slot,
+                               self.corner_colors, self.background, *tables.args(), tables.textures.args(),
+                               out[lo:hi])
 
     def _shade_visible_faces(self, samples):
         world, tables = self.world, self.tables
@@ -143,9 +174,10 @@ def _visible_faces(samples, tables, world, mode):
 
 
 def _shade(tables, points, normals, tangents, obj):
+    """Corner or face colours; colour-textured materials with their colour set to 1 (see :func:`unit_color_row`)."""
     colors = np.empty((len(points), 3))
     _kernels.shade_points(np.ascontiguousarray(points), np.ascontiguousarray(normals), np.ascontiguousarray(tangents),
-                          np.ascontiguousarray(obj, np.int32), *tables.args(), colors)
+                          np.ascontiguousarray(obj, np.int32), *tables.args(tables.corner_params), colors)
     return colors
 
 

@@ -1,0 +1,113 @@
+"""The texture keys of a material table: ``texture``, a textured ``roughness``, ``bump`` and ``normal_map``.
+
+Image files are named relative to the scene file; a file that is missing or
+that OpenImageIO cannot open is an error naming the file and the field.
+"""
+
+import numpy as np
+
+from castline.shading.procedural import PROCEDURALS
+from castline.shading.texture_slots import (FILTERS, MAX_ANISOTROPY, SPACES, BumpMap, ImageTexture,
+                                            MaterialTextures, ProceduralTexture)
+from castline.shading.textures import ADDRESSES, WRAPS
+
+MAX_OCTAVES = 16
+MAX_FREQUENCY = 1e6
+
+
+def read_textures(m, *, roughness):
+    """The :class:`MaterialTextures` of material table ``m`` (a scene ``_Table``).
+
+    ``roughness`` tells whether the model has a roughness a texture may drive;
+    a table given for ``roughness`` is then read as a texture (the caller
+    skips the number).
+    """
+    color = _texture(m, "texture", srgb=True) if "texture" in m.data else None
+    rough = None
+    if isinstance(m.data.get("roughness"), (dict, str)):
+        if not roughness:
+            m.fail("roughness", "this model has no roughness to texture")
+        rough = _texture(m, "roughness", srgb=False)
+    bump = None
+    if "bump" in m.data:
+        t = m.table("bump")
+        scale = t.get("scale", "number", 1.0)
+        if not 0.0 < abs(scale) <= MAX_FREQUENCY:
+            t.fail("scale", f"must be non-zero and within +-{MAX_FREQUENCY:g}, got {scale}")
+        bump = BumpMap(_texture_from_table(t, srgb=False, extra=("scale",)), scale)
+    normal_map = None
+    if "normal_map" in m.data:
+        normal_map = _texture(m, "normal_map", srgb=False)
+        if not isinstance(normal_map, ImageTexture):
+            m.fail("normal_map", "a normal map must be an image file (file = ...)")
+    return MaterialTextures(color, rough, bump, normal_map)
+
+
+def _texture(m, key, *, srgb):
+    """A texture given as a file name (the short form) or a table."""
+    value = m.data[key]
+    m.used.add(key)
+    if isinstance(value, str):
+        return _image(m, key, value, srgb=srgb)
+    return _texture_from_table(m.table(key), srgb=srgb)
+
+
+def _texture_from_table(t, *, srgb, extra=()):
+    for key in extra:
+        t.used.add(key)
+    if "procedural" in t.data:
+        texture = _procedural(t)
+    elif "file" in t.data:
+        texture = _image(t, "file", t.get("file", "str"), srgb=t.get("srgb", "bool", srgb),
+                         wrap=t.get("wrap", "str", "repeat", choices=WRAPS),
+                         filter=t.get("filter", "str", "bilinear", choices=FILTERS),
+                         address=t.get("address", "str", "gz", choices=ADDRESSES),
+                         max_anisotropy=t.get("max_anisotropy", "int", 16))
+        if not 1 <= texture.max_anisotropy <= MAX_ANISOTROPY:
+            t.fail("max_anisotropy", f"must be in 1..{MAX_ANISOTROPY}, got {texture.max_anisotropy}")
+    else:
+        t.fail("file", "give file = \"image\" or procedural = \"" + "|".join(PROCEDURALS) + "\"")
+    t.finish()
+    return texture
+
+
+def _image(t, key, name, *, srgb, **options):
+    path = t.source.parent / name
+    if not path.is_file():
+        t.fail(key, f"texture file not found: {path}")
+    import OpenImageIO as oiio
+
+    image = oiio.ImageInput.open(str(path))
+    if image is None:
+        t.fail(key, f"cannot read texture {path}: {oiio.geterror() or 'unknown format'}")
+    image.close()
+    return ImageTexture(path, srgb=srgb, **options)
+
+
+def _procedural(t):
+    kind = t.get("procedural", "str", choices=PROCEDURALS)
+    scale = t.vector("scale", t.data["scale"], 2) if "scale" in t.data else np.array([8.0, 8.0])
+    t.used.add("scale")
+    if not ((np.abs(scale) > 0) & (np.abs(scale) <= MAX_FREQUENCY)).all():
+        t.fail("scale", f"must be non-zero and within +-{MAX_FREQUENCY:g}, got {scale.tolist()}")
+    colors = ((0.9, 0.9, 0.9), (0.1, 0.1, 0.1))
+    if "colors" in t.data:
+        t.used.add("colors")
+        given = t.data["colors"]
+        if not isinstance(given, list) or len(given) != 2:
+            t.fail("colors", f"expected two RGB triples, got {given!r}")
+        triples = [t.vector(f"colors[{k}]", c, 3) for k, c in enumerate(given)]
+        if not all(((c >= 0) & (c <= 1e12)).all() for c in triples):
+            t.fail("colors", f"components must be in [0, 1e12], got {[c.tolist() for c in triples]}")
+        colors = tuple(tuple(float(x) for x in c) for c in triples)
+    frequency = t.get("frequency", "number", 4.0)
+    if not 0.0 < frequency <= MAX_FREQUENCY:
+        t.fail("frequency", f"must be in (0, {MAX_FREQUENCY:g}], got {frequency}")
+    octaves = t.get("octaves", "int", 1 if kind in ("checker", "perlin") else 5)
+    if not 1 <= octaves <= MAX_OCTAVES:
+        t.fail("octaves", f"must be in 1..{MAX_OCTAVES}, got {octaves}")
+    seed = t.get("seed", "int", 1)
+    if not 0 <= seed < 2**63:
+        t.fail("seed", f"must be in 0..2^63-1, got {seed}")
+    space = t.get("space", "str", "uv", choices=SPACES)
+    return ProceduralTexture(kind, tuple(float(s) for s in scale), colors, frequency, octaves, seed, space)
