@@ -13,8 +13,16 @@ so clipping does not enter.
 import numpy as np
 from numba import prange
 
-from castline._numba import parallel_kernel
+from castline._numba import inline_kernel, parallel_kernel
 from castline.sampling import sample_offset
+
+
+@inline_kernel
+def _homogeneous(m, p):
+    """(X, Y, W) of world point p under ``screen_from_world`` (before the division)."""
+    return (m[0, 0] * p[0] + m[0, 1] * p[1] + m[0, 2] * p[2] + m[0, 3],
+            m[1, 0] * p[0] + m[1, 1] * p[1] + m[1, 2] * p[2] + m[1, 3],
+            m[3, 0] * p[0] + m[3, 1] * p[1] + m[3, 2] * p[2] + m[3, 3])
 
 
 @parallel_kernel
@@ -30,28 +38,29 @@ def _bary_derivatives(object_id, face_offset, prim_id, faces, positions, m, widt
         ox, oy = sample_offset(offsets, jitter_first, jitter_count, seed, s, i, j, width)
         x, y = i + ox, j + oy
         f = face_offset[obj] + prim_id[n]
-        c = np.empty((3, 3))
-        for k in range(3):
-            p = positions[faces[f, k]]
-            for row, axis in ((0, 0), (1, 1), (2, 3)):
-                c[k, row] = m[axis, 0] * p[0] + m[axis, 1] * p[1] + m[axis, 2] * p[2] + m[axis, 3]
+        # homogeneous screen corners (X, Y, W)
+        h = faces[f]
+        q0, q1, q2 = positions[h[0]], positions[h[1]], positions[h[2]]
+        x0, y0, w0 = _homogeneous(m, q0)
+        x1, y1, w1 = _homogeneous(m, q1)
+        x2, y2, w2 = _homogeneous(m, q2)
         # g_i = c_j x c_k: r_i = g_i . (x, y, 1), dr_i/dx = g_i[0], dr_i/dy = g_i[1]
-        g = np.empty((3, 3))
-        for k in range(3):
-            a, b = c[(k + 1) % 3], c[(k + 2) % 3]
-            g[k, 0] = a[1] * b[2] - a[2] * b[1]
-            g[k, 1] = a[2] * b[0] - a[0] * b[2]
-            g[k, 2] = a[0] * b[1] - a[1] * b[0]
-        r1 = g[1, 0] * x + g[1, 1] * y + g[1, 2]
-        r2 = g[2, 0] * x + g[2, 1] * y + g[2, 2]
-        total = r1 + r2 + g[0, 0] * x + g[0, 1] * y + g[0, 2]
+        g0x, g0y, g0w = y1 * w2 - w1 * y2, w1 * x2 - x1 * w2, x1 * y2 - y1 * x2
+        g1x, g1y, g1w = y2 * w0 - w2 * y0, w2 * x0 - x2 * w0, x2 * y0 - y2 * x0
+        g2x, g2y, g2w = y0 * w1 - w0 * y1, w0 * x1 - x0 * w1, x0 * y1 - y0 * x1
+        r1 = g1x * x + g1y * y + g1w
+        r2 = g2x * x + g2y * y + g2w
+        total = r1 + r2 + g0x * x + g0y * y + g0w
         if total == 0.0:
             out[n, 0] = out[n, 1] = out[n, 2] = out[n, 3] = 0.0
             continue
-        for axis in range(2):  # d(r_i / R) = (dr_i R - r_i dR) / R^2
-            d_total = g[0, axis] + g[1, axis] + g[2, axis]
-            out[n, 2 * axis] = (g[1, axis] * total - r1 * d_total) / (total * total)
-            out[n, 2 * axis + 1] = (g[2, axis] * total - r2 * d_total) / (total * total)
+        # d(r_i / R) = (dr_i R - r_i dR) / R^2
+        inv = 1.0 / (total * total)
+        dx_total, dy_total = g0x + g1x + g2x, g0y + g1y + g2y
+        out[n, 0] = (g1x * total - r1 * dx_total) * inv
+        out[n, 1] = (g2x * total - r2 * dx_total) * inv
+        out[n, 2] = (g1y * total - r1 * dy_total) * inv
+        out[n, 3] = (g2y * total - r2 * dy_total) * inv
 
 
 def screen_bary_derivatives(samples, world, camera, pattern):

@@ -9,8 +9,6 @@ with e1, e2 the triangle's edges from corner 0.  Mathematically the same
 numbers as the rasterizer's screen-space derivatives.
 """
 
-import numpy as np
-
 from castline._numba import inline_kernel, kernel
 from castline.sampling import sample_offset
 
@@ -41,21 +39,29 @@ def ray_bary_derivatives(lo, width, height, offsets, jitter_first, jitter_count,
         ox, oy = sample_offset(offsets, jitter_first, jitter_count, seed, s, i, j, width)
         o = _unproject(world_from_screen, i + ox, j + oy, 0.0)
         a = _unproject(world_from_screen, i + ox, j + oy, z_far)
-        d = np.array([a[0] - o[0], a[1] - o[1], a[2] - o[2]])
+        dx, dy, dz = a[0] - o[0], a[1] - o[1], a[2] - o[2]
         f = face_offset[obj] + prim_id[r]
         p0, p1, p2 = positions[faces[f, 0]], positions[faces[f, 1]], positions[faces[f, 2]]
-        e1, e2 = p1 - p0, p2 - p0
-        nrm = np.cross(e1, e2)
-        nn = nrm @ nrm
-        dn = d @ nrm
+        e1x, e1y, e1z = p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]
+        e2x, e2y, e2z = p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2]
+        nx, ny, nz = e1y * e2z - e1z * e2y, e1z * e2x - e1x * e2z, e1x * e2y - e1y * e2x
+        nn = nx * nx + ny * ny + nz * nz
+        dn = dx * nx + dy * ny + dz * nz
         if nn == 0.0 or dn == 0.0:
             out[r, 0] = out[r, 1] = out[r, 2] = out[r, 3] = 0.0
             continue
-        t = ((world_position[r] - np.array([o[0], o[1], o[2]])) @ d) / (d @ d)
+        p = world_position[r]
+        t = ((p[0] - o[0]) * dx + (p[1] - o[1]) * dy + (p[2] - o[2]) * dz) / (dx * dx + dy * dy + dz * dz)
         for axis in range(2):
             k = 3 + 3 * axis
-            d_origin = np.array([o[k], o[k + 1], o[k + 2]])
-            d_move = d_origin + t * (np.array([a[k], a[k + 1], a[k + 2]]) - d_origin)
-            dp = d_move - ((d_move @ nrm) / dn) * d
-            out[r, 2 * axis] = (np.cross(dp, e2) @ nrm) / nn
-            out[r, 2 * axis + 1] = (np.cross(e1, dp) @ nrm) / nn
+            # dO + t dD, then along D back onto the plane
+            mx = o[k] + t * (a[k] - o[k])
+            my = o[k + 1] + t * (a[k + 1] - o[k + 1])
+            mz = o[k + 2] + t * (a[k + 2] - o[k + 2])
+            back = (mx * nx + my * ny + mz * nz) / dn
+            qx, qy, qz = mx - back * dx, my - back * dy, mz - back * dz
+            # db1 = (dP x e2) . n / |n|^2, db2 = (e1 x dP) . n / |n|^2
+            out[r, 2 * axis] = ((qy * e2z - qz * e2y) * nx + (qz * e2x - qx * e2z) * ny
+                                + (qx * e2y - qy * e2x) * nz) / nn
+            out[r, 2 * axis + 1] = ((e1y * qz - e1z * qy) * nx + (e1z * qx - e1x * qz) * ny
+                                    + (e1x * qy - e1y * qx) * nz) / nn

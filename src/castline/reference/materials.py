@@ -10,9 +10,30 @@ Every BSDF is wrapped in ``twosided``, as castline shades both sides.
   ``variant = "mitsuba"`` is value for value the same BRDF;
 * phong, blinn_phong: Mitsuba has no normalised Phong; rendered as ``diffuse``
   of kd, and the notes say so.
+
+Textures (the slot the colour texture replaces is ``COLOR_PARAMETER``):
+
+* an image -> ``bitmap`` (``raw`` = not srgb; ``nearest`` or ``bilinear``;
+  the same wrap mode).  Mitsuba addresses texels as castline's ``gl``
+  (s = u' w - 1/2), so ``address = "gz"`` (s = u (w - 1)) becomes the affine
+  ``to_uv`` u' = u (w - 1)/w + 1/(2w), v' = v (h - 1)/h + 1/(2h): the same s
+  and t, and both renderers wrap the texel indices, so every wrap mode is
+  exact (tests/test_texture_reference.py renders all of them).  Trilinear,
+  anisotropic and summed-area filters are rendered bilinear (Mitsuba's bitmap
+  has no mip maps);
+* the uv checker -> ``checkerboard``, which shows ``color0`` where
+  frac(u') > 1/2 and frac(v') > 1/2 agree: with ``to_uv`` = scale(s_u/2, s_v/2)
+  that is floor(u s_u) + floor(v s_v) even, castline's ``colors[0]``;
+* a textured Disney roughness -> principled's ``roughness`` as a raw bitmap
+  (Mitsuba reads its luminance, castline the first channel);
+* other procedurals, an object-space checker, GGX's textured alpha, bump and
+  normal maps have no counterpart here: the reference keeps the plain value
+  and :func:`material_notes` says so.
 """
 
 import numpy as np
+
+from castline.shading.texture_slots import COLOR_PARAMETER, ImageTexture
 
 DISNEY_TO_PRINCIPLED = {"metallic": "metallic", "specular": "specular", "specular_tint": "spec_tint",
                         "roughness": "roughness", "anisotropic": "anisotropic", "sheen": "sheen",
@@ -24,28 +45,97 @@ def _rgb(value):
     return {"type": "rgb", "value": [float(v) for v in value]}
 
 
-def bsdf_dict(material):
-    """The Mitsuba BSDF dict of a castline material."""
+def bsdf_dict(material, mi=None):
+    """The Mitsuba BSDF dict of a castline material.
+
+    Parameters
+    ----------
+    material : ClassicMaterial or PhysicalMaterial
+    mi : mitsuba module, optional
+        Makes each texture's ``to_uv`` a ``mi.ScalarTransform4f`` (for
+        ``mi.load_dict``); without it ``to_uv`` is the 4 x 4 matrix as nested
+        lists, plain JSON (the reference cache keys on it).
+    """
     model = material.model
     if model == "classic":
-        inner = {"type": "diffuse", "reflectance": _rgb(material.kd)}
+        inner = {"type": "diffuse", "reflectance": _color(material, material.kd, mi)}
     else:
         v = material.values
         if model == "lambert":
-            inner = {"type": "diffuse", "reflectance": _rgb(v["albedo"])}
+            inner = {"type": "diffuse", "reflectance": _color(material, v["albedo"], mi)}
         elif model in ("phong", "blinn_phong"):
-            inner = {"type": "diffuse", "reflectance": _rgb(v["kd"])}
+            inner = {"type": "diffuse", "reflectance": _color(material, v["kd"], mi)}
         elif model == "ggx":
             inner = {"type": "roughconductor", "distribution": "ggx", "alpha": float(v["alpha"]),
                      "eta": _rgb(v["eta"]), "k": _rgb(v["k"])}
         elif model == "mirror":
-            inner = {"type": "conductor", "material": "none", "specular_reflectance": _rgb(v["specular_reflectance"])}
+            inner = {"type": "conductor", "material": "none",
+                     "specular_reflectance": _color(material, v["specular_reflectance"], mi)}
         elif model == "disney":
-            inner = {"type": "principled", "base_color": _rgb(v["base_color"])}
+            inner = {"type": "principled", "base_color": _color(material, v["base_color"], mi)}
             inner.update({theirs: float(v[ours]) for ours, theirs in DISNEY_TO_PRINCIPLED.items()})
+            rough = material.textures.roughness
+            if isinstance(rough, ImageTexture) and material.shading == "phong":
+                inner["roughness"] = texture_dict(rough, mi)
         else:
             raise ValueError(f"no Mitsuba translation for model {model!r}")
     return {"type": "twosided", "bsdf": inner}
+
+
+def _color(material, value, mi):
+    """The colour slot: the colour texture's dict where Mitsuba has one, else the material's RGB."""
+    texture = material.textures.color
+    translated = texture_dict(texture, mi) if texture is not None else None
+    return translated if translated is not None else _rgb(value)
+
+
+def texture_dict(texture, mi=None):
+    """The Mitsuba texture dict of an ImageTexture or ProceduralTexture, or None where there is none.
+
+    ``mi`` as for :func:`bsdf_dict`.
+    """
+    if isinstance(texture, ImageTexture):
+        return {"type": "bitmap", "filename": str(texture.file), "raw": not texture.srgb,
+                "filter_type": "nearest" if texture.filter == "nearest" else "bilinear",
+                "wrap_mode": texture.wrap, "to_uv": _transform(mi, *bitmap_to_uv(texture))}
+    if texture.procedural == "checker" and texture.space == "uv":
+        su, sv = texture.scale
+        return {"type": "checkerboard", "color0": _rgb(texture.colors[0]), "color1": _rgb(texture.colors[1]),
+                "to_uv": _transform(mi, (0.5 * su, 0.5 * sv), (0.0, 0.0))}
+    return None
+
+
+def image_size(path):
+    """(width, height) of an image file, from its header (OpenImageIO)."""
+    import OpenImageIO as oiio
+
+    image = oiio.ImageInput.open(str(path))
+    if image is None:
+        raise ValueError(f"{path}: cannot read: {oiio.geterror()}")
+    spec = image.spec()
+    image.close()
+    return spec.width, spec.height
+
+
+def bitmap_to_uv(texture):
+    """(scale, offset) of the affine u' = scale u + offset giving Mitsuba's bitmap castline's texel coordinates.
+
+    Mitsuba (as castline's ``gl``): s = u' w - 1/2.  castline's ``gz``: s = u (w - 1), hence
+    u' = u (w - 1)/w + 1/(2w); likewise v with h.  ``gl``: the identity.
+    """
+    if texture.address == "gl":
+        return (1.0, 1.0), (0.0, 0.0)
+    w, h = image_size(texture.file)
+    return ((w - 1) / w, (h - 1) / h), (0.5 / w, 0.5 / h)
+
+
+def _transform(mi, scale, offset):
+    """The 2-D affine map ``scale`` then ``offset`` as Mitsuba's to_uv (a 4 x 4 nested list without ``mi``)."""
+    (su, sv), (ou, ov) = scale, offset
+    if mi is None:
+        return [[float(su), 0.0, 0.0, float(ou)], [0.0, float(sv), 0.0, float(ov)], [0.0, 0.0, 1.0, 0.0],
+                [0.0, 0.0, 0.0, 1.0]]
+    return mi.ScalarTransform4f().translate([float(ou), float(ov), 0.0]).scale([float(su), float(sv), 1.0])
 
 
 def material_notes(name, material, scene, integrator):
@@ -74,7 +164,7 @@ def material_notes(name, material, scene, integrator):
                      "for principled, pi f(V, N) otherwise), castline's is the diffuse albedo of the README")
     if scene.ambient is not None and integrator != "local":
         notes.append(f"{where}: the ambient term is not in the reference")
-    return notes
+    return notes + _texture_notes(where, material)
 
 
 def _classic_notes(name, material, scene, integrator):
@@ -88,7 +178,61 @@ def _classic_notes(name, material, scene, integrator):
         notes.append(f"{where}.ks: the classic specular term is not in the reference (diffuse Kd only)")
     if scene.ambient is not None and (material.ka > 0).any() and integrator != "local":
         notes.append(f"{where}.ka: the ambient term Ka La is not in the reference")
-    if scene.ambient is not None and integrator == "local" and not np.array_equal(material.ka, material.kd):
+    if (scene.ambient is not None and integrator == "local" and material.textures.color is None
+            and not np.array_equal(material.ka, material.kd)):  # a colour texture replaces Ka and Kd alike
         notes.append(f"{where}.ka: the reference's ambient term is Kd La (albedo x ambient), "
                      f"castline's Ka La with Ka = {material.ka.tolist()} != Kd = {material.kd.tolist()}")
+    return notes + _texture_notes(where, material)
+
+
+def _texture_notes(where, material):
+    """What the reference's textures leave out or approximate (see the module docstring)."""
+    notes, t = [], material.textures
+    if t.color is not None:
+        notes.extend(_filter_notes(f"{where}.texture", t.color))
+        if texture_dict(t.color) is None:
+            parameter = COLOR_PARAMETER[material.model]
+            value = material.kd if material.model == "classic" else material.values[parameter]
+            notes.append(f"{where}.texture: procedural {t.color.procedural} ({t.color.space} space) has no Mitsuba "
+                         f"counterpart: the reference is the plain {parameter} {np.asarray(value).tolist()}")
+    if material.shading != "phong":  # castline leaves the per-sample slots out, and so does the reference
+        return notes
+    if t.roughness is not None:
+        notes.extend(_roughness_notes(where, material))
+    if t.bump is not None:
+        notes.append(f"{where}.bump: not in the reference (castline's central differences over one texel differ "
+                     "from the exact bilinear slope of Mitsuba's bumpmap): the surface is rendered unbumped")
+    if t.normal_map is not None:
+        notes.append(f"{where}.normal_map: not in the reference (not yet checked against Mitsuba's normalmap): "
+                     "the surface keeps its own normals")
     return notes
+
+
+def _roughness_notes(where, material):
+    rough, key = material.textures.roughness, f"{where}.roughness"
+    if material.model == "ggx":
+        return [f"{key}: GGX's textured alpha = r^2 has no counterpart (a bitmap gives r): the reference keeps "
+                f"alpha {float(material.values['alpha']):g}"]
+    if not isinstance(rough, ImageTexture):
+        return [f"{key}: procedural {rough.procedural} has no Mitsuba counterpart: the reference keeps roughness "
+                f"{float(material.values['roughness']):g}"]
+    notes = _filter_notes(key, rough)
+    if not _grey(rough.file):
+        notes.append(f"{key}: Mitsuba reads the luminance of {rough.file.name}, castline its first channel "
+                     "(they differ where the channels do)")
+    return notes
+
+
+def _filter_notes(key, texture):
+    if isinstance(texture, ImageTexture) and texture.filter not in ("nearest", "bilinear"):
+        return [f"{key}: filter {texture.filter!r} is rendered bilinear (Mitsuba's bitmap has no mip maps "
+                "or summed-area tables)"]
+    return []
+
+
+def _grey(path):
+    """Whether every texel of the file has equal channels (one channel: always)."""
+    from castline.shading.textures import load_texture
+
+    texels = load_texture(path, srgb=False)
+    return bool((texels == texels[..., :1]).all())
