@@ -5,6 +5,8 @@ is an affine function of the hit point) and from the texture files the tests
 write (EXR: exact floats).
 """
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -13,9 +15,11 @@ from castline.film import write_image
 from castline.plan import build_plan
 from castline.render import Prepared, render, visibility
 from castline.scene import load_scene
+from castline.shading.shader import Shader
 from castline.shading.textures import lookup, mip_pyramid, pyramid_bytes
 from conftest import camera_toml
 
+DATA = Path(__file__).parent / "data"
 FLOOR_SIZE = 8.0  # the plane primitive: x = (u - 1/2) S, z = (1/2 - v) S on y = 0
 # A camera looking down at the floor at a grazing angle, rotated about all axes (no axis-aligned shortcuts).
 GRAZING = camera_toml(position="[1.3, 0.55, -3.4]", look_at="[-0.6, -0.05, 2.5]", fov=50.0, width=96, height=64,
@@ -414,3 +418,35 @@ def test_14_per_sample_textures_under_gouraud_shading_are_left_out_with_a_warnin
     scene = load_scene(path)
     assert any("bump and normal maps need shading" in w for w in scene.warnings)
     assert not build_plan(scene).runs("bump maps")
+
+
+def test_15_a_samples_footprint_is_a_pixel_over_the_square_root_of_spp(tmp_path):
+    """A 1-texel checker (mip levels >= 1 are exactly 1/2) seen at about 12.5 texels per pixel from above.
+
+    At 1 spp the footprint (12.5 texels: lod 3.6) reads only levels of 1/2; at
+    256 spp each sample's is 12.5 / 16 texel (lod 0): level 0 alone, whose
+    bilinear blend of 0s and 1s at uniformly spread positions has standard
+    deviation 1/6 (the mean square of (2a - 1)(2b - 1) / 2 is 1/36).
+    """
+    checker = ((np.arange(256)[:, None] + np.arange(256)[None, :]) % 2)[..., None] * np.ones(3)
+    tex = f'{{ file = "{_texture_file(tmp_path, checker)}", filter = "trilinear" }}'
+    for spp, check in ((1, lambda c: np.abs(c - 0.5).max() < 1e-6), (256, lambda c: c.std() > 0.12)):
+        scene = _floor_scene(tmp_path, tex, camera=TOP, size=2.0, render_extra=f"spp = {spp}")
+        for pipeline in ("raycast", "scanline"):
+            result = render(scene, pipeline=pipeline)
+            colors = np.empty((result.samples.count, 3))
+            Shader(scene, Prepared(scene).world).shade(result.samples, colors)
+            assert check(colors[result.samples.hit]), (spp, pipeline)
+
+
+def test_16_a_flat_height_map_leaves_a_smooth_mesh_smooth(tmp_path):
+    """Slope 0 everywhere: the bumped normal is the interpolated one (not the face's), so the image is unchanged."""
+    flat = f'{{ file = "{_texture_file(tmp_path, np.full((4, 4, 3), 0.3), "h.exr")}", scale = 0.5 }}'
+    images = []
+    for extra in (f"bump = {flat}", ""):
+        path = tmp_path / "s.toml"
+        path.write_text(f"{VIEW}\n{LIT}\n[materials.m]\nmodel = \"lambert\"\n{extra}\n"
+                        f"[[objects]]\nmesh = \"{DATA / 'spot.obj'}\"\nmaterial = \"m\"\n"
+                        f"transform = [{{ rotate_y = 150 }}, {{ scale = 1.6 }}, {{ translate = [0, 0.8, 0] }}]\n")
+        images.append(render(load_scene(path), pipeline="scanline").image)
+    np.testing.assert_allclose(images[0], images[1], atol=1e-6)

@@ -118,3 +118,84 @@ def test_09_an_unreadable_texture_is_one_error_naming_the_file(tmp_path):
     bad.write_bytes(b"not a png")
     with pytest.raises(CastlineError, match="broken.png: cannot read texture"):
         load_texture(bad)
+
+
+# A checker of one-texel cells: level 0 alternates 0 and 1, every higher level is 1/2 exactly.
+CHECKER = np.broadcast_to(((np.arange(8)[:, None] + np.arange(8)[None, :]) % 2)[..., None], (8, 8, 1)).astype(float)
+
+
+@pytest.mark.parametrize("address, texels_per_unit", [("gl", 8), ("gz", 7)])
+@pytest.mark.parametrize("footprint, expected", [
+    (1.0, 1.0),               # lod 0: level 0 at a texel centre of value 1
+    (np.sqrt(2.0), 0.75),     # lod 1/2: halfway between 1 (level 0) and 1/2 (level 1)
+    (2.0 ** 0.25, 0.875),     # lod 1/4: a quarter of the way to level 1
+    (2.0, 0.5), (9.0, 0.5),   # lod >= 1: levels of 1/2 only
+    (0.25, 1.0),              # magnification: level 0
+])
+def test_10_trilinear_blends_the_two_levels_around_log2_of_the_footprint(address, texels_per_unit, footprint,
+                                                                        expected):
+    # texel (1, 2) (value 1): gl centre u = 1.5 / 8, gz u = 1 / 7; footprint in texels along y (the longer axis)
+    u, v = ((1.5 / 8, 2.5 / 8) if address == "gl" else (1 / 7, 2 / 7))
+    derivatives = np.array([[0.1 / texels_per_unit, 0.0, 0.0, footprint / texels_per_unit]])
+    got = lookup(CHECKER, np.array([[u, v]]), filter="trilinear", address=address, derivatives=derivatives)
+    assert got[0, 0] == pytest.approx(expected, abs=1e-12)
+
+
+def test_11_anisotropic_probes_average_along_the_major_axis_at_the_minor_axis_level():
+    # t(s) = s^2 along s (64 wide, gl, clamp).  Footprint 8 x 1 texels: 8 probes at the level of 8 / 8 = 1
+    # texel (level 0), at s + (k + 1/2) - 4; at half-integers bilinear gives the chord (x^2 + 1/4), so the
+    # mean is s^2 + mean((k - 3.5)^2) + 1/4 = s^2 + 5.5 for a texel-centre s.
+    ramp = np.broadcast_to((np.arange(64.0) ** 2)[None, :, None], (4, 64, 1))
+    s = 20.0
+    uv = np.array([[(s + 0.5) / 64, 0.5]])
+    derivatives = np.array([[8.0 / 64, 0.0, 0.0, 1.0 / 4]])  # major along u (8 texels), minor along v (1 texel)
+    got = lookup(ramp, uv, filter="anisotropic", address="gl", wrap="clamp", derivatives=derivatives)
+    assert got[0, 0] == pytest.approx(s * s + 5.5, abs=1e-9)
+    # an isotropic footprint takes one probe: trilinear itself
+    rng = np.random.default_rng(4)
+    texels, uv = rng.random((16, 16, 3)), rng.random((50, 2)) * 3 - 1
+    iso = np.repeat(rng.random((50, 1)) * 0.3, 4, axis=1) * [1, 0, 0, 1]
+    np.testing.assert_allclose(lookup(texels, uv, filter="anisotropic", derivatives=iso),
+                               lookup(texels, uv, filter="trilinear", derivatives=iso), rtol=1e-12)
+
+
+def _exact_box_mean(texels, s0, s1, t0, t1, wrap):
+    """Mean of the piecewise-constant wrapped texture over edge coordinates [s0, s1] x [t0, t1]: overlap weights."""
+    from castline.shading.textures import CLAMP, MIRROR, REPEAT
+
+    mode = {"repeat": REPEAT, "clamp": CLAMP, "mirror": MIRROR}[wrap]
+
+    def wrapped(i, n):
+        if mode == CLAMP:
+            return min(max(i, 0), n - 1)
+        if mode == MIRROR:
+            k = i % (2 * n)
+            return k if k < n else 2 * n - 1 - k
+        return i % n
+
+    def weights(a, b, n):
+        out = np.zeros(n)
+        for k in range(int(np.floor(a)), int(np.ceil(b))):
+            out[wrapped(k, n)] += max(0.0, min(b, k + 1) - max(a, k))
+        return out
+
+    h, w = texels.shape[:2]
+    wx, wy = weights(s0, s1, w), weights(t0, t1, h)
+    return np.einsum("j,i,jic->c", wy, wx, texels) / ((s1 - s0) * (t1 - t0))
+
+
+@pytest.mark.parametrize("wrap", ["repeat", "clamp", "mirror"])
+def test_12_the_summed_area_box_is_the_exact_mean_over_the_footprint_box_for_every_wrap_mode(wrap):
+    """Box (|ds/dx| + |ds/dy|) x (|dt/dx| + |dt/dy|) texels around (s, t), at least 1 x 1; also across the border."""
+    rng = np.random.default_rng(6)
+    texels = rng.random((6, 9, 2))
+    h, w = texels.shape[:2]
+    uv = rng.random((60, 2)) * 3.0 - 1.0
+    derivatives = rng.normal(size=(60, 4)) * 0.6
+    got = lookup(texels, uv, filter="sat", wrap=wrap, address="gl", derivatives=derivatives)
+    for q in range(len(uv)):
+        s, t = uv[q, 0] * w - 0.5, uv[q, 1] * h - 0.5
+        hs = 0.5 * max((abs(derivatives[q, 0]) + abs(derivatives[q, 2])) * w, 1.0)
+        ht = 0.5 * max((abs(derivatives[q, 1]) + abs(derivatives[q, 3])) * h, 1.0)
+        expected = _exact_box_mean(texels, s - hs + 0.5, s + hs + 0.5, t - ht + 0.5, t + ht + 0.5, wrap)
+        np.testing.assert_allclose(got[q], expected, rtol=1e-10, atol=1e-12)

@@ -209,7 +209,7 @@ def _sweep(args):
     folder = Path(args.output or "out")
     _check_output(folder / "sweep.png", args.output)
     plan = sweep.QUICK if args.quick else sweep.FULL
-    with _progress_bar(sweep.setting_count(plan), not args.no_progress) as bar:
+    with _progress_bar(sweep.setting_count(plan, scene), not args.no_progress) as bar:
         bar.unit = "setting"
         rows, reference = sweep.run_sweep(scene, plan, use_cache=not args.no_cache, progress=lambda row: bar.update())
     folder.mkdir(parents=True, exist_ok=True)

@@ -1,7 +1,9 @@
 """``castline sweep``: error against run time for every renderer over its quality settings.
 
-castline's two pipelines run over sample patterns, filters and sample counts;
-Mitsuba's ``direct`` and ``path`` over sample counts.  Each setting is timed
+castline's two pipelines run over sample patterns, filters and sample counts
+(in a scene with image textures: over the texture filters instead, with
+jittered samples and the box filter); Mitsuba's ``direct`` and ``path`` over
+sample counts.  Each setting is timed
 (median of repeats, after an untimed warm-up, so compilation is left out)
 and its error measured against a converged reference: Mitsuba ``path`` at
 a high sample count, cached on disk like every reference.
@@ -9,14 +11,16 @@ a high sample count, cached on disk like every reference.
 
 import csv
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from castline.metrics import image_metrics
 from castline.render import Prepared, render, warm_up
+from castline.shading.texture_slots import FILTERS as TEXTURE_FILTERS
+from castline.shading.texture_slots import ImageTexture
 
-COLUMNS = ("renderer", "pattern", "filter", "spp", "seconds", "rmse", "flip")
+COLUMNS = ("renderer", "pattern", "filter", "texture", "spp", "seconds", "rmse", "flip")
 
 
 @dataclass(frozen=True)
@@ -36,10 +40,35 @@ INTEGRATORS = ("direct", "path")
 QUICK = SweepPlan(castline_spp=(1, 4, 16), mitsuba_spp=(1, 4, 16), reference_spp=256, repeats=1, size=(64, 48))
 
 
-def setting_count(plan):
+def image_textures(scene):
+    """Whether an object's material has an image colour texture (the sweep then varies texture filters)."""
+    return any(isinstance(scene.materials[o.material].textures.color, ImageTexture) for o in scene.objects)
+
+
+def castline_settings(scene):
+    """(pattern, reconstruction filter, texture filter or "-") of every castline family of the sweep."""
+    if image_textures(scene):
+        return [("jitter", "box", name) for name in TEXTURE_FILTERS]
+    return [(pattern, name, "-") for pattern in PATTERNS for name in FILTERS]
+
+
+def setting_count(plan, scene):
     """How many settings :func:`run_sweep` times (for progress bars)."""
-    return (len(PIPELINES) * len(PATTERNS) * len(FILTERS) * len(plan.castline_spp)
+    return (len(PIPELINES) * len(castline_settings(scene)) * len(plan.castline_spp)
             + len(INTEGRATORS) * len(plan.mitsuba_spp))
+
+
+def with_texture_filter(scene, name):
+    """The scene with every image texture's filter set to ``name`` (``"-"``: unchanged)."""
+    if name == "-":
+        return scene
+    materials = {}
+    for key, material in scene.materials.items():
+        t = material.textures
+        if isinstance(t.color, ImageTexture):
+            material = replace(material, textures=replace(t, color=replace(t.color, filter=name)))
+        materials[key] = material
+    return replace(scene, materials=materials)
 
 
 def _median_seconds(run, repeats):
@@ -53,8 +82,6 @@ def _median_seconds(run, repeats):
 
 def _castline_scene(scene, pattern, spp, reconstruction):
     """The scene with another pattern, sample count and filter (validated like the file's)."""
-    from dataclasses import replace
-
     from castline.filters import make_filter
     from castline.sampling import make_pattern
 
@@ -83,23 +110,24 @@ def run_sweep(scene, plan=FULL, *, use_cache=True, progress=None):
                                   use_cache=use_cache)
     rows = []
 
-    def add(renderer, pattern, filter_name, spp, seconds, image):
+    def add(renderer, pattern, filter_name, texture, spp, seconds, image):
         metrics = image_metrics(reference.image, image)
-        rows.append({"renderer": renderer, "pattern": pattern, "filter": filter_name, "spp": spp,
+        rows.append({"renderer": renderer, "pattern": pattern, "filter": filter_name, "texture": texture, "spp": spp,
                      "seconds": seconds, "rmse": metrics["rmse"], "flip": metrics["flip"]})
         if progress:
             progress(rows[-1])
 
-    warm_up(scene, ("raycast", "scanline"))
+    settings = castline_settings(scene)
+    for _, _, texture in settings:  # each texture filter compiles its own lookups
+        warm_up(with_texture_filter(scene, texture), ("raycast", "scanline"))
     prepared.embree  # noqa: B018 -- the BVH is built once, outside the timings
     for pipeline in PIPELINES:
-        for pattern in PATTERNS:
-            for filter_name in FILTERS:
-                for spp in plan.castline_spp:
-                    variant = _castline_scene(scene, pattern, spp, filter_name)
-                    seconds, result = _median_seconds(
-                        lambda: render(variant, pipeline=pipeline, prepared=prepared), plan.repeats)
-                    add(pipeline, pattern, filter_name, spp, seconds, result.image)
+        for pattern, filter_name, texture in settings:
+            for spp in plan.castline_spp:
+                variant = _castline_scene(with_texture_filter(scene, texture), pattern, spp, filter_name)
+                seconds, result = _median_seconds(
+                    lambda: render(variant, pipeline=pipeline, prepared=prepared), plan.repeats)
+                add(pipeline, pattern, filter_name, texture, spp, seconds, result.image)
     mi, _ = load_mitsuba()
     for integrator in INTEGRATORS:
         mi_scene = build_mitsuba_scene(mi, scene, prepared.world, integrator={"type": integrator})
@@ -107,7 +135,7 @@ def run_sweep(scene, plan=FULL, *, use_cache=True, progress=None):
             render_mitsuba(mi, scene, prepared.world, mi_scene=mi_scene, spp=spp)  # Dr.Jit compiles, untimed
             seconds, image = _median_seconds(
                 lambda: render_mitsuba(mi, scene, prepared.world, mi_scene=mi_scene, spp=spp), plan.repeats)
-            add(f"mitsuba-{integrator}", "stratified", "box", spp, seconds, image[..., :3])
+            add(f"mitsuba-{integrator}", "stratified", "box", "-", spp, seconds, image[..., :3])
     return rows, reference
 
 
@@ -137,29 +165,53 @@ def write_csv(rows, path):
 
 def write_markdown(rows, path, *, title):
     """The table, the Pareto front and the crossing times, as Markdown."""
-    lines = [f"# {title}", "", "| renderer | pattern | filter | spp | seconds | RMSE | FLIP |",
-             "|---|---|---|---|---|---|---|"]
+    lines = [f"# {title}", "", "| renderer | pattern | filter | texture filter | spp | seconds | RMSE | FLIP |",
+             "|---|---|---|---|---|---|---|---|"]
     for r in rows:
         flip = "n/a" if r["flip"] is None else f"{r['flip']:.4f}"
-        lines.append(f"| {r['renderer']} | {r['pattern']} | {r['filter']} | {r['spp']} | {r['seconds']:.4f} | "
-                     f"{r['rmse']:.4g} | {flip} |")
+        lines.append(f"| {r['renderer']} | {r['pattern']} | {r['filter']} | {r['texture']} | {r['spp']} | "
+                     f"{r['seconds']:.4f} | {r['rmse']:.4g} | {flip} |")
     lines += ["", "Pareto front (no other setting is both faster and more accurate):", ""]
-    lines += [f"- {r['renderer']} {r['pattern']} {r['filter']} {r['spp']} spp: {r['seconds']:.4f} s, "
-              f"RMSE {r['rmse']:.4g}" for r in pareto_front(rows)]
+    lines += [f"- {_family(r)} {r['spp']} spp: {r['seconds']:.4f} s, RMSE {r['rmse']:.4g}" for r in pareto_front(rows)]
     lines += ["", *crossing_lines(rows)]
     path.write_text("\n".join(lines) + "\n")
 
 
-def crossing_lines(rows):
-    """How long Mitsuba needs for the rasterizer's 16-spp error, and the reverse."""
+def _family(row):
+    """A setting family's name: the renderer, and for castline its pattern, filter and texture filter."""
+    if row["renderer"].startswith("mitsuba"):
+        return row["renderer"]
+    texture = "" if row["texture"] == "-" else f" {row['texture']} textures"
+    return f"{row['renderer']} {row['pattern']} {row['filter']}{texture}"
+
+
+def texture_lines(rows):
+    """Per texture filter: the rasterizer's error and time at 1 spp, and the spp bilinear needs to match it."""
     lines = []
-    raster = [r for r in rows if r["renderer"] == "scanline" and r["spp"] == 16 and r["pattern"] == "grid"
-              and r["filter"] == "box"]
+    single = {r["texture"]: r for r in rows if r["renderer"] == "scanline" and r["spp"] == 1 and r["texture"] != "-"}
+    for name, r in single.items():
+        bilinear = sorted((b for b in rows if b["renderer"] == "scanline" and b["texture"] == "bilinear"
+                           and b["rmse"] <= r["rmse"]), key=lambda b: b["spp"])
+        reach = (f"bilinear needs {bilinear[0]['spp']} spp ({bilinear[0]['seconds']:.4f} s) for it" if bilinear
+                 else "bilinear reaches it at none of the sample counts")
+        lines.append(f"- {name} textures, 1 spp: RMSE {r['rmse']:.4g} in {r['seconds']:.4f} s; {reach}")
+    return lines
+
+
+def crossing_lines(rows):
+    """How long Mitsuba needs for the rasterizer's 16-spp error, and the reverse; texture filters compared."""
+    lines = []
+    castline = [r for r in rows if r["renderer"] == "scanline"]
+    first = castline[0] if castline else None
+    textured = first is not None and first["texture"] != "-"
+    raster = [r for r in castline if r["spp"] == 16 and r["pattern"] == first["pattern"] and r["filter"] == "box"
+              and r["texture"] == ("anisotropic" if textured else "-")]
     if raster:
         target = raster[0]["rmse"]
         for integrator in ("mitsuba-direct", "mitsuba-path"):
             seconds = time_to_reach(rows, integrator, target)
-            lines.append(f"- {integrator} reaches the rasterizer's 16-spp RMSE {target:.4g} "
+            lines.append(f"- {integrator} reaches the rasterizer's 16-spp RMSE {target:.4g}"
+                         + (" (anisotropic textures) " if textured else " ")
                          + (f"in {seconds:.4f} s" if seconds is not None else "at none of its sample counts")
                          + f" (the rasterizer: {raster[0]['seconds']:.4f} s)")
     for integrator in ("mitsuba-direct", "mitsuba-path"):
@@ -169,7 +221,7 @@ def crossing_lines(rows):
             lines.append(f"- the rasterizer reaches {integrator}'s 16-spp RMSE {mitsuba[0]['rmse']:.4g} "
                          + (f"in {seconds:.4f} s" if seconds is not None else "at none of its settings")
                          + f" ({integrator}: {mitsuba[0]['seconds']:.4f} s)")
-    return lines
+    return lines + texture_lines(rows)
 
 
 def plot(rows, path, *, title):
@@ -180,10 +232,9 @@ def plot(rows, path, *, title):
     fig, ax = plt.subplots(figsize=(9, 6), constrained_layout=True)
     families = {}
     for r in rows:
-        families.setdefault((r["renderer"], r["pattern"], r["filter"]), []).append(r)
-    for (renderer, pattern, filter_name), members in families.items():
+        families.setdefault(_family(r), []).append(r)
+    for label, members in families.items():
         members = sorted(members, key=lambda r: r["spp"])
-        label = renderer if renderer.startswith("mitsuba") else f"{renderer} {pattern} {filter_name}"
         ax.loglog([r["seconds"] for r in members], [max(r["rmse"], 1e-12) for r in members], "o-", ms=3,
                   label=label)
     front = pareto_front(rows)

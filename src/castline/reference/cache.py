@@ -1,9 +1,10 @@
 """Mitsuba references, rendered once and kept on disk.
 
 A reference is keyed by a SHA-256 of everything the translated scene
-contains (camera matrices and film, world geometry and the normals Mitsuba
-gets, Kd per object, lights), the variant, the Mitsuba version, the sample
-count and the integrator, so any change renders anew.  Files live in the
+contains (camera matrices and film, world geometry, the normals and uvs
+Mitsuba gets, each object's BSDF dict and the bytes of its texture files,
+lights), the variant, the Mitsuba version, the sample count and the
+integrator, so any change renders anew.  Files live in the
 user cache directory (``$XDG_CACHE_HOME/castline``, else
 ``~/.cache/castline``) as EXR.
 """
@@ -60,11 +61,19 @@ def reference_key(mi, variant, scene, world, integrator, spp):
                                 for k, v in integrator.items()},
                  "lights": [[light.direction.tolist(), light.color.tolist()] for light in scene.lights],
                  "materials": [[bsdf_dict(scene.materials[o.material]), scene.materials[o.material].shading]
-                               for o in scene.objects]}
+                               for o in scene.objects],
+                 "texture_files": _texture_digests(scene)}
     h.update(json.dumps(described, sort_keys=True, default=str).encode())
-    for array in (world.positions, world.faces, world.normals, world.face_offset):
+    for array in (world.positions, world.faces, world.normals, world.face_offset, world.uvs):
         h.update(np.ascontiguousarray(array).tobytes())
     return h.hexdigest()
+
+
+def _texture_digests(scene):
+    """SHA-256 of every image file a material reads (an edited texture renders anew)."""
+    files = sorted({str(t.file) for m in scene.materials.values() for _, t in m.textures.textures()
+                    if hasattr(t, "file")})
+    return {f: hashlib.sha256(Path(f).read_bytes()).hexdigest() for f in files}
 
 
 def mitsuba_reference(scene, world, *, integrator="local", spp=None, use_cache=True):

@@ -26,9 +26,15 @@ Textures (the slot the colour texture replaces is ``COLOR_PARAMETER``):
   that is floor(u s_u) + floor(v s_v) even, castline's ``colors[0]``;
 * a textured Disney roughness -> principled's ``roughness`` as a raw bitmap
   (Mitsuba reads its luminance, castline the first channel);
-* other procedurals, an object-space checker, GGX's textured alpha, bump and
-  normal maps have no counterpart here: the reference keeps the plain value
-  and :func:`material_notes` says so.
+* a normal map -> ``normalmap`` around the BSDF, without its terminator
+  softening and without its flipping of normals that face away from the eye:
+  the same frame (X = dp/du made normal to N, Y = N x X, N) and n = 2 rgb - 1;
+* other procedurals, an object-space checker, GGX's textured alpha and bump
+  maps have no counterpart here: the reference keeps the plain value and
+  :func:`material_notes` says so.  (Mitsuba's ``bumpmap`` takes the exact
+  slope of the bilinear height and its luminance; castline central
+  differences over one texel of the first channel, from the face's dp/du x
+  dp/dv: other normals.)
 """
 
 import numpy as np
@@ -79,6 +85,11 @@ def bsdf_dict(material, mi=None):
                 inner["roughness"] = texture_dict(rough, mi)
         else:
             raise ValueError(f"no Mitsuba translation for model {model!r}")
+    if material.textures.normal_map is not None and material.shading == "phong":
+        # Mitsuba's terminator softening and its mirroring of normals that face away from the eye change
+        # the values; without them normalmap is castline's frame (tests/test_texture_reference.py).
+        inner = {"type": "normalmap", "normalmap": texture_dict(material.textures.normal_map, mi), "bsdf": inner,
+                 "use_shadowing_function": False, "flip_invalid_normals": False}
     return {"type": "twosided", "bsdf": inner}
 
 
@@ -203,8 +214,10 @@ def _texture_notes(where, material):
         notes.append(f"{where}.bump: not in the reference (castline's central differences over one texel differ "
                      "from the exact bilinear slope of Mitsuba's bumpmap): the surface is rendered unbumped")
     if t.normal_map is not None:
-        notes.append(f"{where}.normal_map: not in the reference (not yet checked against Mitsuba's normalmap): "
-                     "the surface keeps its own normals")
+        notes.extend(_filter_notes(f"{where}.normal_map", t.normal_map))
+        notes.append(f"{where}.normal_map: Mitsuba's normalmap is castline's only where the eye and the light are "
+                     "above both the surface's and the mapped normal (elsewhere it is black, and on a back face it "
+                     "mirrors the mapped normal where castline negates it)")
     return notes
 
 
@@ -235,4 +248,4 @@ def _grey(path):
     from castline.shading.textures import load_texture
 
     texels = load_texture(path, srgb=False)
-    return bool((texels == texels[..., :1]).all())
+    return bool((texels[..., :3] == texels[..., :1]).all())  # a 4th channel is alpha

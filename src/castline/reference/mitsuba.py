@@ -143,22 +143,30 @@ def _grouped(named_notes, shown=6):
 def mesh_objects(mi, world, scene):
     """One ``mi.Mesh`` per object, world space; vertex normals only for phong/gouraud objects.
 
-    Materials become the BSDFs of :mod:`castline.reference.materials`.
+    Materials become the BSDFs of :mod:`castline.reference.materials`.  Objects
+    of textured materials get their uvs as ``vertex_texcoords`` (already in
+    texture space: v = 0 is the file's top row in both renderers); one
+    without uvs gets castline's zeros, so both read the texture at (0, 0)
+    rather than Mitsuba falling back to its barycentric uvs.
     """
     shapes = {}
     for k, obj in enumerate(scene.objects):
         material = scene.materials[obj.material]
         smooth = material.shading != "flat" and bool(world.has_normals[k])
+        textured = material.textures.any
         positions, faces = world.object_positions(k), world.object_faces(k)
-        mesh = mi.Mesh(obj.name, len(positions), len(faces), has_vertex_normals=smooth, props=mi.Properties())
+        lo, hi = world.vertex_offset[k], world.vertex_offset[k + 1]
+        mesh = mi.Mesh(obj.name, len(positions), len(faces), has_vertex_normals=smooth,
+                       has_vertex_texcoords=textured, props=mi.Properties())
         params = mi.traverse(mesh)
         params["vertex_positions"] = mi.Float(positions.astype(np.float32).ravel())
         params["faces"] = mi.UInt32(faces.astype(np.uint32).ravel())
         if smooth:
-            lo, hi = world.vertex_offset[k], world.vertex_offset[k + 1]
             params["vertex_normals"] = mi.Float(world.normals[lo:hi].astype(np.float32).ravel())
+        if textured:
+            params["vertex_texcoords"] = mi.Float(world.uvs[lo:hi].astype(np.float32).ravel())
         params.update()
-        mesh.set_bsdf(mi.load_dict(bsdf_dict(material)))
+        mesh.set_bsdf(mi.load_dict(bsdf_dict(material, mi)))
         shapes[f"shape{k}"] = mesh
     return shapes
 

@@ -128,9 +128,13 @@ def sample_uv(f, w0, w1, w2, faces, uvs, bary_derivatives, s, footprint):
 
 @kernel
 def bumped_normal(nx, ny, nz, frames, f, hu, hv):
-    """The normal of p + h N for height slopes (hu, hv) = dh/du, dh/dv: pu x pv + hv pu x N + hu N x pv, N's side.
+    """The normal of p + h N for height slopes (hu, hv) = dh/du, dh/dv: |pu x pv| N + s (hv pu x N + hu N x pv).
 
-    Unchanged where the face has no uv frame (pu x pv = 0).
+    On a flat face (N along pu x pv) that is pu x pv + hv pu x N + hu N x pv,
+    the cross product of p' = p + h N's tangents; the shading normal N stands
+    in for the face's, so a smooth mesh stays smooth where the slope is 0;
+    s = +-1 turns the tilt to N's side of the uv frame.  Unchanged where the
+    face has no uv frame (pu x pv = 0).
     """
     ux, uy, uz, wx, wy, wz = frames[f, 0], frames[f, 1], frames[f, 2], frames[f, 3], frames[f, 4], frames[f, 5]
     cx, cy, cz = uy * wz - uz * wy, uz * wx - ux * wz, ux * wy - uy * wx
@@ -138,10 +142,11 @@ def bumped_normal(nx, ny, nz, frames, f, hu, hv):
     if side == 0.0:
         return nx, ny, nz
     sign = 1.0 if side > 0.0 else -1.0
-    bx = cx + hv * (uy * nz - uz * ny) + hu * (ny * wz - nz * wy)
-    by = cy + hv * (uz * nx - ux * nz) + hu * (nz * wx - nx * wz)
-    bz = cz + hv * (ux * ny - uy * nx) + hu * (nx * wy - ny * wx)
-    length = sign * np.sqrt(bx * bx + by * by + bz * bz)
+    area = np.sqrt(cx * cx + cy * cy + cz * cz)
+    bx = area * nx + sign * (hv * (uy * nz - uz * ny) + hu * (ny * wz - nz * wy))
+    by = area * ny + sign * (hv * (uz * nx - ux * nz) + hu * (nz * wx - nx * wz))
+    bz = area * nz + sign * (hv * (ux * ny - uy * nx) + hu * (nx * wy - ny * wx))
+    length = np.sqrt(bx * bx + by * by + bz * bz)
     return bx / length, by / length, bz / length
 
 

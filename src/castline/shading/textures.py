@@ -304,6 +304,8 @@ def lookup(texels, uv, *, filter="bilinear", wrap="repeat", address="gz", deriva
     """
     texels = np.asarray(texels, np.float64)
     channels = texels.shape[2]
+    if channels == 2:  # two independent channels (not grey and alpha): a zero third keeps them apart
+        texels = np.concatenate([texels, np.zeros(texels.shape[:2] + (1,))], axis=2)
     pyramid = mip_pyramid(texels) if filter in ("trilinear", "anisotropic") else [texels]
     images = pyramid + ([summed_area_table(texels)] if filter == "sat" else [])
     flat, levels = flat_layout(images)
