@@ -58,3 +58,42 @@ def test_02_the_pareto_front_and_the_time_to_reach_an_error():
             dict(renderer="b", seconds=1.5, rmse=0.6), dict(renderer="b", seconds=3.0, rmse=0.05)]
     assert [(r["renderer"], r["seconds"]) for r in pareto_front(rows)] == [("a", 1.0), ("a", 2.0), ("b", 3.0)]
     assert time_to_reach(rows, "b", 0.1) == 3.0 and time_to_reach(rows, "a", 0.01) is None
+
+
+def test_03_a_textured_scene_sweeps_the_texture_filters_and_minification_filters_beat_point_lookups(
+        write_scene, tmp_path, capsys, monkeypatch):
+    """A 16-times repeated random texture on a grazing floor: at 1 spp trilinear, anisotropic and sat beat
+    nearest and bilinear against Mitsuba's converged bilinear reference (which box-filters the pixel)."""
+    from castline.film import write_image
+
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
+    write_image(tmp_path / "noise.exr", np.random.default_rng(3).random((32, 32, 3)).astype(np.float32))
+    (tmp_path / "floor.obj").write_text("v -20 0 -20\nv 20 0 -20\nv 20 0 20\nv -20 0 20\nvt 0 0\nvt 16 0\n"
+                                        "vt 16 16\nvt 0 16\nf 1/1 3/3 2/2\nf 1/1 4/4 3/3\n")
+    path = write_scene(camera_toml(position="[0.4, 1.2, -9]", look_at="[-0.5, 0, 6]", fov=45.0) + """
+[render]
+lighting_space = "world"
+[[lights]]
+type = "directional"
+direction = [-0.3, 0.9, -0.3]
+color = [1, 1, 1]
+space = "world"
+[materials.m]
+model = "lambert"
+texture = { file = "noise.exr", filter = "bilinear" }
+[[objects]]
+mesh = "floor.obj"
+material = "m"
+""")
+    out = tmp_path / "out"
+    assert cli.main(["sweep", str(path), "--quick", "-o", str(out), "--no-progress"]) == 0
+    text = capsys.readouterr().out
+    with open(out / "sweep.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    castline = [r for r in rows if r["renderer"] in ("raycast", "scanline")]
+    assert {r["texture"] for r in castline} == {"nearest", "bilinear", "trilinear", "anisotropic", "sat"}
+    assert {r["texture"] for r in rows if r["renderer"].startswith("mitsuba")} == {"-"}
+    for pipeline in ("raycast", "scanline"):
+        one = {r["texture"]: float(r["rmse"]) for r in castline if r["renderer"] == pipeline and r["spp"] == "1"}
+        assert max(one["trilinear"], one["anisotropic"], one["sat"]) < min(one["nearest"], one["bilinear"]), one
+    assert "anisotropic textures, 1 spp: RMSE" in text and "bilinear needs" in text

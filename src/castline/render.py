@@ -46,6 +46,7 @@ class Prepared:
         self.closed = np.array([o.closed for o in scene.objects], dtype=bool)
         self._embree = None
         self._triangles = None
+        self._textures = {}
 
     @property
     def triangles(self):
@@ -55,6 +56,15 @@ class Prepared:
 
             self._triangles = vertex_stage(self.world, self.scene.camera, self.closed)
         return self._triangles
+
+    def textures(self, scene):
+        """The :class:`TextureTable` of ``scene`` (this scene or a variant of its materials), loaded once."""
+        from castline.shading.texture_table import TextureTable
+
+        key = tuple((name, m.model, m.shading, m.textures) for name, m in scene.materials.items())
+        if key not in self._textures:
+            self._textures[key] = TextureTable(scene)
+        return self._textures[key]
 
     @property
     def embree(self):
@@ -128,10 +138,12 @@ def render(scene, *, pipeline=None, progress=None, prepared=None):
         prepared = Prepared(scene)
         if pipeline == "raycast":
             prepared.embree  # noqa: B018 -- build the BVH inside the setup timing
+        if plan.runs("textures"):
+            prepared.textures(scene)  # load the texture files inside the setup timing
         timings["setup"] = time.perf_counter() - start
     pattern = scene.render.pattern
     colors = np.empty((pattern.count * scene.camera.height * scene.camera.width, 3), np.float32)
-    shader = Shader(scene, prepared.world) if plan.runs("shading") else None
+    shader = Shader(scene, prepared.world, prepared.textures(scene)) if plan.runs("shading") else None
     on_chunk = None
     if plan.runs("streamed shading"):  # shade each ray chunk on its worker thread, beside Embree
         def on_chunk(samples, lo, hi):

@@ -183,7 +183,7 @@ def mapped_normal(nx, ny, nz, frames, f, r, g, b):
     return ax / length, ay / length, az / length
 
 
-@kernel
+@inline_kernel
 def textured_sample(tex, m, f, obj, u, v, dudx, dvdx, dudy, dvdy, px, py, pz, nx, ny, nz, frames, row):
     """Fill ``row`` (the material's parameters) with its textured values; returns the (bumped) normal.
 

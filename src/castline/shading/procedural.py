@@ -246,7 +246,7 @@ def checker(x, y, z, three_d, scale_u, scale_v):
     return np.float64(parity & 1)                     # two's complement: & 1 is mod 2 for negative sums too
 
 
-@inline_kernel
+@kernel
 def procedural_value(kind, x, y, z, three_d, scale_u, scale_v, frequency, octaves, perm):
     """The blend factor t of texture ``kind`` (CHECKER .. WOOD) at p; the formulas are the module's.
 

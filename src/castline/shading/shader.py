@@ -59,10 +59,11 @@ class ShadingTables:
 
     The material table is built once per scene: ``model`` (M,) int32 (ids of
     :mod:`castline.shading.models`), ``params`` (M, ROW_WIDTH) float64 (each
-    model's column layout) and ``constant_eye`` (M,) float64.
+    model's column layout) and ``constant_eye`` (M,) float64.  ``textures``
+    reuses a :class:`TextureTable` of the same scene (else one is built).
     """
 
-    def __init__(self, scene):
+    def __init__(self, scene, textures=None):
         names = list(scene.materials)
         materials = [scene.materials[n] for n in names]
         self.model = np.array([models.MODEL_IDS[m.model] for m in materials], np.int32)
@@ -81,7 +82,7 @@ class ShadingTables:
         self.ambient = frames[0].ambient
         self.object_mode = np.array([MODES[scene.materials[o.material].shading] for o in scene.objects],
                                     dtype=np.int32)
-        self.textures = TextureTable(scene)
+        self.textures = textures if textures is not None else TextureTable(scene)
         colored = self.textures.slots[:, 0] >= 0
         self.corner_params = np.stack([unit_color_row(m) if t else material_row(m)
                                        for m, t in zip(materials, colored)])
@@ -102,9 +103,9 @@ class Shader:
     independent ranges as soon as visibility delivers them (``streamable``).
     """
 
-    def __init__(self, scene, world):
+    def __init__(self, scene, world, textures=None):
         self.world = world
-        self.tables = ShadingTables(scene)
+        self.tables = ShadingTables(scene, textures)
         # dp/du, dp/dv per face, only for anisotropic materials (their tangent) and bump and normal maps
         self.frames = face_uv_derivatives(world) if self.tables.needs_frames else np.zeros((0, 6))
         self.face_tangent = np.ascontiguousarray(self.frames[:, :3])

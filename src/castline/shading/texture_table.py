@@ -7,11 +7,10 @@ texture is loaded once, with a mip pyramid only for the filters that read one
 
 import numpy as np
 
-from castline._numba import kernel
+from castline._numba import inline_kernel
 from castline.shading import classic, models, procedural
 from castline.shading.parameters import columns
-from castline.shading.texture_slots import (COLOR_PARAMETER, FILTERS, FOOTPRINT_FILTERS, PYRAMID_FILTERS,
-                                            ImageTexture)
+from castline.shading.texture_slots import COLOR_PARAMETER, FILTERS, PYRAMID_FILTERS, ImageTexture
 from castline.shading.textures import ADDRESSES, WRAPS, filtered, flat_layout, load_texture, mip_pyramid, \
     summed_area_table
 
@@ -55,14 +54,12 @@ class TextureTable:
     bump_scale : (M,) float64
     model_from_world : (O, 3, 4) float64
         Per object, for procedural textures in object space.
-    pyramid_bytes : int
-        Memory of the mip levels above level 0.
     """
 
     def __init__(self, scene):
         names = list(scene.materials)
         used = {o.material for o in scene.objects}
-        specs, self.images, loaded = [], [], {}
+        specs, loaded = [], {}
         self.slots = np.full((len(names), SLOT_WIDTH), -1, np.int64)
         self.bump_scale = np.zeros(len(names))
         for m, name in enumerate(names):
@@ -83,7 +80,7 @@ class TextureTable:
         self.specs = tuple(specs)
         self.info = np.zeros((len(specs), INFO_WIDTH))
         self.colors = np.zeros((len(specs), 2, 3))
-        images, seeds, self.pyramid_bytes = [], [], 0
+        images, seeds = [], []
         for k, spec in enumerate(specs):
             row = self.info[k]
             row[FILTER] = FILTERS.index(spec.filter)
@@ -93,7 +90,6 @@ class TextureTable:
                     loaded[key] = load_texture(spec.file, srgb=spec.srgb)
                 texels = loaded[key]
                 pyramid = mip_pyramid(texels) if spec.filter in PYRAMID_FILTERS else [texels]
-                self.pyramid_bytes += sum(level[..., :3].size * 8 for level in pyramid[1:])
                 row[KIND], row[WRAP], row[GL] = IMAGE, WRAPS.index(spec.wrap), ADDRESSES.index(spec.address)
                 row[FIRST_LEVEL], row[LEVELS], row[PROBES] = len(images), len(pyramid), spec.max_anisotropy
                 images.extend(pyramid)
@@ -116,20 +112,12 @@ class TextureTable:
                              else np.zeros((0, 512), np.int64))
         self.model_from_world = np.stack([np.linalg.inv(o.world_from_model.matrix)[:3] for o in scene.objects])
 
-    @property
-    def active(self):
-        return len(self.specs) > 0
-
-    @property
-    def needs_derivatives(self):
-        return any(spec.filter in FOOTPRINT_FILTERS for spec in self.specs)
-
     def args(self):
         return (self.info, self.colors, self.levels, self.texels, self.permutations, self.slots, self.bump_scale,
                 self.model_from_world)
 
 
-@kernel
+@inline_kernel
 def sample(info, colors, levels, texels, permutations, model_from_world, t, obj, u, v, px, py, pz, dudx, dvdx,
            dudy, dvdy):
     """Texture ``t`` at one surface sample: (r, g, b).

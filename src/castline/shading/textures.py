@@ -104,7 +104,7 @@ def texel_scale(n, gl):
     return float(n) if gl else float(max(n - 1, 1))
 
 
-@kernel
+@inline_kernel
 def trilinear(texels, levels, first, count, u, v, lod, wrap, gl):
     """Bilinear lookups in mip levels floor(lod) and floor(lod) + 1, blended by the fraction: (r, g, b).
 
@@ -129,7 +129,7 @@ def level_of_detail(length):
     return 0.0
 
 
-@kernel
+@inline_kernel
 def anisotropic(texels, levels, first, count, u, v, dudx, dvdx, dudy, dvdy, wrap, gl, max_probes):
     """Trilinear probes spread along the major axis of the pixel footprint, averaged: (r, g, b).
 
@@ -209,7 +209,7 @@ def _area_integral(texels, table, x, y, wrap, c):
     return total
 
 
-@kernel
+@inline_kernel
 def box_filter(texels, base, table, u, v, dudx, dvdx, dudy, dvdy, wrap, gl):
     """Mean of the texture over the bounding box of the pixel footprint, from the summed-area table: (r, g, b).
 
@@ -240,18 +240,14 @@ def box_filter(texels, base, table, u, v, dudx, dvdx, dudy, dvdy, wrap, gl):
 
 
 @kernel
-def filtered(texels, levels, first, count, table, filter_id, u, v, dudx, dvdx, dudy, dvdy, wrap, gl, max_probes):
-    """One image lookup with its filter (ids of :data:`texture_slots.FILTERS`): (r, g, b).
+def footprint_lookup(texels, levels, first, count, table, filter_id, u, v, dudx, dvdx, dudy, dvdy, wrap, gl,
+                     max_probes):
+    """The filters that read the footprint (trilinear, anisotropic, sat): (r, g, b).
 
-    ``first``/``count``: the rows of ``levels`` holding mip levels 0.. (1 without a pyramid);
-    ``table``: the summed-area table's row (any row when the filter is not ``sat``).
-    The derivatives are those of (u, v) per pixel step in x and in y.
+    One call for the three, so :func:`filtered` keeps nearest and bilinear
+    free of call overhead (a call site per filter cost 90 ns per lookup).
     """
     base = levels[first]
-    if filter_id == NEAREST:
-        return nearest(texels, base, u, v, wrap, gl)
-    if filter_id == BILINEAR:
-        return bilinear(texels, base, u, v, wrap, gl)
     if filter_id == SAT:
         return box_filter(texels, base, table, u, v, dudx, dvdx, dudy, dvdy, wrap, gl)
     if filter_id == ANISOTROPIC:
@@ -260,6 +256,22 @@ def filtered(texels, levels, first, count, table, filter_id, u, v, dudx, dvdx, d
     lx = np.sqrt((dudx * ws) ** 2 + (dvdx * ht) ** 2)
     ly = np.sqrt((dudy * ws) ** 2 + (dvdy * ht) ** 2)
     return trilinear(texels, levels, first, count, u, v, level_of_detail(max(lx, ly)), wrap, gl)
+
+
+@inline_kernel
+def filtered(texels, levels, first, count, table, filter_id, u, v, dudx, dvdx, dudy, dvdy, wrap, gl, max_probes):
+    """One image lookup with its filter (ids of :data:`texture_slots.FILTERS`): (r, g, b).
+
+    ``first``/``count``: the rows of ``levels`` holding mip levels 0.. (1 without a pyramid);
+    ``table``: the summed-area table's row (any row when the filter is not ``sat``).
+    The derivatives are those of (u, v) per pixel step in x and in y.
+    """
+    if filter_id == NEAREST:
+        return nearest(texels, levels[first], u, v, wrap, gl)
+    if filter_id == BILINEAR:
+        return bilinear(texels, levels[first], u, v, wrap, gl)
+    return footprint_lookup(texels, levels, first, count, table, filter_id, u, v, dudx, dvdx, dudy, dvdy, wrap, gl,
+                            max_probes)
 
 
 def flat_layout(images):
