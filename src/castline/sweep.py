@@ -233,10 +233,15 @@ def plot(rows, path, *, title):
     families = {}
     for r in rows:
         families.setdefault(_family(r), []).append(r)
+    # one colour per setting (pattern, filter, texture filter) or Mitsuba integrator; line style per pipeline
+    settings = sorted({label.split(" ", 1)[-1] for label in families})
+    colors = {setting: plt.get_cmap("tab20")(k % 20) for k, setting in enumerate(settings)}
+    styles = {"raycast": "o-", "scanline": "s:"}
     for label, members in families.items():
         members = sorted(members, key=lambda r: r["spp"])
-        ax.loglog([r["seconds"] for r in members], [max(r["rmse"], 1e-12) for r in members], "o-", ms=3,
-                  label=label)
+        renderer = members[0]["renderer"]
+        ax.loglog([r["seconds"] for r in members], [max(r["rmse"], 1e-12) for r in members],
+                  styles.get(renderer, "^-"), ms=3, color=colors[label.split(" ", 1)[-1]], label=label)
     front = pareto_front(rows)
     ax.loglog([r["seconds"] for r in front], [max(r["rmse"], 1e-12) for r in front], "k--", lw=1.5,
               label="Pareto front")
