@@ -398,6 +398,7 @@ def test_12_an_untextured_scene_runs_no_texture_stage_and_no_derivatives(scene_f
     ('model = "ggx"\ntexture = "tex.exr"', "materials.m.texture", "no colour parameter"),
     ('model = "lambert"\nroughness = { file = "tex.exr" }', "materials.m.roughness", "no roughness"),
     ('normal_map = { procedural = "perlin" }', "materials.m.normal_map", "image file"),
+    ('bump = { procedural = "perlin", space = "object" }', "materials.m.bump.space", "space must be"),
 ])
 def test_13_bad_texture_keys_are_one_error_naming_file_field_and_value(tmp_path, entry, field, message):
     from castline.errors import SceneError
@@ -408,6 +409,22 @@ def test_13_bad_texture_keys_are_one_error_naming_file_field_and_value(tmp_path,
     with pytest.raises(SceneError) as error:
         load_scene(path)
     assert error.value.field == field and message in error.value.message and str(path) in str(error.value)
+
+
+def test_14b_a_bump_tables_scale_is_the_heights_and_footprint_filters_are_read_bilinear(tmp_path):
+    name = _texture_file(tmp_path, np.ones((2, 2, 3)))
+    path = tmp_path / "s.toml"
+    path.write_text(f'{camera_toml()}\n[materials.m]\nmodel = "lambert"\n'
+                    f'bump = {{ procedural = "perlin", scale = 0.05 }}\n'
+                    f'normal_map = {{ file = "{name}", filter = "trilinear" }}\n'
+                    f'[[objects]]\nprimitive = "plane"\nmaterial = "m"\n')
+    scene = load_scene(path)
+    textures = scene.materials["m"].textures
+    assert textures.bump.scale == 0.05 and textures.bump.texture.scale == (8.0, 8.0)
+    assert textures.normal_map.filter == "bilinear"
+    assert any("normal_map.filter: 'trilinear' needs a footprint" in w for w in scene.warnings)
+    plan = build_plan(scene)
+    assert not plan.runs("mip pyramid") and not plan.runs("uv derivatives") and plan.runs("tangent frames")
 
 
 def test_14_per_sample_textures_under_gouraud_shading_are_left_out_with_a_warning(tmp_path):

@@ -199,3 +199,39 @@ def test_12_the_summed_area_box_is_the_exact_mean_over_the_footprint_box_for_eve
         ht = 0.5 * max((abs(derivatives[q, 1]) + abs(derivatives[q, 3])) * h, 1.0)
         expected = _exact_box_mean(texels, s - hs + 0.5, s + hs + 0.5, t - ht + 0.5, t + ht + 0.5, wrap)
         np.testing.assert_allclose(got[q], expected, rtol=1e-10, atol=1e-12)
+
+
+def test_13_under_gz_every_mip_level_is_addressed_from_level_0_even_tiles_away():
+    """Trilinear at lod 1 is level 1 looked up at level 0's point: gl's u' = (u (w - 1) + 1/2) / w on every level.
+
+    (Level 1's own gz rule, u (w_1 - 1), would drift from level 0 by a texel
+    per tile, so 7 tiles away the levels would blend unrelated texels.)
+    """
+    rng = np.random.default_rng(8)
+    texels = rng.random((8, 8, 3))
+    level1 = mip_pyramid(texels)[1]
+    uv = rng.random((40, 2)) + 7.0  # 7 tiles away
+    footprint = np.tile([0.0, 0.0, 0.0, 2.0 / 7.0], (40, 1))  # 2 level-0 texels along y (gz: 7 per unit): lod 1
+    got = lookup(texels, uv, filter="trilinear", address="gz", derivatives=footprint)
+    expected = lookup(level1, (uv * 7.0 + 0.5) / 8.0, filter="bilinear", address="gl")
+    np.testing.assert_allclose(got, expected, rtol=1e-12)
+
+
+def test_14_screen_linear_weights_have_the_quotient_rule_slopes():
+    """d(w1, w2) of w_i = b_i W_i / sum b_j W_j along a barycentric direction = central differences."""
+    from castline.shading._kernels import _weight_slopes, vertex_weights
+
+    rng = np.random.default_rng(9)
+    faces = np.array([[0, 1, 2]])
+    for _ in range(20):
+        w_vertex = rng.uniform(0.2, 5.0, 3)
+        b = rng.dirichlet(np.ones(3))
+        d1, d2 = rng.normal(size=2)
+        direction = np.array([-(d1 + d2), d1, d2])
+        h = 1e-6
+        plus = vertex_weights(*(b + h * direction), 0, faces, w_vertex, True)
+        minus = vertex_weights(*(b - h * direction), 0, faces, w_vertex, True)
+        numeric = (np.array(plus) - np.array(minus))[1:] / (2 * h)
+        np.testing.assert_allclose(_weight_slopes(*b, d1, d2, 0, faces, w_vertex, True), numeric, rtol=1e-6,
+                                   atol=1e-9)  # central differences: O(h^2) truncation, 1e-10 rounding / h
+        assert _weight_slopes(*b, d1, d2, 0, faces, w_vertex, False) == (d1, d2)

@@ -88,6 +88,8 @@ def build_plan(scene):
     modes = {scene.materials[o.material].shading for o in scene.objects}
     model_names = sorted({_model_label(scene.materials[name]) for name in used})
     anisotropic = [name for name in sorted(used) if is_anisotropic(scene.materials[name])]
+    mapped = [name for name in sorted(used) if name not in anisotropic and scene.materials[name].shading == "phong"
+              and (scene.materials[name].textures.bump or scene.materials[name].textures.normal_map)]
     closed = [o.name for o in scene.objects if o.closed]
     wanted = PIPELINE_STAGES[render.pipeline]
     raster_kind = "scan-line" if render.raster == "scanline" else "LEE"
@@ -116,9 +118,9 @@ def build_plan(scene):
         Stage("flat shading (per face)", shading and "flat" in modes, _who(scene, "flat")),
         Stage("gouraud shading (per corner)", shading and "gouraud" in modes, _who(scene, "gouraud")),
         Stage("phong shading (per sample)", shading and "phong" in modes, _who(scene, "phong")),
-        Stage("tangent frames", shading and bool(anisotropic),
-              f"anisotropic materials: {', '.join(anisotropic)} (uv dp/du per face)" if anisotropic
-              else "no material is anisotropic: isotropic models need no tangent"),
+        Stage("tangent frames", shading and bool(anisotropic or mapped),
+              f"{', '.join(anisotropic + mapped)}: anisotropic or bump/normal mapped (uv dp/du, dp/dv per face)"
+              if anisotropic or mapped else "no material is anisotropic or bump or normal mapped"),
         Stage("directional lights", bool(scene.lights),
               f"{len(scene.lights)} light(s), lighting in {render.lighting_space} space" if scene.lights
               else "the scene has no directional light"),

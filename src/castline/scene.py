@@ -511,7 +511,7 @@ def _read_materials(t, warnings):
     for name in t.data:
         m = t.table(name)
         model = m.get("model", "str", "classic", choices=MODEL_NAMES)
-        textures = read_textures(m, roughness=model in ROUGH_MODELS)
+        textures = read_textures(m, roughness=model in ROUGH_MODELS, warnings=warnings)
         if textures.color is not None and model not in COLOR_PARAMETER:
             m.fail("texture", f"model {model!r} has no colour parameter to texture")
         if model != "classic":

@@ -4,23 +4,27 @@ Image files are named relative to the scene file; a file that is missing or
 that OpenImageIO cannot open is an error naming the file and the field.
 """
 
+from dataclasses import replace
+
 import numpy as np
 
 from castline.shading.procedural import PROCEDURALS
-from castline.shading.texture_slots import (FILTERS, MAX_ANISOTROPY, SPACES, BumpMap, ImageTexture,
-                                            MaterialTextures, ProceduralTexture)
+from castline.shading.texture_slots import (FILTERS, FOOTPRINT_FILTERS, MAX_ANISOTROPY, SPACES, BumpMap,
+                                            ImageTexture, MaterialTextures, ProceduralTexture)
 from castline.shading.textures import ADDRESSES, WRAPS
 
 MAX_OCTAVES = 16
 MAX_FREQUENCY = 1e6
 
 
-def read_textures(m, *, roughness):
+def read_textures(m, *, roughness, warnings):
     """The :class:`MaterialTextures` of material table ``m`` (a scene ``_Table``).
 
     ``roughness`` tells whether the model has a roughness a texture may drive;
     a table given for ``roughness`` is then read as a texture (the caller
-    skips the number).
+    skips the number).  Bump and normal maps are read at one texel's scale
+    (no footprint): a trilinear, anisotropic or sat filter there becomes
+    bilinear, with a line in ``warnings``.
     """
     color = _texture(m, "texture", srgb=True) if "texture" in m.data else None
     rough = None
@@ -34,13 +38,26 @@ def read_textures(m, *, roughness):
         scale = t.get("scale", "number", 1.0)
         if not 0.0 < abs(scale) <= MAX_FREQUENCY:
             t.fail("scale", f"must be non-zero and within +-{MAX_FREQUENCY:g}, got {scale}")
-        bump = BumpMap(_texture_from_table(t, srgb=False, extra=("scale",)), scale)
+        height = _texture_from_table(t, srgb=False, height=True)
+        if isinstance(height, ProceduralTexture) and height.space != "uv":
+            t.fail("space", "a bump map is a height over (u, v): space must be \"uv\"")
+        bump = BumpMap(_point_filter(height, m, "bump", warnings), scale)
     normal_map = None
     if "normal_map" in m.data:
         normal_map = _texture(m, "normal_map", srgb=False)
         if not isinstance(normal_map, ImageTexture):
             m.fail("normal_map", "a normal map must be an image file (file = ...)")
+        normal_map = _point_filter(normal_map, m, "normal_map", warnings)
     return MaterialTextures(color, rough, bump, normal_map)
+
+
+def _point_filter(texture, m, key, warnings):
+    """A bump or normal map's texture with a footprint filter read bilinear (they are looked up per texel)."""
+    if texture.filter not in FOOTPRINT_FILTERS:
+        return texture
+    warnings.append(f"{m.source}: {m.where(key)}.filter: {texture.filter!r} needs a footprint; a {key} is read "
+                    "at one texel's scale: bilinear")
+    return replace(texture, filter="bilinear")
 
 
 def _texture(m, key, *, srgb):
@@ -52,11 +69,12 @@ def _texture(m, key, *, srgb):
     return _texture_from_table(m.table(key), srgb=srgb)
 
 
-def _texture_from_table(t, *, srgb, extra=()):
-    for key in extra:
-        t.used.add(key)
+def _texture_from_table(t, *, srgb, height=False):
+    """An image or procedural texture; in a bump table (``height``) ``scale`` is the height's, not the checks'."""
+    if height:
+        t.used.add("scale")
     if "procedural" in t.data:
-        texture = _procedural(t)
+        texture = _procedural(t, checks=not height)
     elif "file" in t.data:
         texture = _image(t, "file", t.get("file", "str"), srgb=t.get("srgb", "bool", srgb),
                          wrap=t.get("wrap", "str", "repeat", choices=WRAPS),
@@ -84,9 +102,9 @@ def _image(t, key, name, *, srgb, **options):
     return ImageTexture(path, srgb=srgb, **options)
 
 
-def _procedural(t):
+def _procedural(t, *, checks=True):
     kind = t.get("procedural", "str", choices=PROCEDURALS)
-    scale = t.vector("scale", t.data["scale"], 2) if "scale" in t.data else np.array([8.0, 8.0])
+    scale = t.vector("scale", t.data["scale"], 2) if checks and "scale" in t.data else np.array([8.0, 8.0])
     t.used.add("scale")
     if not ((np.abs(scale) > 0) & (np.abs(scale) <= MAX_FREQUENCY)).all():
         t.fail("scale", f"must be non-zero and within +-{MAX_FREQUENCY:g}, got {scale.tolist()}")

@@ -59,7 +59,7 @@ def setting_count(plan, scene):
 
 
 def with_texture_filter(scene, name):
-    """The scene with every image texture's filter set to ``name`` (``"-"``: unchanged)."""
+    """The scene with every image colour texture's filter set to ``name`` (``"-"``: unchanged)."""
     if name == "-":
         return scene
     materials = {}
@@ -118,8 +118,9 @@ def run_sweep(scene, plan=FULL, *, use_cache=True, progress=None):
             progress(rows[-1])
 
     settings = castline_settings(scene)
-    for _, _, texture in settings:  # each texture filter compiles its own lookups
+    for _, _, texture in settings:  # each texture filter compiles its own lookups, its textures load once
         warm_up(with_texture_filter(scene, texture), ("raycast", "scanline"))
+        prepared.textures(with_texture_filter(scene, texture))
     prepared.embree  # noqa: B018 -- the BVH is built once, outside the timings
     for pipeline in PIPELINES:
         for pattern, filter_name, texture in settings:

@@ -1,16 +1,7 @@
 """The texture stages of the render plan: which a scene needs, which it leaves out, and why."""
 
 from castline.shading.texture_slots import FOOTPRINT_FILTERS, PYRAMID_FILTERS, ImageTexture
-
-
-def image_size(path):
-    """(width, height) of an image file, read from its header only."""
-    import OpenImageIO as oiio
-
-    image = oiio.ImageInput.open(str(path))
-    spec = image.spec()
-    image.close()
-    return spec.width, spec.height
+from castline.shading.textures import image_size
 
 
 def pyramid_bytes(width, height):
@@ -43,7 +34,8 @@ def texture_stages(scene, used):
     images = [s for s in specs if isinstance(s, ImageTexture)]
     procedural = [s for s in specs if not isinstance(s, ImageTexture)]
     if not specs:
-        reason = "no material an object uses has a texture"
+        reason = ("the scene's textures need phong shading" if colour_only
+                  else "no material an object uses has a texture")
         return (Stage("textures", False, reason + (f" (left out: {', '.join(colour_only)})" if colour_only else "")),
                 Stage("mip pyramid", False, reason), Stage("summed-area tables", False, reason),
                 Stage("uv derivatives", False, reason), Stage("bump maps", False, reason),

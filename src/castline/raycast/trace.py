@@ -72,6 +72,8 @@ def trace_primary(world, camera, samples, shape, *, closed=None, threads=0, prog
     if embree is None:
         closed = np.zeros(len(world.face_offset) - 1, bool) if closed is None else closed
         embree = EmbreeWorld(world, camera, closed)
+    if derivatives and not isinstance(samples, SamplePattern):
+        raise ValueError("ray differentials need the sample pattern, not a list of positions")
     if isinstance(samples, SamplePattern):
         positions = None
         pattern_arguments = samples.kernel_arguments(camera.pixel_center)

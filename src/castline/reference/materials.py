@@ -40,6 +40,7 @@ Textures (the slot the colour texture replaces is ``COLOR_PARAMETER``):
 import numpy as np
 
 from castline.shading.texture_slots import COLOR_PARAMETER, ImageTexture
+from castline.shading.textures import image_size
 
 DISNEY_TO_PRINCIPLED = {"metallic": "metallic", "specular": "specular", "specular_tint": "spec_tint",
                         "roughness": "roughness", "anisotropic": "anisotropic", "sheen": "sheen",
@@ -114,18 +115,6 @@ def texture_dict(texture, mi=None):
         return {"type": "checkerboard", "color0": _rgb(texture.colors[0]), "color1": _rgb(texture.colors[1]),
                 "to_uv": _transform(mi, (0.5 * su, 0.5 * sv), (0.0, 0.0))}
     return None
-
-
-def image_size(path):
-    """(width, height) of an image file, from its header (OpenImageIO)."""
-    import OpenImageIO as oiio
-
-    image = oiio.ImageInput.open(str(path))
-    if image is None:
-        raise ValueError(f"{path}: cannot read: {oiio.geterror()}")
-    spec = image.spec()
-    image.close()
-    return spec.width, spec.height
 
 
 def bitmap_to_uv(texture):

@@ -15,8 +15,9 @@ from castline.shading import classic, models
 from castline.shading.context import MATERIAL, surface_in_lighting_space, tangent_in_lighting_space
 from castline.shading.frame import tangent_frame
 from castline.shading.microfacet import ALPHA_MIN
-from castline.shading.texture_table import (AMBIENT_COLUMN, BUMP, COLOR, COLOR_COLUMN, FIRST_LEVEL, GL, IMAGE, KIND,
-                                            NORMAL_MAP, ROUGHNESS, ROUGHNESS_COLUMN, ROUGHNESS_SQUARED, sample)
+from castline.shading.texture_table import (AMBIENT_COLUMN, BUMP, COLOR, COLOR_COLUMN, FIRST_LEVEL, FREQUENCY, GL,
+                                            IMAGE, KIND, NORMAL_MAP, OCTAVES, ROUGHNESS, ROUGHNESS_COLUMN,
+                                            ROUGHNESS_SQUARED, SCALE_U, SCALE_V, sample)
 from castline.shading.textures import WIDTH, HEIGHT, texel_scale
 
 # An interpolated normal shorter than this is "cancelled": use the geometric normal.
@@ -109,11 +110,27 @@ def shade_points(points, normals, tangents, obj, model, params, constant_eye, ob
 
 
 @inline_kernel
-def sample_uv(f, w0, w1, w2, faces, uvs, bary_derivatives, s, footprint):
-    """(u, v) blended with the attribute weights, and its screen derivatives (zero without any): 6 floats.
+def _weight_slopes(b0, b1, b2, d1, d2, f, faces, w_vertex, screen):
+    """d(w1, w2) of the attribute weights from d(b1, b2) of the barycentrics (db0 = -db1 - db2).
 
-    ``bary_derivatives[s]`` = d(b1, b2)/dx, d(b1, b2)/dy of the perspective-correct barycentrics per pixel,
-    scaled by ``footprint``; with b0 = 1 - b1 - b2, du/dx = db1/dx (u1 - u0) + db2/dx (u2 - u0).
+    Perspective: the weights are the barycentrics.  Screen-linear: w_i = b_i W_i / S with S = sum b_j W_j,
+    so dw_i = W_i (db_i S - b_i dS) / S^2, dS = sum W_j db_j.
+    """
+    if not screen:
+        return d1, d2
+    q0, q1, q2 = w_vertex[faces[f, 0]], w_vertex[faces[f, 1]], w_vertex[faces[f, 2]]
+    total = b0 * q0 + b1 * q1 + b2 * q2
+    d_total = -(d1 + d2) * q0 + d1 * q1 + d2 * q2
+    return (q1 * (d1 * total - b1 * d_total) / (total * total), q2 * (d2 * total - b2 * d_total) / (total * total))
+
+
+@inline_kernel
+def sample_uv(f, w0, w1, w2, b0, b1, b2, faces, uvs, w_vertex, screen, bary_derivatives, s, footprint):
+    """(u, v) blended with the attribute weights w, and its screen derivatives (zero without any): 6 floats.
+
+    ``bary_derivatives[s]`` = d(b1, b2)/dx, d(b1, b2)/dy of the perspective-correct barycentrics b per pixel,
+    turned into the weights' derivatives and scaled by ``footprint``; with w0 = 1 - w1 - w2,
+    du/dx = dw1/dx (u1 - u0) + dw2/dx (u2 - u0).
     """
     a, b, c = faces[f, 0], faces[f, 1], faces[f, 2]
     u = w0 * uvs[a, 0] + w1 * uvs[b, 0] + w2 * uvs[c, 0]
@@ -121,9 +138,11 @@ def sample_uv(f, w0, w1, w2, faces, uvs, bary_derivatives, s, footprint):
     if bary_derivatives.shape[0] == 0:
         return u, v, 0.0, 0.0, 0.0, 0.0
     d = bary_derivatives[s]
+    x1, x2 = _weight_slopes(b0, b1, b2, d[0], d[1], f, faces, w_vertex, screen)
+    y1, y2 = _weight_slopes(b0, b1, b2, d[2], d[3], f, faces, w_vertex, screen)
     u1, u2, v1, v2 = uvs[b, 0] - uvs[a, 0], uvs[c, 0] - uvs[a, 0], uvs[b, 1] - uvs[a, 1], uvs[c, 1] - uvs[a, 1]
-    return (u, v, footprint * (d[0] * u1 + d[1] * u2), footprint * (d[0] * v1 + d[1] * v2),
-            footprint * (d[2] * u1 + d[3] * u2), footprint * (d[2] * v1 + d[3] * v2))
+    return (u, v, footprint * (x1 * u1 + x2 * u2), footprint * (x1 * v1 + x2 * v2),
+            footprint * (y1 * u1 + y2 * u2), footprint * (y1 * v1 + y2 * v2))
 
 
 @kernel
@@ -152,9 +171,14 @@ def bumped_normal(nx, ny, nz, frames, f, hu, hv):
 
 @kernel
 def height_slopes(tex, t, obj, u, v, px, py, pz, scale):
-    """scale dh/du, scale dh/dv by central differences half a texel (1/1024 for procedurals) each way."""
+    """scale dh/du, scale dh/dv by central differences half a texel each way.
+
+    A procedural height's "texel" is 1/64 of its finest feature: of the last
+    octave (frequency 2^(octaves - 1)) or of a check.
+    """
     info, colors, levels, texels, permutations = tex[0], tex[1], tex[2], tex[3], tex[4]
-    du = dv = 1.0 / 1024.0
+    finest = max(info[t, FREQUENCY] * 2.0 ** (info[t, OCTAVES] - 1.0), info[t, SCALE_U], info[t, SCALE_V])
+    du = dv = 1.0 / (64.0 * finest)
     if info[t, KIND] == IMAGE:
         base = levels[int(info[t, FIRST_LEVEL])]
         gl = info[t, GL] == 1.0
@@ -238,22 +262,24 @@ def shade_samples(object_id, prim_id, bary, world_position, bary_derivatives, ob
         mode = object_mode[obj]
         m = int(objects[obj, MATERIAL])
         textured = slots[m, COLOR] >= 0 or slots[m, ROUGHNESS] >= 0 or slots[m, BUMP] >= 0 or slots[m, NORMAL_MAP] >= 0
-        w0, w1, w2 = vertex_weights(bary[s, 0], bary[s, 1], bary[s, 2], f, faces, w_vertex, screen)
+        w0, w1, w2 = 1.0, 0.0, 0.0  # flat: the face's colour
+        if mode != 0 or textured:
+            w0, w1, w2 = vertex_weights(bary[s, 0], bary[s, 1], bary[s, 2], f, faces, w_vertex, screen)
         u = v = dudx = dvdx = dudy = dvdy = 0.0
         if textured:
-            u, v, dudx, dvdx, dudy, dvdy = sample_uv(f, w0, w1, w2, faces, uvs, bary_derivatives, s, footprint)
+            u, v, dudx, dvdx, dudy, dvdy = sample_uv(f, w0, w1, w2, bary[s, 0], bary[s, 1], bary[s, 2], faces, uvs,
+                                                     w_vertex, screen, bary_derivatives, s, footprint)
         if mode != 2:
             c = corner_colors[face_slot[f]]
-            if mode == 0:
-                w0, w1, w2 = 1.0, 0.0, 0.0
+            k0, k1, k2 = (1.0, 0.0, 0.0) if mode == 0 else (w0, w1, w2)
             tr = tg = tb = 1.0
             if slots[m, COLOR] >= 0:
                 tr, tg, tb = sample(tex[0], tex[1], tex[2], tex[3], tex[4], tex[7], slots[m, COLOR], obj, u, v,
                                     world_position[s, 0], world_position[s, 1], world_position[s, 2],
                                     dudx, dvdx, dudy, dvdy)
-            out[s, 0] = tr * (w0 * c[0, 0] + w1 * c[1, 0] + w2 * c[2, 0])
-            out[s, 1] = tg * (w0 * c[0, 1] + w1 * c[1, 1] + w2 * c[2, 1])
-            out[s, 2] = tb * (w0 * c[0, 2] + w1 * c[1, 2] + w2 * c[2, 2])
+            out[s, 0] = tr * (k0 * c[0, 0] + k1 * c[1, 0] + k2 * c[2, 0])
+            out[s, 1] = tg * (k0 * c[0, 1] + k1 * c[1, 1] + k2 * c[2, 1])
+            out[s, 2] = tb * (k0 * c[0, 2] + k1 * c[1, 2] + k2 * c[2, 2])
             continue
         nx, ny, nz = shading_normal(f, w0, w1, w2, faces, normals, face_normals)
         tx = ty = tz = 0.0

@@ -143,7 +143,7 @@ def anisotropic(texels, levels, first, count, u, v, dudx, dvdx, dudy, dvdy, wrap
     lx = np.sqrt((dudx * ws) ** 2 + (dvdx * ht) ** 2)
     ly = np.sqrt((dudy * ws) ** 2 + (dvdy * ht) ** 2)
     du, dv, major, minor = (dudx, dvdx, lx, ly) if lx >= ly else (dudy, dvdy, ly, lx)
-    if not (major < np.inf and minor < np.inf):
+    if not (0.0 < major < np.inf and minor < np.inf):  # no footprint (or a broken one): a point lookup
         return bilinear(texels, base, u, v, wrap, gl)
     n = max_probes
     if minor * max_probes > major:
@@ -186,9 +186,9 @@ def _axis_terms(x, n, wrap):
 @inline_kernel
 def _table_value(texels, table, x, y, c):
     """The summed-area table at fractional edge coordinates (0 <= x <= w, 0 <= y <= h): exact, bilinear in a cell."""
-    i = min(int(np.floor(x)), table[WIDTH] - 2)
-    j = min(int(np.floor(y)), table[HEIGHT] - 2)
-    a, b = x - i, y - j
+    i = max(min(int(np.floor(x)), table[WIDTH] - 2), 0)  # x may round a hair outside [0, w]
+    j = max(min(int(np.floor(y)), table[HEIGHT] - 2), 0)
+    a, b = min(max(x - i, 0.0), 1.0), min(max(y - j, 0.0), 1.0)
     return ((1.0 - a) * (1.0 - b) * texel(texels, table, i, j, c) + a * (1.0 - b) * texel(texels, table, i + 1, j, c)
             + (1.0 - a) * b * texel(texels, table, i, j + 1, c) + a * b * texel(texels, table, i + 1, j + 1, c))
 
@@ -246,10 +246,17 @@ def footprint_lookup(texels, levels, first, count, table, filter_id, u, v, dudx,
 
     One call for the three, so :func:`filtered` keeps nearest and bilinear
     free of call overhead (a call site per filter cost 90 ns per lookup).
+    Mip levels are addressed by the ``gl`` rule from level 0's coordinates,
+    so under ``gz`` every level covers the same texture area (level k's own
+    s = u (w_k - 1) would drift from level 0's tile by tile).
     """
     base = levels[first]
     if filter_id == SAT:
         return box_filter(texels, base, table, u, v, dudx, dvdx, dudy, dvdy, wrap, gl)
+    if not gl:  # gz: level 0's s = u (w - 1) as the gl coordinate u' = (s + 1/2) / w, which every level shares
+        ax, ay = (base[WIDTH] - 1.0) / base[WIDTH], (base[HEIGHT] - 1.0) / base[HEIGHT]
+        u, v = u * ax + 0.5 / base[WIDTH], v * ay + 0.5 / base[HEIGHT]
+        dudx, dvdx, dudy, dvdy, gl = dudx * ax, dvdx * ay, dudy * ax, dvdy * ay, True
     if filter_id == ANISOTROPIC:
         return anisotropic(texels, levels, first, count, u, v, dudx, dvdx, dudy, dvdy, wrap, gl, max_probes)
     ws, ht = texel_scale(base[WIDTH], gl), texel_scale(base[HEIGHT], gl)
@@ -376,6 +383,18 @@ def box_mean(table, i0, j0, i1, j1):
     """Mean of texels[j0:j1, i0:i1] (0 <= i0 < i1 <= w, 0 <= j0 < j1 <= h) from the summed-area table: four reads."""
     total = table[j1, i1] - table[j0, i1] - table[j1, i0] + table[j0, i0]
     return total / ((i1 - i0) * (j1 - j0))
+
+
+def image_size(path):
+    """(width, height) of an image file, from its header only."""
+    import OpenImageIO as oiio
+
+    image = oiio.ImageInput.open(str(path))
+    if image is None:
+        raise CastlineError(f"{path}: cannot read texture: {oiio.geterror() or 'unknown format'}")
+    spec = image.spec()
+    image.close()
+    return spec.width, spec.height
 
 
 def load_texture(path, *, srgb=True):
