@@ -548,6 +548,16 @@ def _schlick_mitsuba""",
          old='"use_shadowing_function": False', new='"use_shadowing_function": True',
          killer="tests/test_texture_reference.py::test_06_what_the_texture_translation_approximates_is_noted",
          why="Mitsuba's shadowing function darkens normal-mapped points that castline shades plainly"),
+    dict(name='gz-levels-own-addressing', file='shading/textures.py',
+         old="    if not gl:  # gz: level 0's s = u (w - 1) as the gl coordinate u' = (s + 1/2) / w, which every level shares\n",
+         new="    if False:  # gz: level 0's s = u (w - 1) as the gl coordinate u' = (s + 1/2) / w, which every level shares\n",
+         killer='tests/test_textures.py::test_13_under_gz_every_mip_level_is_addressed_from_level_0_even_tiles_away',
+         why="mip levels share level 0's texture area"),
+    dict(name='screen-weight-slopes-perspective', file='shading/_kernels.py',
+         old='    d_total = -(d1 + d2) * q0 + d1 * q1 + d2 * q2\n',
+         new='    d_total = 0.0\n',
+         killer='tests/test_textures.py::test_14_screen_linear_weights_have_the_quotient_rule_slopes',
+         why='screen-linear weights change with S = sum b_j W_j too'),
 ]
 
 REPO = Path(__file__).resolve().parents[1]
