@@ -236,20 +236,71 @@ def textured_sample(tex, m, f, obj, u, v, dudx, dvdx, dudy, dvdy, px, py, pz, nx
     return nx, ny, nz
 
 
+@inline_kernel
+def _corner_blend(corner_colors, face_slot, f, mode, w0, w1, w2, tr, tg, tb, out, s):
+    """out[s] = the flat face colour (mode 0) or the Gouraud blend of its corners (1), times (tr, tg, tb)."""
+    c = corner_colors[face_slot[f]]
+    k0, k1, k2 = (1.0, 0.0, 0.0) if mode == 0 else (w0, w1, w2)
+    out[s, 0] = tr * (k0 * c[0, 0] + k1 * c[1, 0] + k2 * c[2, 0])
+    out[s, 1] = tg * (k0 * c[0, 1] + k1 * c[1, 1] + k2 * c[2, 1])
+    out[s, 2] = tb * (k0 * c[0, 2] + k1 * c[1, 2] + k2 * c[2, 2])
+
+
+@inline_kernel
+def _plain_sample(s, obj, f, mode, m, bary, world_position, faces, normals, face_normals, frames, w_vertex, screen,
+                  face_slot, corner_colors, model, params, constant_eye, objects, space_from_world, normal_matrix,
+                  light_dirs, light_colors, ambient, out):
+    """One untextured sample of a hit: flat (0) copies, Gouraud (1) blends, Phong (2) shades its normal."""
+    if mode == 0:
+        _corner_blend(corner_colors, face_slot, f, mode, 1.0, 0.0, 0.0, 1.0, 1.0, 1.0, out, s)
+        return
+    w0, w1, w2 = vertex_weights(bary[s, 0], bary[s, 1], bary[s, 2], f, faces, w_vertex, screen)
+    if mode == 1:
+        _corner_blend(corner_colors, face_slot, f, mode, w0, w1, w2, 1.0, 1.0, 1.0, out, s)
+        return
+    nx, ny, nz = shading_normal(f, w0, w1, w2, faces, normals, face_normals)
+    tx = ty = tz = 0.0
+    if frames.shape[0] > 0:
+        tx, ty, tz = frames[f, 0], frames[f, 1], frames[f, 2]
+    out[s, 0], out[s, 1], out[s, 2] = shade_point(
+        world_position[s, 0], world_position[s, 1], world_position[s, 2], nx, ny, nz, tx, ty, tz, obj, model[m],
+        params[m], constant_eye, objects, space_from_world, normal_matrix, light_dirs, light_colors, ambient)
+
+
 @kernel
-def shade_samples(object_id, prim_id, bary, world_position, bary_derivatives, object_mode, face_offset, faces,
-                  normals, face_normals, frames, uvs, w_vertex, screen, footprint, face_slot, corner_colors,
-                  background, model, params, constant_eye, objects, space_from_world, normal_matrix, light_dirs,
-                  light_colors, ambient, tex, out):
-    """Colour of every sample in one pass: background, flat, Gouraud or Phong by its object's mode.
+def shade_samples(object_id, prim_id, bary, world_position, object_mode, face_offset, faces, normals, face_normals,
+                  frames, w_vertex, screen, face_slot, corner_colors, background, model, params, constant_eye,
+                  objects, space_from_world, normal_matrix, light_dirs, light_colors, ambient, out):
+    """Colour of every sample of an untextured scene in one pass: background, flat, Gouraud or Phong.
 
     Phong (mode 2) interpolates the normal and shades the sample; flat (0)
     copies and Gouraud (1) blends the precomputed ``corner_colors[face_slot[f]]``
-    (3 corners, rgb; a flat face stores its colour thrice), times the colour
-    texture where the material has one.  ``frames`` (F, 6) holds dp/du, dp/dv
-    per face where some material is anisotropic or bump or normal mapped, else
-    (0, 6).  ``tex`` is :meth:`TextureTable.args`; a textured material's row
-    is copied to a scratch row and its textured columns filled per sample.
+    (3 corners, rgb; a flat face stores its colour thrice).  ``frames`` (F, 6)
+    holds dp/du, dp/dv per face where some material is anisotropic, else
+    (0, 6).  A scene without textures compiles none of the texture code.
+    """
+    for s in range(object_id.shape[0]):
+        obj = object_id[s]
+        if obj < 0:
+            out[s, 0], out[s, 1], out[s, 2] = background[0], background[1], background[2]
+            continue
+        _plain_sample(s, obj, face_offset[obj] + prim_id[s], object_mode[obj], int(objects[obj, MATERIAL]), bary,
+                      world_position, faces, normals, face_normals, frames, w_vertex, screen, face_slot,
+                      corner_colors, model, params, constant_eye, objects, space_from_world, normal_matrix,
+                      light_dirs, light_colors, ambient, out)
+
+
+@kernel
+def shade_textured_samples(object_id, prim_id, bary, world_position, bary_derivatives, object_mode, face_offset,
+                           faces, normals, face_normals, frames, uvs, w_vertex, screen, footprint, face_slot,
+                           corner_colors, background, model, params, constant_eye, objects, space_from_world,
+                           normal_matrix, light_dirs, light_colors, ambient, tex, out):
+    """:func:`shade_samples` for a scene with textures; a textured material's samples look their textures up.
+
+    The colour texture multiplies flat and Gouraud colours (shaded with the
+    colour set to 1); under Phong shading the material's row is copied to a
+    scratch row and its textured columns filled per sample.  ``tex`` is
+    :meth:`TextureTable.args`; ``frames`` also serves bump and normal maps.
     """
     slots = tex[5]
     scratch = np.empty(params.shape[1])
@@ -261,40 +312,30 @@ def shade_samples(object_id, prim_id, bary, world_position, bary_derivatives, ob
         f = face_offset[obj] + prim_id[s]
         mode = object_mode[obj]
         m = int(objects[obj, MATERIAL])
-        textured = slots[m, COLOR] >= 0 or slots[m, ROUGHNESS] >= 0 or slots[m, BUMP] >= 0 or slots[m, NORMAL_MAP] >= 0
-        w0, w1, w2 = 1.0, 0.0, 0.0  # flat: the face's colour
-        if mode != 0 or textured:
-            w0, w1, w2 = vertex_weights(bary[s, 0], bary[s, 1], bary[s, 2], f, faces, w_vertex, screen)
-        u = v = dudx = dvdx = dudy = dvdy = 0.0
-        if textured:
-            u, v, dudx, dvdx, dudy, dvdy = sample_uv(f, w0, w1, w2, bary[s, 0], bary[s, 1], bary[s, 2], faces, uvs,
-                                                     w_vertex, screen, bary_derivatives, s, footprint)
-        if mode != 2:
-            c = corner_colors[face_slot[f]]
-            k0, k1, k2 = (1.0, 0.0, 0.0) if mode == 0 else (w0, w1, w2)
-            tr = tg = tb = 1.0
-            if slots[m, COLOR] >= 0:
-                tr, tg, tb = sample(tex[0], tex[1], tex[2], tex[3], tex[4], tex[7], slots[m, COLOR], obj, u, v,
-                                    world_position[s, 0], world_position[s, 1], world_position[s, 2],
-                                    dudx, dvdx, dudy, dvdy)
-            out[s, 0] = tr * (k0 * c[0, 0] + k1 * c[1, 0] + k2 * c[2, 0])
-            out[s, 1] = tg * (k0 * c[0, 1] + k1 * c[1, 1] + k2 * c[2, 1])
-            out[s, 2] = tb * (k0 * c[0, 2] + k1 * c[1, 2] + k2 * c[2, 2])
+        if not (slots[m, COLOR] >= 0 or slots[m, ROUGHNESS] >= 0 or slots[m, BUMP] >= 0 or slots[m, NORMAL_MAP] >= 0):
+            _plain_sample(s, obj, f, mode, m, bary, world_position, faces, normals, face_normals, frames, w_vertex,
+                          screen, face_slot, corner_colors, model, params, constant_eye, objects, space_from_world,
+                          normal_matrix, light_dirs, light_colors, ambient, out)
+            continue
+        w0, w1, w2 = vertex_weights(bary[s, 0], bary[s, 1], bary[s, 2], f, faces, w_vertex, screen)
+        u, v, dudx, dvdx, dudy, dvdy = sample_uv(f, w0, w1, w2, bary[s, 0], bary[s, 1], bary[s, 2], faces, uvs,
+                                                 w_vertex, screen, bary_derivatives, s, footprint)
+        px, py, pz = world_position[s, 0], world_position[s, 1], world_position[s, 2]
+        if mode != 2:  # only a colour texture acts here (the others need per-sample normals)
+            tr, tg, tb = sample(tex[0], tex[1], tex[2], tex[3], tex[4], tex[7], slots[m, COLOR], obj, u, v, px, py,
+                                pz, dudx, dvdx, dudy, dvdy)
+            _corner_blend(corner_colors, face_slot, f, mode, w0, w1, w2, tr, tg, tb, out, s)
             continue
         nx, ny, nz = shading_normal(f, w0, w1, w2, faces, normals, face_normals)
         tx = ty = tz = 0.0
         if frames.shape[0] > 0:
             tx, ty, tz = frames[f, 0], frames[f, 1], frames[f, 2]
-        row = params[m]
-        if textured:
-            scratch[:] = params[m]
-            nx, ny, nz = textured_sample(tex, m, f, obj, u, v, dudx, dvdx, dudy, dvdy, world_position[s, 0],
-                                         world_position[s, 1], world_position[s, 2], nx, ny, nz, frames, scratch)
-            row = scratch
-        out[s, 0], out[s, 1], out[s, 2] = shade_point(
-            world_position[s, 0], world_position[s, 1], world_position[s, 2], nx, ny, nz, tx, ty, tz, obj,
-            model[m], row, constant_eye, objects, space_from_world, normal_matrix, light_dirs, light_colors,
-            ambient)
+        scratch[:] = params[m]
+        nx, ny, nz = textured_sample(tex, m, f, obj, u, v, dudx, dvdx, dudy, dvdy, px, py, pz, nx, ny, nz, frames,
+                                     scratch)
+        out[s, 0], out[s, 1], out[s, 2] = shade_point(px, py, pz, nx, ny, nz, tx, ty, tz, obj, model[m], scratch,
+                                                      constant_eye, objects, space_from_world, normal_matrix,
+                                                      light_dirs, light_colors, ambient)
 
 
 @kernel

@@ -135,13 +135,19 @@ class Shader:
 
     def _run(self, samples, out, lo, hi):
         world, tables = self.world, self.tables
+        shared = (tables.object_mode, world.face_offset, world.faces, world.normals, world.face_normals, self.frames)
+        lights = (self.face_slot, self.corner_colors, self.background, *tables.args())
+        if not tables.textures.specs:  # compiles and runs no texture code
+            _kernels.shade_samples(samples.object_id[lo:hi], samples.prim_id[lo:hi], samples.bary[lo:hi],
+                                   samples.world_position[lo:hi], *shared, self.w_vertex, self.screen, *lights,
+                                   out[lo:hi])
+            return
         derivatives = samples.bary_derivatives
-        _kernels.shade_samples(samples.object_id[lo:hi], samples.prim_id[lo:hi], samples.bary[lo:hi],
-                               samples.world_position[lo:hi], derivatives[lo:hi] if len(derivatives) else derivatives,
-                               tables.object_mode, world.face_offset, world.faces, world.normals, world.face_normals,
-                               self.frames, world.uvs, self.w_vertex, self.screen, self.footprint, self.face_slot,
-                               self.corner_colors, self.background, *tables.args(), tables.textures.args(),
-                               out[lo:hi])
+        _kernels.shade_textured_samples(samples.object_id[lo:hi], samples.prim_id[lo:hi], samples.bary[lo:hi],
+                                        samples.world_position[lo:hi],
+                                        derivatives[lo:hi] if len(derivatives) else derivatives, *shared, world.uvs,
+                                        self.w_vertex, self.screen, self.footprint, *lights,
+                                        tables.textures.args(), out[lo:hi])
 
     def _shade_visible_faces(self, samples):
         world, tables = self.world, self.tables
