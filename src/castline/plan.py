@@ -119,7 +119,8 @@ def build_plan(scene):
         Stage("gouraud shading (per corner)", shading and "gouraud" in modes, _who(scene, "gouraud")),
         Stage("phong shading (per sample)", shading and "phong" in modes, _who(scene, "phong")),
         Stage("tangent frames", shading and bool(anisotropic or mapped),
-              f"{', '.join(anisotropic + mapped)}: anisotropic or bump/normal mapped (uv dp/du, dp/dv per face)"
+              "; ".join([f"anisotropic: {', '.join(anisotropic)}"] * bool(anisotropic)
+                        + [f"bump or normal mapped: {', '.join(mapped)}"] * bool(mapped)) + " (uv dp/du, dp/dv per face)"
               if anisotropic or mapped else "no material is anisotropic or bump or normal mapped"),
         Stage("directional lights", bool(scene.lights),
               f"{len(scene.lights)} light(s), lighting in {render.lighting_space} space" if scene.lights
