@@ -131,6 +131,15 @@ def sample_offset(offsets, jitter_first, jitter_count, seed, s, i, j, width):
     return qx / POSITION_STEPS, qy / POSITION_STEPS
 
 
+@inline_kernel
+def sample_position(n, width, height, offsets, jitter_first, jitter_count, seed):
+    """Screen (x, y) of sample n of a frame ordered (k, row, col): sample k of pixel (i, j) at (i, j) + its offset."""
+    s, rest = n // (width * height), n % (width * height)
+    j, i = rest // width, rest % width
+    ox, oy = sample_offset(offsets, jitter_first, jitter_count, seed, s, i, j, width)
+    return i + ox, j + oy
+
+
 @kernel
 def _offsets_at(offsets, jitter_first, jitter_count, seed, sample, col, row, width, out):
     for q in range(sample.shape[0]):

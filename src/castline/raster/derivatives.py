@@ -14,7 +14,7 @@ import numpy as np
 from numba import prange
 
 from castline._numba import inline_kernel, parallel_kernel
-from castline.sampling import sample_offset
+from castline.sampling import sample_position
 
 
 @inline_kernel
@@ -33,10 +33,7 @@ def _bary_derivatives(object_id, face_offset, prim_id, faces, positions, m, widt
         if obj < 0:
             out[n, 0] = out[n, 1] = out[n, 2] = out[n, 3] = 0.0
             continue
-        s, rest = n // (width * height), n % (width * height)
-        j, i = rest // width, rest % width
-        ox, oy = sample_offset(offsets, jitter_first, jitter_count, seed, s, i, j, width)
-        x, y = i + ox, j + oy
+        x, y = sample_position(n, width, height, offsets, jitter_first, jitter_count, seed)
         f = face_offset[obj] + prim_id[n]
         # homogeneous screen corners (X, Y, W)
         h = faces[f]

@@ -8,7 +8,7 @@ core while the other core works on the next chunk.
 import numpy as np
 
 from castline._numba import inline_kernel, kernel
-from castline.sampling import sample_offset
+from castline.sampling import sample_position
 
 
 @inline_kernel
@@ -41,13 +41,10 @@ def generate_rays(positions, world_from_screen, z_far, frame, origins, direction
 @kernel
 def generate_pattern_rays(lo, width, height, offsets, jitter_first, jitter_count, seed, world_from_screen, z_far,
                           frame, origins, directions):
-    """Rays of samples ``lo, lo + 1, ...`` ordered (k, row, col): sample k of pixel (i, j) (``sample_offset``)."""
+    """Rays of samples ``lo, lo + 1, ...`` ordered (k, row, col): sample k of pixel (i, j) (``sample_position``)."""
     for r in range(origins.shape[0]):
-        n = lo + r
-        s, rest = n // (width * height), n % (width * height)
-        j, i = rest // width, rest % width
-        ox, oy = sample_offset(offsets, jitter_first, jitter_count, seed, s, i, j, width)
-        _ray(i + ox, j + oy, world_from_screen, z_far, frame, origins, directions, r)
+        x, y = sample_position(lo + r, width, height, offsets, jitter_first, jitter_count, seed)
+        _ray(x, y, world_from_screen, z_far, frame, origins, directions, r)
 
 
 @kernel

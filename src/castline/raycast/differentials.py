@@ -10,7 +10,7 @@ numbers as the rasterizer's screen-space derivatives.
 """
 
 from castline._numba import inline_kernel, kernel
-from castline.sampling import sample_offset
+from castline.sampling import sample_position
 
 
 @inline_kernel
@@ -33,12 +33,9 @@ def ray_bary_derivatives(lo, width, height, offsets, jitter_first, jitter_count,
         if obj < 0:
             out[r, 0] = out[r, 1] = out[r, 2] = out[r, 3] = 0.0
             continue
-        n = lo + r
-        s, rest = n // (width * height), n % (width * height)
-        j, i = rest // width, rest % width
-        ox, oy = sample_offset(offsets, jitter_first, jitter_count, seed, s, i, j, width)
-        o = _unproject(world_from_screen, i + ox, j + oy, 0.0)
-        a = _unproject(world_from_screen, i + ox, j + oy, z_far)
+        x, y = sample_position(lo + r, width, height, offsets, jitter_first, jitter_count, seed)
+        o = _unproject(world_from_screen, x, y, 0.0)
+        a = _unproject(world_from_screen, x, y, z_far)
         dx, dy, dz = a[0] - o[0], a[1] - o[1], a[2] - o[2]
         f = face_offset[obj] + prim_id[r]
         p0, p1, p2 = positions[faces[f, 0]], positions[faces[f, 1]], positions[faces[f, 2]]
