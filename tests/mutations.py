@@ -558,6 +558,22 @@ def _schlick_mitsuba""",
          new='    d_total = 0.0\n',
          killer='tests/test_textures.py::test_14_screen_linear_weights_have_the_quotient_rule_slopes',
          why='screen-linear weights change with S = sum b_j W_j too'),
+    # --- issue 10 (started): environment directions ---------------------------------------------------------
+    dict(name='cube-nz-face-mirrored', file='shading/environment.py',
+         old='    return 5, (-dx / az + 1.0) * 0.5, (-dy / az + 1.0) * 0.5\n',
+         new='    return 5, (dx / az + 1.0) * 0.5, (-dy / az + 1.0) * 0.5\n',
+         killer='tests/test_environment.py::test_01_cube_face_selection_and_texel_coordinates_by_hand',
+         why='the OpenGL -z face runs s along -x'),
+    dict(name='refraction-tangent-sign', file='shading/environment.py',
+         old='    return m * nx - eta * ex, m * ny - eta * ey, m * nz - eta * ez, True\n',
+         new='    return m * nx + eta * ex, m * ny + eta * ey, m * nz + eta * ez, True\n',
+         killer='tests/test_environment.py::test_05_refraction_obeys_snell_and_stays_in_the_plane_of_incidence',
+         why='the transmitted ray continues away from the eye'),
+    dict(name='latlong-u-from-plus-z', file='shading/environment.py',
+         old='    u = np.arctan2(dx, -dz) / (2.0 * np.pi)\n',
+         new='    u = np.arctan2(dx, dz) / (2.0 * np.pi)\n',
+         killer='tests/test_environment.py::test_03_latlong_coordinates_are_mitsubas_envmap_layout',
+         why="Mitsuba's envmap puts u = 0 at -z"),
 ]
 
 REPO = Path(__file__).resolve().parents[1]
