@@ -4,13 +4,13 @@ from castline.shading.texture_slots import FOOTPRINT_FILTERS, PYRAMID_FILTERS, I
 from castline.shading.textures import image_size
 
 
-def pyramid_bytes(width, height):
-    """Memory of the mip levels above level 0 (3 float64 channels), halving each side down to 1 x 1."""
-    total = 0
+def pyramid_size(width, height):
+    """(levels, bytes above level 0) of a mip pyramid halving each side down to 1 x 1 (3 float64 channels)."""
+    levels, extra = 1, 0
     while width > 1 or height > 1:
         width, height = max(1, width // 2), max(1, height // 2)
-        total += width * height * 3 * 8
-    return total
+        levels, extra = levels + 1, extra + width * height * 3 * 8
+    return levels, extra
 
 
 def _mib(n):
@@ -68,8 +68,5 @@ def texture_stages(scene, used):
 
 
 def _pyramid_line(width, height):
-    levels, w, h = 1, width, height
-    while w > 1 or h > 1:
-        w, h, levels = max(1, w // 2), max(1, h // 2), levels + 1
-    extra = pyramid_bytes(width, height)
+    levels, extra = pyramid_size(width, height)
     return f"{levels} levels, {_mib(extra)} above the texture's {_mib(width * height * 24)} (+{extra / (width * height * 24):.0%})"

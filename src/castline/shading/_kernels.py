@@ -176,22 +176,17 @@ def height_slopes(tex, t, obj, u, v, px, py, pz, scale):
     A procedural height's "texel" is 1/64 of its finest feature: of the last
     octave (frequency 2^(octaves - 1)) or of a check.
     """
-    info, colors, levels, texels, permutations = tex[0], tex[1], tex[2], tex[3], tex[4]
+    info, levels = tex[0], tex[2]
     finest = max(info[t, FREQUENCY] * 2.0 ** (info[t, OCTAVES] - 1.0), info[t, SCALE_U], info[t, SCALE_V])
     du = dv = 1.0 / (64.0 * finest)
     if info[t, KIND] == IMAGE:
         base = levels[int(info[t, FIRST_LEVEL])]
         gl = info[t, GL] == 1.0
         du, dv = 1.0 / texel_scale(base[WIDTH], gl), 1.0 / texel_scale(base[HEIGHT], gl)
-    m2w = tex[7]
-    h_u1 = sample(info, colors, levels, texels, permutations, m2w, t, obj, u + 0.5 * du, v, px, py, pz,
-                  0.0, 0.0, 0.0, 0.0)[0]
-    h_u0 = sample(info, colors, levels, texels, permutations, m2w, t, obj, u - 0.5 * du, v, px, py, pz,
-                  0.0, 0.0, 0.0, 0.0)[0]
-    h_v1 = sample(info, colors, levels, texels, permutations, m2w, t, obj, u, v + 0.5 * dv, px, py, pz,
-                  0.0, 0.0, 0.0, 0.0)[0]
-    h_v0 = sample(info, colors, levels, texels, permutations, m2w, t, obj, u, v - 0.5 * dv, px, py, pz,
-                  0.0, 0.0, 0.0, 0.0)[0]
+    h_u1 = sample(tex, t, obj, u + 0.5 * du, v, px, py, pz, 0.0, 0.0, 0.0, 0.0)[0]
+    h_u0 = sample(tex, t, obj, u - 0.5 * du, v, px, py, pz, 0.0, 0.0, 0.0, 0.0)[0]
+    h_v1 = sample(tex, t, obj, u, v + 0.5 * dv, px, py, pz, 0.0, 0.0, 0.0, 0.0)[0]
+    h_v0 = sample(tex, t, obj, u, v - 0.5 * dv, px, py, pz, 0.0, 0.0, 0.0, 0.0)[0]
     return scale * (h_u1 - h_u0) / du, scale * (h_v1 - h_v0) / dv
 
 
@@ -214,24 +209,21 @@ def textured_sample(tex, m, f, obj, u, v, dudx, dvdx, dudy, dvdy, px, py, pz, nx
     The colour texture replaces the colour column(s), the roughness texture
     the roughness (alpha = r^2 for GGX); a bump or normal map bends N.
     """
-    info, colors, levels, texels, permutations, slots, bump_scale, m2w = tex
+    slots, bump_scale = tex[5], tex[6]
     slot = slots[m]
     if slot[COLOR] >= 0:
-        r, g, b = sample(info, colors, levels, texels, permutations, m2w, slot[COLOR], obj, u, v, px, py, pz,
-                         dudx, dvdx, dudy, dvdy)
+        r, g, b = sample(tex, slot[COLOR], obj, u, v, px, py, pz, dudx, dvdx, dudy, dvdy)
         for column in (slot[COLOR_COLUMN], slot[AMBIENT_COLUMN]):
             if column >= 0:
                 row[column], row[column + 1], row[column + 2] = r, g, b
     if slot[ROUGHNESS] >= 0:
-        rough = min(max(sample(info, colors, levels, texels, permutations, m2w, slot[ROUGHNESS], obj, u, v, px, py,
-                               pz, dudx, dvdx, dudy, dvdy)[0], 0.0), 1.0)
+        rough = min(max(sample(tex, slot[ROUGHNESS], obj, u, v, px, py, pz, dudx, dvdx, dudy, dvdy)[0], 0.0), 1.0)
         row[slot[ROUGHNESS_COLUMN]] = max(rough * rough, ALPHA_MIN) if slot[ROUGHNESS_SQUARED] else rough
     if slot[BUMP] >= 0:
         hu, hv = height_slopes(tex, slot[BUMP], obj, u, v, px, py, pz, bump_scale[m])
         nx, ny, nz = bumped_normal(nx, ny, nz, frames, f, hu, hv)
     if slot[NORMAL_MAP] >= 0:
-        r, g, b = sample(info, colors, levels, texels, permutations, m2w, slot[NORMAL_MAP], obj, u, v, px, py, pz,
-                         0.0, 0.0, 0.0, 0.0)
+        r, g, b = sample(tex, slot[NORMAL_MAP], obj, u, v, px, py, pz, 0.0, 0.0, 0.0, 0.0)
         nx, ny, nz = mapped_normal(nx, ny, nz, frames, f, r, g, b)
     return nx, ny, nz
 
@@ -322,8 +314,7 @@ def shade_textured_samples(object_id, prim_id, bary, world_position, bary_deriva
                                                  w_vertex, screen, bary_derivatives, s, footprint)
         px, py, pz = world_position[s, 0], world_position[s, 1], world_position[s, 2]
         if mode != 2:  # only a colour texture acts here (the others need per-sample normals)
-            tr, tg, tb = sample(tex[0], tex[1], tex[2], tex[3], tex[4], tex[7], slots[m, COLOR], obj, u, v, px, py,
-                                pz, dudx, dvdx, dudy, dvdy)
+            tr, tg, tb = sample(tex, slots[m, COLOR], obj, u, v, px, py, pz, dudx, dvdx, dudy, dvdy)
             _corner_blend(corner_colors, face_slot, f, mode, w0, w1, w2, tr, tg, tb, out, s)
             continue
         nx, ny, nz = shading_normal(f, w0, w1, w2, faces, normals, face_normals)

@@ -118,14 +118,14 @@ class TextureTable:
 
 
 @inline_kernel
-def sample(info, colors, levels, texels, permutations, model_from_world, t, obj, u, v, px, py, pz, dudx, dvdx,
-           dudy, dvdy):
-    """Texture ``t`` at one surface sample: (r, g, b).
+def sample(tex, t, obj, u, v, px, py, pz, dudx, dvdx, dudy, dvdy):
+    """Texture ``t`` of the table ``tex`` (:meth:`TextureTable.args`) at one surface sample: (r, g, b).
 
     Images are looked up at (u, v) with their filter; procedural textures
     blend their two colours at (u, v) or at the object-space point of the
     world point (px, py, pz).
     """
+    info, colors, levels, texels, permutations, model_from_world = tex[0], tex[1], tex[2], tex[3], tex[4], tex[7]
     row = info[t]
     if row[KIND] == IMAGE:
         return filtered(texels, levels, int(row[FIRST_LEVEL]), int(row[LEVELS]), levels[max(int(row[SAT_LEVEL]), 0)],
