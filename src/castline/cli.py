@@ -27,6 +27,8 @@ def _parser():
     r.add_argument("--spp", type=int, help="samples per pixel (1 or a square, regular grid)")
     r.add_argument("--wireframe", choices=("off", "overlay", "only"),
                    help="draw triangle edges through the depth buffer (hidden lines removed)")
+    r.add_argument("--environment", choices=("lookup", "trace"),
+                   help="reflection and refraction: single map lookups, or rays traced by the ray caster")
     r.add_argument("--no-progress", action="store_true", help="hide the progress bar")
     p = sub.add_parser("plan", help="print the stages a render of the scene runs and leaves out")
     p.add_argument("scene", nargs="?")
@@ -39,6 +41,8 @@ def _parser():
     c.add_argument("--width", type=int)
     c.add_argument("--height", type=int)
     c.add_argument("--spp", type=int, help="samples per pixel (keeps the scene's pattern where it fits)")
+    c.add_argument("--environment", choices=("lookup", "trace"),
+                   help="reflection and refraction: single map lookups, or rays traced by the ray caster")
     w = sub.add_parser("sweep", help="error against run time for every renderer over its quality settings")
     w.add_argument("scene", nargs="?", help="scene TOML file (default: the bundled default scene)")
     w.add_argument("-o", "--output", metavar="DIR", help="folder for sweep.csv, sweep.png, sweep.md (default out/)")
@@ -66,7 +70,8 @@ def _load(args):
     return scene.with_overrides(width=getattr(args, "width", None), height=getattr(args, "height", None),
                                 spp=getattr(args, "spp", None), pipeline=getattr(args, "pipeline", None),
                                 raster=getattr(args, "raster", None),
-                                wireframe=getattr(args, "wireframe", None))
+                                wireframe=getattr(args, "wireframe", None),
+                                environment=getattr(args, "environment", None))
 
 
 def _progress_bar(total, enabled):

@@ -8,6 +8,7 @@ from dataclasses import dataclass
 from castline.film import FRAME_BUFFER_FORMATS
 from castline.shading import classic
 from castline.shading.shader import is_anisotropic
+from castline.environment_plan import environment_stages
 from castline.texture_plan import texture_stages
 
 
@@ -128,6 +129,7 @@ def build_plan(scene):
         Stage("ambient term", scene.ambient is not None,
               "one ambient light" if scene.ambient is not None else "the scene has no ambient light"),
         *texture_stages(scene, used if shading else set()),
+        *environment_stages(scene, used if shading else set()),
         Stage("shadow rays", False, "the classic model has no shadows"),
         Stage("resolve", resolves,
               f"{pattern.count} sample(s) per pixel ({pattern.name}), {render.reconstruction.describe()}"

@@ -45,8 +45,10 @@ class Prepared:
         self.world = world if world is not None else build_world(scene)
         self.closed = np.array([o.closed for o in scene.objects], dtype=bool)
         self._embree = None
+        self._embree_all = None
         self._triangles = None
         self._textures = {}
+        self._environments = {}
 
     @property
     def triangles(self):
@@ -65,6 +67,27 @@ class Prepared:
         if key not in self._textures:
             self._textures[key] = TextureTable(scene)
         return self._textures[key]
+
+    def environment(self, scene):
+        """The :class:`EnvironmentTable` of ``scene`` (its irradiance map only where a material needs it), loaded once."""
+        from castline.shading.environment_table import EnvironmentTable
+
+        env = scene.environment
+        irradiance = any(m.environment.irradiance.any() for m in scene.materials.values())
+        key = (None if env is None else (env.kind, env.files, env.world_from_environment.matrix.tobytes(),
+                                         env.intensity, env.filter), tuple(scene.render.background), irradiance)
+        if key not in self._environments:
+            self._environments[key] = EnvironmentTable(env, scene.render.background, irradiance=irradiance)
+        return self._environments[key]
+
+    @property
+    def embree_all(self):
+        """An Embree scene of every face (none culled), for traced reflection and refraction rays."""
+        if self._embree_all is None:
+            from castline.raycast.embree import EmbreeWorld
+
+            self._embree_all = EmbreeWorld(self.world, self.scene.camera, np.zeros_like(self.closed))
+        return self._embree_all
 
     @property
     def embree(self):
@@ -138,12 +161,20 @@ def render(scene, *, pipeline=None, progress=None, prepared=None):
         prepared = Prepared(scene)
         if pipeline == "raycast":
             prepared.embree  # noqa: B018 -- build the BVH inside the setup timing
+        if plan.runs("traced reflection and refraction"):
+            prepared.embree_all  # noqa: B018
         if plan.runs("textures"):
             prepared.textures(scene)  # load the texture files inside the setup timing
+        if plan.runs("environment"):
+            prepared.environment(scene)
         timings["setup"] = time.perf_counter() - start
     pattern = scene.render.pattern
     colors = np.empty((pattern.count * scene.camera.height * scene.camera.width, 3), np.float32)
-    shader = Shader(scene, prepared.world, prepared.textures(scene)) if plan.runs("shading") else None
+    shader = None
+    if plan.runs("shading"):
+        shader = Shader(scene, prepared.world, prepared.textures(scene),
+                        prepared.environment(scene) if plan.runs("environment") else None,
+                        traced=plan.runs("traced reflection and refraction"))
     on_chunk = None
     if plan.runs("streamed shading"):  # shade each ray chunk on its worker thread, beside Embree
         def on_chunk(samples, lo, hi):
@@ -157,8 +188,17 @@ def render(scene, *, pipeline=None, progress=None, prepared=None):
         colors[:] = scene.render.background
     elif on_chunk is None:
         shader.shade(samples, colors)
+    if on_chunk is None:
+        timings["shading"] = time.perf_counter() - start
+    if plan.runs("traced reflection and refraction"):
+        from castline.raycast.secondary import TracedEnvironment
+
+        start = time.perf_counter()
+        TracedEnvironment(scene, prepared, shader).add(samples, colors)
+        timings["traced rays"] = time.perf_counter() - start
+    start = time.perf_counter()
     image = resolve(colors, pattern, samples.shape, scene.render.reconstruction)
-    timings["resolve" if on_chunk else "shade+resolve"] = time.perf_counter() - start
+    timings["resolve"] = time.perf_counter() - start
     if plan.runs("wireframe"):
         start = time.perf_counter()
         overlay_wireframe(scene, prepared, samples, image)

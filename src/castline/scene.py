@@ -36,6 +36,8 @@ from castline.meshes import (MAX_COORDINATE, MAX_SIZE, MIN_SIZE, PRIMITIVE_LIMIT
                              make_primitive, read_mesh_file, unit_rows)
 from castline.filters import FILTERS, ReconstructionFilter, make_filter
 from castline.sampling import SamplePattern, make_pattern
+from castline.scene_environment import read_environment, read_response
+from castline.shading.environment_response import NO_RESPONSE, EnvironmentResponse
 from castline.scene_textures import read_textures
 from castline.shading.materials import PhysicalMaterial
 from castline.shading.texture_slots import COLOR_PARAMETER, NO_TEXTURES, ROUGH_MODELS, MaterialTextures
@@ -44,6 +46,7 @@ from castline.shading.models import MODELS, NAMES as MODEL_NAMES
 PIPELINES = ("raycast", "scanline", "both")
 RASTERS = ("scanline", "lee")
 WIREFRAMES = ("off", "overlay", "only")
+ENVIRONMENT_MODES = ("lookup", "trace")
 MAX_IMAGE_SIZE = 32768
 MAX_SPP = 4096
 MAX_SAMPLES = 2**26
@@ -52,6 +55,7 @@ MAX_COLOR = 1e12
 MIN_NEAR = 1e-12
 MAX_FAR_OVER_NEAR = 1e6
 FOV_RANGE = (0.01, 179.0)
+MAX_TRACE_DEPTH = 64
 
 
 @dataclass(frozen=True)
@@ -79,6 +83,7 @@ class ClassicMaterial:
     eye: str
     model: str = "classic"
     textures: MaterialTextures = NO_TEXTURES
+    environment: EnvironmentResponse = NO_RESPONSE
 
 
 @dataclass(frozen=True)
@@ -141,6 +146,8 @@ class RenderSettings:
     seed: int = 0
     reconstruction: ReconstructionFilter = field(default_factory=ReconstructionFilter)
     fill_rule: str = "top-left"
+    environment: str = "lookup"
+    trace_depth: int = 8
 
 
 @dataclass(frozen=True)
@@ -161,6 +168,8 @@ class Scene:
     objects : list of SceneObject
     warnings : tuple of str
         One line per material whose parameters were clamped to their range.
+    environment : Environment or None
+        The ``[environment]`` table; None: the environment is ``render.background``.
     """
 
     source: Path
@@ -172,9 +181,11 @@ class Scene:
     materials: dict
     objects: list
     warnings: tuple = ()
+    environment: object = None
 
-    def with_overrides(self, *, width=None, height=None, spp=None, pipeline=None, raster=None, wireframe=None):
-        """A copy with another resolution, sample count, pipeline, traversal or wireframe mode (the CLI flags).
+    def with_overrides(self, *, width=None, height=None, spp=None, pipeline=None, raster=None, wireframe=None,
+                       environment=None):
+        """A copy with another resolution, sample count, pipeline, traversal, wireframe or environment mode (the CLI flags).
 
         Overrides are validated like the file's values, and errors name the
         flag (``--width``, ...).  ``spp`` keeps the scene's pattern where it
@@ -209,13 +220,14 @@ class Scene:
                 raise SceneError(self.source, "--spp", str(error)) from None
             render = replace(render, pattern=pattern)
         for flag, value, choices in (("pipeline", pipeline, PIPELINES), ("raster", raster, RASTERS),
-                                     ("wireframe", wireframe, WIREFRAMES)):
+                                     ("wireframe", wireframe, WIREFRAMES),
+                                     ("environment", environment, ENVIRONMENT_MODES)):
             if value is not None:
                 _check(_choice_problem(value, choices), self.source, f"--{flag}")
                 render = replace(render, **{flag: value})
         _check(_samples_problem(camera, render.pattern), self.source, "--width x --height x --spp")
         return Scene(self.source, camera, settings, render, self.lights, self.ambient,
-                     self.materials, self.objects, self.warnings)
+                     self.materials, self.objects, self.warnings, self.environment)
 
 
 def _check(problem, source, field):
@@ -372,9 +384,13 @@ def load_scene(path):
     warnings = []
     materials = _read_materials(root.table("materials"), warnings)
     objects = _read_objects(root, path, materials)
+    environment = root.table("environment", None)
+    environment = read_environment(environment, _read_transform) if environment is not None else None
+    _warn_sharp_blur(path, materials, environment, warnings)
     root.finish()
     _check(_samples_problem(camera, render.pattern), path, "camera.width x camera.height x render.spp")
-    return Scene(path, camera, camera_settings, render, lights, ambient, materials, objects, tuple(warnings))
+    return Scene(path, camera, camera_settings, render, lights, ambient, materials, objects, tuple(warnings),
+                 environment)
 
 
 def _read_camera(t):
@@ -459,7 +475,12 @@ def _read_render(t):
         seed=seed,
         reconstruction=reconstruction,
         fill_rule=t.get("fill_rule", "str", "top-left", choices=("top-left", "none")),
+        environment=t.get("environment", "str", "lookup", choices=ENVIRONMENT_MODES),
+        trace_depth=t.get("trace_depth", "int", 8),
     )
+    if not 1 <= settings.trace_depth <= MAX_TRACE_DEPTH:
+        t.fail("trace_depth", f"must be in 1..{MAX_TRACE_DEPTH} (bounces of traced reflection and refraction), "
+                              f"got {_short(settings.trace_depth)}")
     if not 0.0 <= settings.line_depth_offset < 1.0:
         t.fail("line_depth_offset", f"must be in [0, 1) (a fraction of the depth range), got {settings.line_depth_offset}")
     if not 0 <= settings.threads <= MAX_THREADS:
@@ -528,6 +549,7 @@ def _read_materials(t, warnings):
             eye=m.get("eye", "str", "per_point", choices=("per_point", "constant")),
             model=model,
             textures=textures,
+            environment=read_response(m, warnings),
         )
         if material.spec < 0:
             m.fail("spec", f"must be >= 0, got {material.spec}")
@@ -535,6 +557,16 @@ def _read_materials(t, warnings):
         _warn_per_sample_textures(material, m, warnings)
         materials[name] = material
     return materials
+
+
+def _warn_sharp_blur(path, materials, environment, warnings):
+    """A blurred reflection or refraction needs the pre-filtered (mip) environment: say where it is read sharp."""
+    if environment is not None and environment.filter == "mip":
+        return
+    for name, material in materials.items():
+        if material.environment.blur > 0.0 and material.environment.mirrors:
+            warnings.append(f"{path}: materials.{name}.blur: needs environment.filter = \"mip\" (pre-filtered "
+                            "lookups); read sharp")
 
 
 def _warn_per_sample_textures(material, m, warnings):
@@ -585,7 +617,7 @@ def _read_physical(m, model, warnings, textures=NO_TEXTURES):
         warnings.append(f"{m.source}: {m.path}: clamped to range: " + "; ".join(clamped))
     shading = m.get("shading", "str", "phong", choices=("flat", "gouraud", "phong"))
     eye = m.get("eye", "str", "per_point", choices=("per_point", "constant"))
-    return PhysicalMaterial(model, values, shading, eye, textures)
+    return PhysicalMaterial(model, values, shading, eye, textures, read_response(m, warnings))
 
 
 def _read_transform(t, key, entries):

@@ -8,27 +8,16 @@ core while the other core works on the next chunk.
 import numpy as np
 
 from castline._numba import inline_kernel, kernel
+from castline.rays import screen_ray
 from castline.sampling import sample_position
 
 
 @inline_kernel
 def _ray(x, y, m, z_far, frame, origins, directions, row):
-    """The ray through screen (x, y): from its preimage at z = 0 (near plane) towards z = ``z_far``.
-
-    The origin is written relative to the point ``frame`` (3,) (float64 subtraction, then float32).
-    """
-    w0 = m[3, 0] * x + m[3, 1] * y + m[3, 3]
-    w1 = w0 + m[3, 2] * z_far
-    bx = m[0, 0] * x + m[0, 1] * y + m[0, 3]
-    by = m[1, 0] * x + m[1, 1] * y + m[1, 3]
-    bz = m[2, 0] * x + m[2, 1] * y + m[2, 3]
-    ox, oy, oz = bx / w0, by / w0, bz / w0
-    dx = (bx + m[0, 2] * z_far) / w1 - ox
-    dy = (by + m[1, 2] * z_far) / w1 - oy
-    dz = (bz + m[2, 2] * z_far) / w1 - oz
-    length = np.sqrt(dx * dx + dy * dy + dz * dz)
+    """Write the ray through screen (x, y) (:func:`castline.rays.screen_ray`), its origin relative to ``frame`` (3,)."""
+    ox, oy, oz, dx, dy, dz = screen_ray(x, y, m, z_far)
     origins[row, 0], origins[row, 1], origins[row, 2] = ox - frame[0], oy - frame[1], oz - frame[2]
-    directions[row, 0], directions[row, 1], directions[row, 2] = dx / length, dy / length, dz / length
+    directions[row, 0], directions[row, 1], directions[row, 2] = dx, dy, dz
 
 
 @kernel

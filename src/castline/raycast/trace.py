@@ -4,14 +4,13 @@ import numpy as np
 
 from castline.camera import MAXINT
 from castline.raycast import _kernels
+from castline.rays import AIM_DEPTH
 from castline.raycast.differentials import ray_bary_derivatives
 from castline.raycast.embree import EmbreeWorld
 from castline.threads import run_chunks
 from castline.sampling import SamplePattern
 from castline.surface import SurfaceSamples
 
-# Rays aim from their near-plane point (z_ndc = 0) at their point at z_ndc = 1/2.
-AIM_DEPTH = MAXINT / 2.0
 
 
 def camera_rays(camera, positions, *, dtype=np.float64, frame=None):

@@ -12,7 +12,8 @@ from numba import prange
 
 from castline._numba import inline_kernel, kernel, parallel_kernel
 from castline.shading import classic, models
-from castline.shading.context import MATERIAL, surface_in_lighting_space, tangent_in_lighting_space
+from castline.shading.context import (EYE_POINT, IN_WORLD, MATERIAL, surface_in_lighting_space,
+                                      tangent_in_lighting_space)
 from castline.shading.frame import tangent_frame
 from castline.shading.microfacet import ALPHA_MIN
 from castline.shading.texture_table import (AMBIENT_COLUMN, BUMP, COLOR, COLOR_COLUMN, FIRST_LEVEL, FREQUENCY, GL,
@@ -229,6 +230,22 @@ def textured_sample(tex, m, f, obj, u, v, dudx, dvdx, dudy, dvdy, px, py, pz, nx
 
 
 @inline_kernel
+def eye_objects(objects, scratch, obj, eye_points, s, space_from_world):
+    """The per-object table a sample is shaded with: ``objects``, or for a secondary ray (``eye_points`` not empty)
+    ``scratch`` with object ``obj``'s eye point moved to the ray's origin ``eye_points[s]`` (world) in lighting space.
+    """
+    if eye_points.shape[0] == 0:
+        return objects
+    x, y, z = eye_points[s, 0], eye_points[s, 1], eye_points[s, 2]
+    if objects[obj, IN_WORLD] == 0.0:
+        m = space_from_world[obj]
+        x, y, z = (m[0, 0] * x + m[0, 1] * y + m[0, 2] * z + m[0, 3], m[1, 0] * x + m[1, 1] * y + m[1, 2] * z + m[1, 3],
+                   m[2, 0] * x + m[2, 1] * y + m[2, 2] * z + m[2, 3])
+    scratch[obj, EYE_POINT], scratch[obj, EYE_POINT + 1], scratch[obj, EYE_POINT + 2] = x, y, z
+    return scratch
+
+
+@inline_kernel
 def _corner_blend(corner_colors, face_slot, f, mode, w0, w1, w2, tr, tg, tb, out, s):
     """out[s] = the flat face colour (mode 0) or the Gouraud blend of its corners (1), times (tr, tg, tb)."""
     c = corner_colors[face_slot[f]]
@@ -260,7 +277,7 @@ def _plain_sample(s, obj, f, mode, m, bary, world_position, faces, normals, face
 
 
 @kernel
-def shade_samples(object_id, prim_id, bary, world_position, object_mode, face_offset, faces, normals, face_normals,
+def shade_samples(object_id, prim_id, bary, world_position, eye_points, object_mode, face_offset, faces, normals, face_normals,
                   frames, w_vertex, screen, face_slot, corner_colors, background, model, params, constant_eye,
                   objects, space_from_world, normal_matrix, light_dirs, light_colors, ambient, out):
     """Colour of every sample of an untextured scene in one pass: background, flat, Gouraud or Phong.
@@ -270,20 +287,25 @@ def shade_samples(object_id, prim_id, bary, world_position, object_mode, face_of
     (3 corners, rgb; a flat face stores its colour thrice).  ``frames`` (F, 6)
     holds dp/du, dp/dv per face where some material is anisotropic, else
     (0, 6).  A scene without textures compiles none of the texture code.
+    ``eye_points`` (n, 3) are the origins of secondary rays (their eyes), or
+    (0, 3) for camera samples; flat and Gouraud colours stay the camera's.
     """
+    scratch_objects = objects.copy()
     for s in range(object_id.shape[0]):
         obj = object_id[s]
         if obj < 0:
             out[s, 0], out[s, 1], out[s, 2] = background[0], background[1], background[2]
             continue
+        objs = eye_objects(objects, scratch_objects, obj, eye_points, s, space_from_world)
         _plain_sample(s, obj, face_offset[obj] + prim_id[s], object_mode[obj], int(objects[obj, MATERIAL]), bary,
                       world_position, faces, normals, face_normals, frames, w_vertex, screen, face_slot,
-                      corner_colors, model, params, constant_eye, objects, space_from_world, normal_matrix,
+                      corner_colors, model, params, constant_eye, objs, space_from_world, normal_matrix,
                       light_dirs, light_colors, ambient, out)
 
 
 @kernel
-def shade_textured_samples(object_id, prim_id, bary, world_position, bary_derivatives, object_mode, face_offset,
+def shade_textured_samples(object_id, prim_id, bary, world_position, eye_points, bary_derivatives, object_mode,
+                           face_offset,
                            faces, normals, face_normals, frames, uvs, w_vertex, screen, footprint, face_slot,
                            corner_colors, background, model, params, constant_eye, objects, space_from_world,
                            normal_matrix, light_dirs, light_colors, ambient, tex, out):
@@ -296,17 +318,19 @@ def shade_textured_samples(object_id, prim_id, bary, world_position, bary_deriva
     """
     slots = tex[5]
     scratch = np.empty(params.shape[1])
+    scratch_objects = objects.copy()
     for s in range(object_id.shape[0]):
         obj = object_id[s]
         if obj < 0:
             out[s, 0], out[s, 1], out[s, 2] = background[0], background[1], background[2]
             continue
+        objs = eye_objects(objects, scratch_objects, obj, eye_points, s, space_from_world)
         f = face_offset[obj] + prim_id[s]
         mode = object_mode[obj]
         m = int(objects[obj, MATERIAL])
         if not (slots[m, COLOR] >= 0 or slots[m, ROUGHNESS] >= 0 or slots[m, BUMP] >= 0 or slots[m, NORMAL_MAP] >= 0):
             _plain_sample(s, obj, f, mode, m, bary, world_position, faces, normals, face_normals, frames, w_vertex,
-                          screen, face_slot, corner_colors, model, params, constant_eye, objects, space_from_world,
+                          screen, face_slot, corner_colors, model, params, constant_eye, objs, space_from_world,
                           normal_matrix, light_dirs, light_colors, ambient, out)
             continue
         w0, w1, w2 = vertex_weights(bary[s, 0], bary[s, 1], bary[s, 2], f, faces, w_vertex, screen)
@@ -325,7 +349,7 @@ def shade_textured_samples(object_id, prim_id, bary, world_position, bary_deriva
         nx, ny, nz = textured_sample(tex, m, f, obj, u, v, dudx, dvdx, dudy, dvdy, px, py, pz, nx, ny, nz, frames,
                                      scratch)
         out[s, 0], out[s, 1], out[s, 2] = shade_point(px, py, pz, nx, ny, nz, tx, ty, tz, obj, model[m], scratch,
-                                                      constant_eye, objects, space_from_world, normal_matrix,
+                                                      constant_eye, objs, space_from_world, normal_matrix,
                                                       light_dirs, light_colors, ambient)
 
 

@@ -1,4 +1,4 @@
-"""Environment directions (issue 10, started): lat-long and cube-map coordinates, reflection and refraction.
+"""Environment directions: lat-long and cube-map coordinates, reflection and refraction.
 
 Directions are world-space and need not be unit length unless stated.
 
@@ -37,13 +37,22 @@ FACES = ("px", "nx", "py", "ny", "pz", "nz")
 
 
 @inline_kernel
-def latlong_coordinates(dx, dy, dz, width, height):
-    """(s, t) texel coordinates of direction d in a W x H lat-long map (d need not be unit)."""
+def latlong_uv(dx, dy, dz):
+    """(u, v) in [0, 1) x [0, 1] of direction d (need not be unit): u = atan2(d.x, -d.z) / 2 pi, v = acos(d.y) / pi."""
     length = np.sqrt(dx * dx + dy * dy + dz * dz)
     u = np.arctan2(dx, -dz) / (2.0 * np.pi)
     if u < 0.0:
         u += 1.0
-    v = np.arccos(min(max(dy / length, -1.0), 1.0)) / np.pi
+    if u >= 1.0:  # -0.0 / 2 pi + 1 rounds to 1
+        u = 0.0
+    v = np.arccos(min(max(dy / length, -1.0), 1.0)) / np.pi if length > 0.0 else 0.0
+    return u, v
+
+
+@inline_kernel
+def latlong_coordinates(dx, dy, dz, width, height):
+    """(s, t) texel coordinates of direction d in a W x H lat-long map (d need not be unit)."""
+    u, v = latlong_uv(dx, dy, dz)
     return u * width - 0.5, v * (height - 1)
 
 

@@ -13,9 +13,12 @@ from castline.shading.microfacet import ALPHA_MIN, fresnel_conductor, ggx_d, hal
 from castline.shading.parameters import Parameter, columns
 
 NAME = "ggx"
+# eta and k are capped at MAX_OPTICAL_CONSTANT (metals have eta, k < 20): F tends to 1 as they grow, and
+# eta^2 + k^2 must stay finite (eta = 1e300 overflowed to a non-finite image).
+MAX_OPTICAL_CONSTANT = 1e3
 PARAMETERS = (Parameter("alpha", 1, 0.1, ALPHA_MIN, 1.0),
-              Parameter("eta", 3, (0.0, 0.0, 0.0), 0.0, np.inf),
-              Parameter("k", 3, (1.0, 1.0, 1.0), 0.0, np.inf))
+              Parameter("eta", 3, (0.0, 0.0, 0.0), 0.0, MAX_OPTICAL_CONSTANT),
+              Parameter("k", 3, (1.0, 1.0, 1.0), 0.0, MAX_OPTICAL_CONSTANT))
 _COLUMN = columns(PARAMETERS)
 ALPHA, ETA, K = _COLUMN["alpha"], _COLUMN["eta"], _COLUMN["k"]
 ALIASES = {"roughness": ("alpha", lambda r: r * r)}  # roughness r stands for alpha = r^2

@@ -5,6 +5,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from castline.shading import models
+from castline.shading.environment_response import NO_RESPONSE, EnvironmentResponse
 from castline.shading.parameters import pack
 from castline.shading.texture_slots import NO_TEXTURES, MaterialTextures
 
@@ -21,6 +22,8 @@ class PhysicalMaterial:
     shading : {"phong", "gouraud", "flat"}
     eye : {"per_point", "constant"}
     textures : MaterialTextures
+    environment : EnvironmentResponse or None
+        Its ``reflect``, ``refract``, ... keys.
     """
 
     model: str
@@ -28,6 +31,7 @@ class PhysicalMaterial:
     shading: str = "phong"
     eye: str = "per_point"
     textures: MaterialTextures = NO_TEXTURES
+    environment: EnvironmentResponse = NO_RESPONSE
 
     @property
     def module(self):

@@ -18,7 +18,9 @@ from dataclasses import replace
 import numpy as np
 
 from castline.camera import IDENTITY
+from castline.rays import AIM_DEPTH
 from castline.shading import _kernels, classic, models
+from castline.shading.environment_shading import add_environment, response_rows
 from castline.shading.frame import face_uv_derivatives
 from castline.shading.texture_slots import COLOR_PARAMETER
 from castline.shading.texture_table import TextureTable
@@ -103,7 +105,7 @@ class Shader:
     independent ranges as soon as visibility delivers them (``streamable``).
     """
 
-    def __init__(self, scene, world, textures=None):
+    def __init__(self, scene, world, textures=None, environment=None, *, traced=False):
         self.world = world
         self.tables = ShadingTables(scene, textures)
         # dp/du, dp/dv per face, only for anisotropic materials (their tangent) and bump and normal maps
@@ -116,8 +118,15 @@ class Shader:
         self.background = np.asarray(scene.render.background, float)
         self.threads = scene.render.threads
         self.per_face_modes = sorted(set(self.tables.object_mode.tolist()) - {MODES["phong"]})
+        self.all_faces = traced  # traced rays may see faces the camera does not
         self.face_slot = np.zeros(0, np.int64)
         self.corner_colors = np.zeros((0, 3, 3))
+        # the environment pass (background along each ray, reflection and refraction maps), where the plan runs it
+        self.environment = environment
+        self.responses = response_rows(scene, traced=traced)
+        camera = scene.camera
+        self.rays = (camera.width, camera.height, *scene.render.pattern.kernel_arguments(camera.pixel_center),
+                     camera.screen_from_world.inverse, AIM_DEPTH)
 
     @property
     def streamable(self):
@@ -133,28 +142,47 @@ class Shader:
         """Colour samples ``lo:hi`` on the calling thread (``streamable`` scenes only)."""
         self._run(samples, out, lo, hi)
 
-    def _run(self, samples, out, lo, hi):
+    def shade_rays(self, samples, directions, eye_points, out):
+        """Colour the hits of secondary rays (the ray caster's traced reflections and refractions) into ``out``.
+
+        Parameters
+        ----------
+        samples : SurfaceSamples
+            Hits of (k,) rays (misses are the caller's).
+        directions, eye_points : (k, 3) float64
+            Each ray's unit direction and its origin, the eye its hit is shaded for.
+        out : (k, 3) float64
+        """
+        self._run(samples, out, 0, samples.count, directions=directions, eye_points=eye_points)
+
+    def _run(self, samples, out, lo, hi, *, directions=np.zeros((0, 3)), eye_points=np.zeros((0, 3))):
         world, tables = self.world, self.tables
         shared = (tables.object_mode, world.face_offset, world.faces, world.normals, world.face_normals, self.frames)
         lights = (self.face_slot, self.corner_colors, self.background, *tables.args())
         if not tables.textures.specs:  # compiles and runs no texture code
             _kernels.shade_samples(samples.object_id[lo:hi], samples.prim_id[lo:hi], samples.bary[lo:hi],
-                                   samples.world_position[lo:hi], *shared, self.w_vertex, self.screen, *lights,
+                                   samples.world_position[lo:hi], eye_points, *shared, self.w_vertex, self.screen, *lights,
                                    out[lo:hi])
-            return
-        derivatives = samples.bary_derivatives
-        _kernels.shade_textured_samples(samples.object_id[lo:hi], samples.prim_id[lo:hi], samples.bary[lo:hi],
-                                        samples.world_position[lo:hi],
-                                        derivatives[lo:hi] if len(derivatives) else derivatives, *shared, world.uvs,
-                                        self.w_vertex, self.screen, self.footprint, *lights,
-                                        tables.textures.args(), out[lo:hi])
+        else:
+            derivatives = samples.bary_derivatives
+            _kernels.shade_textured_samples(samples.object_id[lo:hi], samples.prim_id[lo:hi], samples.bary[lo:hi],
+                                            samples.world_position[lo:hi], eye_points,
+                                            derivatives[lo:hi] if len(derivatives) else derivatives, *shared,
+                                            world.uvs, self.w_vertex, self.screen, self.footprint, *lights,
+                                            tables.textures.args(), out[lo:hi])
+        if self.environment is not None:
+            add_environment(lo, samples.object_id[lo:hi], samples.prim_id[lo:hi], samples.bary[lo:hi],
+                            directions, tables.object_mode, world.face_offset, world.faces, world.normals,
+                            world.face_normals, self.w_vertex, self.screen, tables.objects, self.responses,
+                            *self.rays, self.environment.args(), out[lo:hi])
 
     def _shade_visible_faces(self, samples):
         world, tables = self.world, self.tables
         self.face_slot = np.full(len(world.faces), -1, np.int64)
         blocks = []
         for mode in self.per_face_modes:
-            visible = _visible_faces(samples, tables, world, mode)
+            visible = (np.flatnonzero(tables.object_mode[world.face_object] == mode) if self.all_faces
+                       else _visible_faces(samples, tables, world, mode))
             self.face_slot[visible] = np.arange(len(visible)) + sum(len(b) for b in blocks)
             blocks.append(_flat_colors(world, tables, visible, self.face_tangent) if mode == MODES["flat"]
                           else _corner_colors(world, tables, visible, self.face_tangent))

@@ -1,0 +1,124 @@
+"""The ``[environment]`` table and a material's environment keys (``reflect``, ``refract``, ``ior``, ``blur``, ...).
+
+Image files are named relative to the scene file; a missing or unreadable
+file, a cube face of another size, or a non-square face is an error naming
+the file and the field.  Without an ``[environment]`` table the environment
+is the constant ``render.background`` colour: background pixels, reflection
+and refraction lookups all see it.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from castline.camera import IDENTITY
+from castline.shading.environment import FACES
+from castline.shading.environment_response import NO_RESPONSE, EnvironmentResponse
+
+ENVIRONMENT_FILTERS = ("nearest", "bilinear", "mip")
+MAX_INTENSITY = 1e6
+MAX_IOR = 10.0
+MIN_IOR = 0.1
+MAX_BLUR = np.pi
+
+
+@dataclass(frozen=True)
+class Environment:
+    """A distant environment: a lat-long map or six cube faces, seen through ``world_from_environment``.
+
+    Attributes
+    ----------
+    kind : {"latlong", "cube"}
+    files : tuple of Path
+        One lat-long file, or the six faces in the order of :data:`FACES`.
+    world_from_environment : camera.Transform
+        The ``transform`` entries (as for objects); lookups use its inverse on directions.
+    intensity : float
+        Radiance scale.
+    filter : {"nearest", "bilinear", "mip"}
+    """
+
+    kind: str
+    files: tuple
+    world_from_environment: object = IDENTITY
+    intensity: float = 1.0
+    filter: str = "bilinear"
+
+
+RESPONSE_KEYS = ("reflect", "refract", "ior", "blur", "fresnel", "irradiance")
+
+
+def read_response(m, warnings):
+    """The :class:`EnvironmentResponse` of material table ``m`` (a scene ``_Table``); NO_RESPONSE without keys."""
+    if not any(key in m.data for key in RESPONSE_KEYS):
+        return NO_RESPONSE
+    reflect, refract, irradiance = (_weight(m, key) for key in ("reflect", "refract", "irradiance"))
+    ior = m.data.get("ior", 1.5)
+    ior = m.vector("ior", ior, 3) if isinstance(ior, list) else np.full(3, m.get("ior", "number", 1.5))
+    m.used.add("ior")
+    if not ((ior >= MIN_IOR) & (ior <= MAX_IOR)).all():
+        m.fail("ior", f"must be in [{MIN_IOR:g}, {MAX_IOR:g}], got {ior.tolist()}")
+    blur = m.get("blur", "number", 0.0)
+    if not 0.0 <= blur <= MAX_BLUR:
+        m.fail("blur", f"must be in [0, pi] (an angular width in radians), got {blur}")
+    return EnvironmentResponse(reflect, refract, ior, blur, m.get("fresnel", "bool", False), irradiance)
+
+
+def _weight(m, key):
+    """A colour weight: a number (grey) or an rgb list, components in [0, 1e3]."""
+    value = m.data.get(key, 0.0)
+    m.used.add(key)
+    weight = m.vector(key, value, 3) if isinstance(value, list) else np.full(3, m.get(key, "number", 0.0))
+    if not ((weight >= 0.0) & (weight <= 1e3)).all():
+        m.fail(key, f"components must be in [0, 1000], got {weight.tolist()}")
+    return weight
+
+
+def read_environment(t, read_transform):
+    """The :class:`Environment` of the ``[environment]`` table ``t``.
+
+    ``read_transform(t, key, entries)`` is the scene reader's transform parser.
+    """
+    if ("latlong" in t.data) == ("cube" in t.data):
+        t.fail("latlong", "give exactly one of latlong = \"file\" or cube = { px = ..., nx = ..., ... }")
+    if "latlong" in t.data:
+        kind, files = "latlong", (_image(t, "latlong", t.get("latlong", "str")),)
+    else:
+        kind, faces = "cube", t.table("cube")
+        files = tuple(_image(faces, face, faces.get(face, "str")) for face in FACES)
+        faces.finish()
+        _check_faces(faces, files)
+    t.used.add("transform")
+    transform = read_transform(t, "transform", t.data.get("transform", []))
+    intensity = t.get("intensity", "number", 1.0)
+    if not 0.0 <= intensity <= MAX_INTENSITY:
+        t.fail("intensity", f"must be in [0, {MAX_INTENSITY:g}], got {intensity}")
+    environment = Environment(kind, files, transform, intensity,
+                              t.get("filter", "str", "bilinear", choices=ENVIRONMENT_FILTERS))
+    t.finish()
+    return environment
+
+
+def _image(t, key, name):
+    from castline.shading.textures import image_size
+
+    path = t.source.parent / name
+    if not path.is_file():
+        t.fail(key, f"environment file not found: {path}")
+    try:
+        image_size(path)
+    except Exception as error:  # noqa: BLE001 -- OpenImageIO's reason goes into the message
+        t.fail(key, f"cannot read environment image {path}: {error}")
+    return path
+
+
+def _check_faces(t, files):
+    """Six square faces of one size."""
+    from castline.shading.textures import image_size
+
+    sizes = [image_size(path) for path in files]
+    for face, (width, height) in zip(FACES, sizes):
+        if width != height:
+            t.fail(face, f"a cube face must be square, got {width} x {height} ({files[FACES.index(face)]})")
+        if (width, height) != sizes[0]:
+            t.fail(face, f"every cube face must be {sizes[0][0]} x {sizes[0][1]} like px, got {width} x {height}")
