@@ -210,3 +210,22 @@ def test_10_the_scene_keys_read_as_the_issue_names_them(tmp_path):
     np.testing.assert_allclose(response.ior, [1.51, 1.52, 1.53])
     assert response.blur == 0.1 and response.fresnel and response.chromatic
     assert scene.render.environment == "trace" and scene.render.trace_depth == 3
+
+
+def test_11_non_finite_or_huge_maps_are_errors_and_negatives_read_as_zero(tmp_path):
+    from castline.errors import CastlineError
+    from castline.film import write_image
+
+    texels = np.full((8, 16, 3), 0.5)
+    texels[2, 3] = -0.25
+    write_image(tmp_path / "negative.exr", texels)
+    env = EnvironmentTable(Environment("latlong", (tmp_path / "negative.exr",)), np.zeros(3))
+    assert env.texels.min() == 0.0 and env.texels.max() == 0.5
+    texels[2, 3] = np.nan
+    write_image(tmp_path / "nan.exr", texels)
+    with pytest.raises(CastlineError, match="nan.exr: environment map has non-finite texels"):
+        EnvironmentTable(Environment("latlong", (tmp_path / "nan.exr",)), np.zeros(3))
+    texels[2, 3] = 1e9
+    write_image(tmp_path / "huge.exr", texels)
+    with pytest.raises(CastlineError, match="huge.exr: environment texels up to 1e.09 x intensity 10000 exceed"):
+        EnvironmentTable(Environment("latlong", (tmp_path / "huge.exr",), intensity=1e4), np.zeros(3))

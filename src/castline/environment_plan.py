@@ -3,6 +3,16 @@
 import numpy as np
 
 
+def environment_lobes(response):
+    """(lobe, None or why it does not run) of a material's environment terms; none for a material without any."""
+    if not response.any:
+        return ()
+    fresnel = " (Schlick F)" if response.fresnel else ""
+    return ((f"env reflection{fresnel}", None if response.reflect.any() else "reflect = 0"),
+            (f"env refraction{fresnel}", None if response.refract.any() else "refract = 0"),
+            ("env irradiance", None if response.irradiance.any() else "irradiance = 0"))
+
+
 def environment_stages(scene, used):
     """Stages for the environment and the responses of the materials named in ``used`` (empty: nothing shaded)."""
     from castline.plan import Stage

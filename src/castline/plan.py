@@ -8,7 +8,7 @@ from dataclasses import dataclass
 from castline.film import FRAME_BUFFER_FORMATS
 from castline.shading import classic
 from castline.shading.shader import is_anisotropic
-from castline.environment_plan import environment_stages
+from castline.environment_plan import environment_lobes, environment_stages
 from castline.texture_plan import texture_stages
 
 
@@ -156,6 +156,7 @@ def _material_lobes(name, material, scene, used):
         lobes = classic.lobes(material, scene.ambient is not None)
     else:
         lobes = material.lobes()
+    lobes = tuple(lobes) + environment_lobes(material.environment)
     return MaterialLobes(name, _model_label(material), tuple(lobe for lobe, why in lobes if why is None),
                          tuple((lobe, why) for lobe, why in lobes if why is not None), used)
 

@@ -617,7 +617,10 @@ def _read_physical(m, model, warnings, textures=NO_TEXTURES):
         warnings.append(f"{m.source}: {m.path}: clamped to range: " + "; ".join(clamped))
     shading = m.get("shading", "str", "phong", choices=("flat", "gouraud", "phong"))
     eye = m.get("eye", "str", "per_point", choices=("per_point", "constant"))
-    return PhysicalMaterial(model, values, shading, eye, textures, read_response(m, warnings))
+    response = read_response(m, warnings)
+    if model == "mirror" and "reflect" not in m.data:  # a perfect mirror shows env(R) at its reflectance
+        response = replace(response, reflect=np.array(values["specular_reflectance"], np.float64))
+    return PhysicalMaterial(model, values, shading, eye, textures, response)
 
 
 def _read_transform(t, key, entries):

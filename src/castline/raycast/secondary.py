@@ -28,6 +28,7 @@ from castline.shading.context import MATERIAL
 from castline.shading.environment import reflect, refract
 from castline.shading.environment_shading import FRESNEL, IOR, REFLECT, REFRACT, response_rows, schlick
 from castline.surface import SurfaceSamples
+from castline.threads import run_chunks
 
 MIN_THROUGHPUT = 1e-4
 OFFSET = 1e-5
@@ -130,19 +131,37 @@ class TracedEnvironment:
         for _ in range(scene.render.trace_depth):
             if not len(rays[0]):
                 break
-            rays = self._bounce(*rays, total)
+            rays = self._bounce(rays, total)
         colors += total
 
-    def _bounce(self, origins, directions, throughput, owner, total):
-        """Trace one generation of rays; accumulate what they see into ``total``; return the next generation."""
+    def _bounce(self, rays, total):
+        """Trace one generation of rays in chunks on worker threads; add what they see (x throughput) to ``total``.
+
+        Returns the next generation, in the order of the rays that spawned it (independent of the thread count).
+        """
+        origins, directions, throughput, owner = rays
+        seen = np.empty((len(origins), 3))
+        spawned = {}
+
+        def task(lo, hi):
+            seen[lo:hi], spawned[lo] = self._trace(origins[lo:hi], directions[lo:hi], throughput[lo:hi],
+                                                   owner[lo:hi])
+
+        run_chunks(task, len(origins), threads=self.scene.render.threads, chunk=1 << 14)
+        for c in range(3):
+            total[:, c] += np.bincount(owner, weights=throughput[:, c] * seen[:, c], minlength=len(total))
+        parts = [spawned[lo] for lo in sorted(spawned)]
+        return tuple(np.concatenate([part[k] for part in parts]) for k in range(4))
+
+    def _trace(self, origins, directions, throughput, owner):
+        """(k, 3) radiance each ray sees (env on a miss, the hit's own shading), and the rays its hits spawn."""
         world = self.world
         geom, prim, u, v = self.embree.intersect(np.ascontiguousarray(origins - self.embree.origin, np.float32),
                                                  np.ascontiguousarray(directions, np.float32))
+        seen = np.empty((len(origins), 3))
         miss = geom < 0
-        np.add.at(total, owner[miss], throughput[miss] * self.environment.lookup(directions[miss]))
+        seen[miss] = self.environment.lookup(directions[miss])
         hit = ~miss
-        if not hit.any():
-            return (np.zeros((0, 3)),) * 3 + (np.zeros(0, np.int64),)
         obj, prim = geom[hit].astype(np.int32), prim[hit].astype(np.int32)
         b1, b2 = u[hit].astype(np.float64), v[hit].astype(np.float64)
         bary = np.stack([1.0 - b1 - b2, b1, b2], axis=1)
@@ -153,11 +172,10 @@ class TracedEnvironment:
         local = np.zeros((len(obj), 3))
         self.shader.shade_rays(samples, np.ascontiguousarray(directions[hit]), np.ascontiguousarray(origins[hit]),
                                local)
-        np.add.at(total, owner[hit], throughput[hit] * local)
-        rows = self.responses[self.material[obj]]
-        going = rows[:, REFLECT:REFRACT + 3].any(axis=1)
-        return self._spawn(points[going], directions[hit][going], self._normals(face[going], bary[going]),
-                           obj[going], throughput[hit][going], owner[hit][going])
+        seen[hit] = local
+        going = self.responses[self.material[obj]][:, REFLECT:REFRACT + 3].any(axis=1)
+        return seen, self._spawn(points[going], directions[hit][going], self._normals(face[going], bary[going]),
+                                 obj[going], throughput[hit][going], owner[hit][going])
 
     def _normals(self, face, bary):
         """(m, 3) unit interpolated vertex normals at the hits; the face normal for flat shading, or where they

@@ -2,8 +2,9 @@
 
 A reference is keyed by a SHA-256 of everything the translated scene
 contains (camera matrices and film, world geometry, the normals and uvs
-Mitsuba gets, each object's BSDF dict and the bytes of its texture files,
-lights), the variant, the Mitsuba version, the sample count and the
+Mitsuba gets, each object's BSDF dict, environment response and the bytes
+of its texture files, lights, the environment's files, transform and
+intensity), the variant, the Mitsuba version, the sample count and the
 integrator, so any change renders anew.  Files live in the
 user cache directory (``$XDG_CACHE_HOME/castline``, else
 ``~/.cache/castline``) as EXR.
@@ -60,9 +61,9 @@ def reference_key(mi, variant, scene, world, integrator, spp):
                  "integrator": {k: (list(v) if not isinstance(v, (str, bool, int, float)) else v)
                                 for k, v in integrator.items()},
                  "lights": [[light.direction.tolist(), light.color.tolist()] for light in scene.lights],
-                 "materials": [[bsdf_dict(scene.materials[o.material]), scene.materials[o.material].shading]
-                               for o in scene.objects],
-                 "texture_files": _texture_digests(scene)}
+                 "materials": [[bsdf_dict(scene.materials[o.material]), scene.materials[o.material].shading,
+                                scene.materials[o.material].environment.key()] for o in scene.objects],
+                 "texture_files": _texture_digests(scene), "environment": _environment_description(scene.environment)}
     h.update(json.dumps(described, sort_keys=True, default=str).encode())
     for array in (world.positions, world.faces, world.normals, world.face_offset, world.uvs):
         h.update(np.ascontiguousarray(array).tobytes())
@@ -76,6 +77,32 @@ def _texture_digests(scene):
     return {f: hashlib.sha256(Path(f).read_bytes()).hexdigest() for f in files}
 
 
+def _environment_description(environment):
+    """The environment's kind, filter, file digests, transform and intensity (None without one)."""
+    if environment is None:
+        return None
+    return {"kind": environment.kind, "filter": environment.filter, "intensity": float(environment.intensity),
+            "to_world": np.asarray(environment.world_from_environment.matrix).tolist(),
+            "files": [hashlib.sha256(Path(f).read_bytes()).hexdigest() for f in environment.files]}
+
+
+def integrator_dict(mi, scene, integrator):
+    """The Mitsuba integrator dict of ``integrator`` for ``scene``.
+
+    ``path`` gets ``max_depth = render.trace_depth + 1`` where a material refracts
+    (castline's traced bounces, then the escape to the environment), else
+    Mitsuba's default depth.
+    """
+    from castline.reference.local import local_integrator
+
+    if integrator == "local":
+        return local_integrator(mi, scene)
+    description = {"type": integrator}
+    if integrator == "path" and any(m.environment.refract.any() for m in scene.materials.values()):
+        description["max_depth"] = int(scene.render.trace_depth) + 1
+    return description
+
+
 def mitsuba_reference(scene, world, *, integrator="local", spp=None, use_cache=True):
     """Render (or read back) the Mitsuba reference of ``scene``.
 
@@ -87,12 +114,11 @@ def mitsuba_reference(scene, world, *, integrator="local", spp=None, use_cache=T
     spp : int, optional
         Default: the scene's sample count (its pattern as a k x k grid).
     """
-    from castline.reference.local import local_integrator
     from castline.reference.mitsuba import load_mitsuba, render_mitsuba
 
     mi, variant = load_mitsuba()
     spp = int(spp or scene.render.pattern.count)
-    description = local_integrator(mi, scene) if integrator == "local" else {"type": integrator}
+    description = integrator_dict(mi, scene, integrator)
     key = reference_key(mi, variant, scene, world, description, spp)
     path = cache_dir() / f"{key}.exr"
     if use_cache and path.is_file():

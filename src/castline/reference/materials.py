@@ -1,6 +1,7 @@
 """castline materials as Mitsuba BSDFs, and what each translation leaves out.
 
-Every BSDF is wrapped in ``twosided``, as castline shades both sides.
+Every BSDF but ``dielectric`` (two-sided by nature: it tells entering from
+leaving) is wrapped in ``twosided``, as castline shades both sides.
 
 * classic -> ``diffuse`` of Kd (its specular and ambient terms have no counterpart);
 * lambert -> ``diffuse``; ggx -> ``roughconductor`` (GGX, alpha, eta, k per
@@ -35,6 +36,21 @@ Textures (the slot the colour texture replaces is ``COLOR_PARAMETER``):
   slope of the bilinear height and its luminance; castline central
   differences over one texel of the first channel, from the face's dp/du x
   dp/dv: other normals.)
+
+Environment responses (``reflect``, ``refract``, ``irradiance``; castline adds
+``reflect F env(R) + refract (1 - F) env(T) + irradiance E(N)/pi`` to the
+model's colour):
+
+* refraction, or reflection with ``fresnel = true`` -> ``dielectric`` of
+  ``int_ior`` = the mean ior, ``ext_ior = 1``, ``specular_reflectance`` =
+  reflect, ``specular_transmittance`` = refract (exact Fresnel, not Schlick);
+* reflection alone -> ``conductor`` (``material = "none"``: F = 1) of
+  ``specular_reflectance`` = reflect;
+* irradiance alone -> ``diffuse`` of reflectance = the irradiance weight
+  (a/pi E, castline's irradiance E/pi);
+* Mitsuba cannot add two BSDFs: the response's BSDF is the reference, the
+  model's own colour (and the irradiance term beside a mirror) is left out,
+  and :func:`material_notes` says so.
 """
 
 import numpy as np
@@ -46,6 +62,8 @@ DISNEY_TO_PRINCIPLED = {"metallic": "metallic", "specular": "specular", "specula
                         "roughness": "roughness", "anisotropic": "anisotropic", "sheen": "sheen",
                         "sheen_tint": "sheen_tint", "clearcoat": "clearcoat", "clearcoat_gloss": "clearcoat_gloss",
                         "subsurface": "flatness"}
+# The weights of a model's own colour (mirror: a delta lobe, none); ggx and disney always have some.
+OWN_COLOUR = {"lambert": ("albedo",), "phong": ("kd", "ks"), "blinn_phong": ("kd", "ks"), "mirror": ()}
 
 
 def _rgb(value):
@@ -62,7 +80,11 @@ def bsdf_dict(material, mi=None):
         Makes each texture's ``to_uv`` a ``mi.ScalarTransform4f`` (for
         ``mi.load_dict``); without it ``to_uv`` is the 4 x 4 matrix as nested
         lists, plain JSON (the reference cache keys on it).
+
+    A material with an environment response is its :func:`response_bsdf` alone.
     """
+    if material.environment.any:
+        return response_bsdf(material.environment)
     model = material.model
     if model == "classic":
         inner = {"type": "diffuse", "reflectance": _color(material, material.kd, mi)}
@@ -92,6 +114,31 @@ def bsdf_dict(material, mi=None):
         inner = {"type": "normalmap", "normalmap": texture_dict(material.textures.normal_map, mi), "bsdf": inner,
                  "use_shadowing_function": False, "flip_invalid_normals": False}
     return {"type": "twosided", "bsdf": inner}
+
+
+def response_bsdf(response):
+    """The BSDF dict of an :class:`~castline.shading.environment_response.EnvironmentResponse` (module docstring)."""
+    if response.refract.any() or (response.fresnel and response.reflect.any()):
+        return {"type": "dielectric", "int_ior": float(np.mean(response.ior)), "ext_ior": 1.0,
+                "specular_reflectance": _rgb(response.reflect), "specular_transmittance": _rgb(response.refract)}
+    if response.reflect.any():
+        inner = {"type": "conductor", "material": "none", "specular_reflectance": _rgb(response.reflect)}
+    else:
+        inner = {"type": "diffuse", "reflectance": _rgb(response.irradiance)}
+    return {"type": "twosided", "bsdf": inner}
+
+
+def own_colour(material):
+    """Whether the model itself may add colour: a colour texture, a non-zero weight of OWN_COLOUR, or ggx/disney."""
+    if material.textures.color is not None:
+        return True
+    if material.model == "classic":
+        weights = (material.ka, material.kd, material.ks)
+    elif material.model in ("ggx", "disney"):
+        return True
+    else:
+        weights = [material.values[key] for key in OWN_COLOUR[material.model]]
+    return any(np.any(np.asarray(w) > 0) for w in weights)
 
 
 def _color(material, value, mi):
@@ -164,7 +211,7 @@ def material_notes(name, material, scene, integrator):
                      "for principled, pi f(V, N) otherwise), castline's is the diffuse albedo of the README")
     if scene.ambient is not None and integrator != "local":
         notes.append(f"{where}: the ambient term is not in the reference")
-    return notes + _texture_notes(where, material)
+    return notes + _texture_notes(where, material) + environment_notes(where, material, scene, integrator)
 
 
 def _classic_notes(name, material, scene, integrator):
@@ -182,7 +229,69 @@ def _classic_notes(name, material, scene, integrator):
             and not np.array_equal(material.ka, material.kd)):  # a colour texture replaces Ka and Kd alike
         notes.append(f"{where}.ka: the reference's ambient term is Kd La (albedo x ambient), "
                      f"castline's Ka La with Ka = {material.ka.tolist()} != Kd = {material.kd.tolist()}")
-    return notes + _texture_notes(where, material)
+    return notes + _texture_notes(where, material) + environment_notes(where, material, scene, integrator)
+
+
+def environment_notes(where, material, scene, integrator):
+    """What the reference of a material's environment response approximates (module docstring), one sentence each."""
+    r = material.environment
+    if not r.any:
+        return []
+    notes = []
+    if own_colour(material):
+        notes.append(f"{where}: Mitsuba cannot add two BSDFs: the reference is the environment response's "
+                     f"{_response_type(r)} alone, without the {material.model} model's own colour")
+    if scene.environment is None and (scene.render.background > 0).any():
+        notes.append(f"{where}: no [environment]: castline's reflection, refraction and irradiance lookups see the "
+                     f"background colour {scene.render.background.tolist()}, Mitsuba's see black")
+    if r.mirrors and r.irradiance.any():
+        notes.append(f"{where}.irradiance: left out of the reference (Mitsuba's {_response_type(r)} cannot add "
+                     "the diffuse E(N)/pi term)")
+    elif r.irradiance.any():
+        notes.extend(_irradiance_notes(where, integrator))
+    notes.extend(_dielectric_notes(where, r, scene, integrator))
+    if r.mirrors and r.blur > 0 and scene.environment is not None and scene.environment.filter == "mip":
+        notes.append(f"{where}.blur {r.blur:g}: castline's pre-filtered (mip) lookups are not in the reference, "
+                     "whose lookups are sharp")
+    return notes
+
+
+def _response_type(response):
+    bsdf = response_bsdf(response)
+    return bsdf["type"] if bsdf["type"] == "dielectric" else bsdf["bsdf"]["type"]
+
+
+def _irradiance_notes(where, integrator):
+    notes = [f"{where}.irradiance: castline reads E(N) from a 64 x 33 table of the unoccluded environment, "
+             "Mitsuba's diffuse integrates the map itself, with occlusion"
+             + (" and interreflections" if integrator == "path" else "")]
+    if integrator == "local":
+        notes.append(f"{where}.irradiance: castline_local does not sample the environment, so the term is black "
+                     "in its reference (use integrator 'path')")
+    return notes
+
+
+def _dielectric_notes(where, r, scene, integrator):
+    """Notes of a response translated as ``dielectric`` (refraction, or reflection with Fresnel)."""
+    if _response_type(r) != "dielectric":
+        return []
+    notes = []
+    if r.fresnel:
+        notes.append(f"{where}.fresnel: castline weighs by Schlick's approximation, Mitsuba's dielectric by the "
+                     "exact Fresnel term")
+    elif r.refract.any():
+        notes.append(f"{where}.fresnel false: castline weighs refraction by refract alone, Mitsuba's dielectric "
+                     "always by the exact Fresnel term (reflect F, refract (1 - F))")
+    if r.chromatic:
+        notes.append(f"{where}.ior {r.ior.tolist()}: Mitsuba's dielectric has one index, the reference gets the "
+                     f"mean {float(np.mean(r.ior)):g} (no chromatic aberration)")
+    if r.refract.any() and scene.render.environment == "lookup":
+        notes.append(f"{where}.refract: render.environment 'lookup' looks env(T) up once after entering the "
+                     "surface (one interface), Mitsuba traces the ray through both")
+    if integrator == "local":
+        notes.append(f"{where}: castline_local samples the dielectric once (reflection or transmission at random, "
+                     "one interface): use integrator 'path'")
+    return notes
 
 
 def _texture_notes(where, material):

@@ -6,13 +6,18 @@ be set before mitsuba is imported.  Without a usable LLVM, ``scalar_rgb``.
 """
 
 import glob
+import hashlib
 import os
 
 import numpy as np
 
+from castline.film import write_image
+from castline.reference.cache import cache_dir
 from castline.reference.materials import bsdf_dict, material_notes
 from castline.reference.local import register as register_local
 from castline.sampling import pixel_centre_offset
+from castline.shading.environment_maps import latlong_from_cube
+from castline.shading.textures import flat_layout, image_size, load_texture
 
 LLVM_CANDIDATES = ("/usr/lib/x86_64-linux-gnu/libLLVM-19.so", "/usr/lib/aarch64-linux-gnu/libLLVM-19.so",
                    "/usr/lib/llvm-19/lib/libLLVM-19.so")
@@ -117,11 +122,29 @@ def translation_notes(scene, integrator="direct"):
                      + "; the classic model has neither")
     if scene.render.interpolation == "screen":
         notes.append("render.interpolation 'screen': castline blends screen-linearly, Mitsuba perspective-correctly")
-    if integrator != "local" and (scene.render.background > 0).any():
+    if integrator != "local" and scene.environment is None and (scene.render.background > 0).any():
         notes.append(f"render.background {scene.render.background.tolist()}: Mitsuba's {integrator} "
                      "integrator shows black where nothing is hit")
+    if scene.environment is not None:
+        notes.extend(environment_notes(scene.environment))
     notes.extend(_grouped([(name, note) for name, material in scene.materials.items()
                            for note in material_notes(name, material, scene, integrator)]))
+    return notes
+
+
+def environment_notes(environment):
+    """What the ``envmap`` of :func:`envmap_dict` approximates, one sentence each."""
+    notes = []
+    if environment.kind == "cube":
+        n = image_size(environment.files[0])[0]
+        notes.append(f"environment.cube: Mitsuba has no cube-map emitter: the reference's envmap is the faces "
+                     f"resampled bilinearly to a {4 * n} x {2 * n} lat-long map")
+    if environment.filter == "nearest":
+        notes.append("environment.filter 'nearest': Mitsuba's envmap interpolates bilinearly")
+    linear = np.asarray(environment.world_from_environment.matrix, np.float64)[:3, :3]
+    if not np.allclose(linear @ linear.T, np.eye(3), rtol=0.0, atol=1e-9):
+        notes.append("environment.transform is not a rotation: castline renormalises the looked-up direction, "
+                     "Mitsuba's envmap does not (other lookups)")
     return notes
 
 
@@ -172,7 +195,7 @@ def mesh_objects(mi, world, scene):
 
 
 def scene_dict(mi, scene, world, *, integrator):
-    """The Mitsuba scene dict of a castline scene (directional lights as ``E = pi Le``)."""
+    """The Mitsuba scene dict of a castline scene (directional lights as ``E = pi Le``, an ``envmap``)."""
     sensor = sensor_dict(mi, scene)
     # Random choices (which light, which bounce) need jittered strata: a regular grid would feed every
     # pixel the same numbers.  castline_local, aov and direct with one light choose nothing.
@@ -184,7 +207,47 @@ def scene_dict(mi, scene, world, *, integrator):
         # Mitsuba's direction is where light travels (-L); a classic Kd Le (N.L) needs E = pi Le.
         d[f"light{k}"] = {"type": "directional", "direction": (-light.direction).tolist(),
                           "irradiance": {"type": "rgb", "value": (np.pi * light.color).tolist()}}
+    if scene.environment is not None:
+        d["environment"] = envmap_dict(mi, scene.environment)
     return d
+
+
+def envmap_dict(mi, environment):
+    """The ``envmap`` emitter of an :class:`~castline.scene_environment.Environment`.
+
+    Mitsuba's envmap reads castline's lat-long layout (MITSUBA.md: u = atan2(d.x, -d.z) / 2 pi,
+    v = acos(d.y) / pi, column u W - 1/2, row v (H - 1)) along the inverse ``to_world`` of a
+    direction, as castline's lookup does with ``world_from_environment``; ``scale`` is the
+    intensity.  tests/test_environment_reference.py renders both.
+    """
+    matrix = np.asarray(environment.world_from_environment.matrix, np.float64)
+    return {"type": "envmap", "filename": str(envmap_file(environment)),
+            "to_world": mi.ScalarTransform4f(matrix.tolist()), "scale": float(environment.intensity)}
+
+
+def envmap_texels(environment):
+    """(h, w, 3) float32: castline's linear texels as one lat-long map (a cube map as 4N x 2N, resampled).
+
+    A grey file gives its channel to all three, alpha is dropped (castline's rule,
+    :func:`castline.shading.textures.flat_layout`).
+    """
+    images = [load_texture(path) for path in environment.files]
+    texels, levels = flat_layout(images)
+    faces = [texels[offset:offset + 3 * w * h].reshape(h, w, 3) for offset, w, h in levels]
+    image = faces[0] if environment.kind == "latlong" else latlong_from_cube(faces, 4 * faces[0].shape[1])
+    return np.ascontiguousarray(image, np.float32)
+
+
+def envmap_file(environment):
+    """The EXR of :func:`envmap_texels` in the reference cache, named by its SHA-256 (written once)."""
+    texels = envmap_texels(environment)
+    digest = hashlib.sha256(repr(texels.shape).encode() + texels.tobytes()).hexdigest()
+    path = cache_dir() / f"envmap-{digest}.exr"
+    if not path.is_file():
+        partial = path.with_name(f"{path.stem}.{os.getpid()}.exr")  # a whole file or none, under a race
+        write_image(partial, texels)
+        os.replace(partial, path)
+    return path
 
 
 def build_mitsuba_scene(mi, scene, world, *, integrator=None):

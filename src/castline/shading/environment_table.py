@@ -12,7 +12,9 @@ Texel rules:
 ``mip`` blends levels floor(lod) and floor(lod) + 1 with lod = log2(blur x
 texels per radian of level 0): W / 2 pi for a lat-long map, N / 2 at a cube
 face's centre.  Scenes without ``[environment]`` get a table of kind
-``CONSTANT`` whose radiance is the background colour.
+``CONSTANT`` whose radiance is the background colour.  Negative texels
+(compression noise in some HDR files) read as 0; non-finite ones, or
+radiance beyond 1e12, are an error naming the file.
 
 The irradiance map (built only when some material has ``irradiance``) is a
 64 x 33 lat-long map of E(n) = integral of L(w) max(n.w, 0) dw, summed over a
@@ -23,6 +25,7 @@ source looked up with its mip pyramid at the cell's width).
 import numpy as np
 
 from castline._numba import inline_kernel, kernel
+from castline.errors import CastlineError
 from castline.shading.environment import cube_face, latlong_coordinates, latlong_uv
 from castline.shading.textures import HEIGHT, WIDTH, flat_layout, load_texture, mip_pyramid, texel
 
@@ -33,6 +36,7 @@ FILTER_IDS = {"nearest": NEAREST, "bilinear": BILINEAR, "mip": MIP}
 KIND, FILTER, COUNT, INTENSITY, TEXELS_PER_RADIAN = 0, 1, 2, 3, 4
 IRRADIANCE_SIZE = (33, 64)  # rows (poles included), columns
 IRRADIANCE_SOURCE = (64, 128)
+MAX_RADIANCE = 1e12  # as scene colours: products of two stay finite
 
 
 @inline_kernel
@@ -158,7 +162,8 @@ class EnvironmentTable:
         self.first = np.zeros(6, np.int64)
         if environment is not None:
             mip = environment.filter == "mip"
-            faces = images if images is not None else [load_texture(path) for path in environment.files]
+            faces = images if images is not None else [_checked(load_texture(path), path, environment.intensity)
+                                                       for path in environment.files]
             self.images = faces
             pyramids = [mip_pyramid(face) if mip else [face] for face in faces]
             levels = [level for pyramid in pyramids for level in pyramid]
@@ -203,6 +208,16 @@ class EnvironmentTable:
         out = np.empty((len(normals), 3))
         _irradiance_rows(self.args(), normals, out)
         return out
+
+
+def _checked(texels, path, intensity):
+    """Texels with negatives (compression noise of some HDR files) set to 0; non-finite or huge ones are an error."""
+    if not np.isfinite(texels).all():
+        raise CastlineError(f"{path}: environment map has non-finite texels (inf or NaN)")
+    if texels.max() * intensity > MAX_RADIANCE:
+        raise CastlineError(f"{path}: environment texels up to {texels.max():.3g} x intensity {intensity:g} exceed "
+                            f"{MAX_RADIANCE:g}")
+    return np.maximum(texels, 0.0)
 
 
 @kernel

@@ -1,7 +1,8 @@
 """A perfect mirror: a delta lobe, f = 0 for every pair of directions (cosine not included).
 
-Directional lights never reach the eye through it; it shows the environment
-(the environment issue).  Diffuse albedo: 0.  Mitsuba: ``conductor`` of
+Directional lights never reach the eye through it; it shows the environment:
+its ``specular_reflectance`` is the material's ``reflect`` weight unless
+``reflect`` is given (:mod:`castline.shading.environment_shading`).  Diffuse albedo: 0.  Mitsuba: ``conductor`` of
 ``specular_reflectance`` (no Fresnel falloff).
 """
 
