@@ -665,6 +665,11 @@ def _schlick_mitsuba""",
          new='            weights[k] = row[REFLECT + k] * (schlick(c, 1.0, row[IOR + k]) if fresnel else 1.0)\n',
          killer='tests/test_environment_trace_reference.py::test_01_traced_glass_converges_toward_mitsubas_dielectric_and_the_map_does_not',
          why='inside the glass total internal reflection sends everything back'),
+    dict(name='reference-local-radiance-compression', file='reference/local.py',
+         old='weight * dr.square(bs.eta) * environment.eval(seen, delta)',
+         new='weight * environment.eval(seen, delta)',
+         killer='tests/test_environment_trace_reference.py::test_03_the_refraction_map_is_castline_locals_one_interface_dielectric',
+         why='one looked-up interface stands for entering and leaving: no net 1 / eta^2'),
 ]
 
 REPO = Path(__file__).resolve().parents[1]

@@ -218,7 +218,7 @@ def test_03_a_mirror_is_a_conductor_and_irradiance_alone_a_diffuse_both_two_side
     ("reflect = 1.0\n    irradiance = 0.3", "0", "path", "irradiance: left out"),
     ("reflect = 1.0\n    blur = 0.1", "0", "path", "pre-filtered"),
     ("irradiance = 0.5", "0", "local", "castline_local does not sample the environment"),
-    ("reflect = 1.0\n    refract = 1.0\n    fresnel = true", "0", "local", "use integrator 'path'"),
+    ("reflect = 1.0\n    refract = 1.0\n    fresnel = true", "0", "local", "integrator 'path' traces the glass"),
 ])
 def test_04_each_approximation_of_a_response_is_noted(tmp_path, material, kd, integrator, words):
     scene = glass_scene(tmp_path, material, kd=f"[{kd}, {kd}, {kd}]")

@@ -85,3 +85,15 @@ def test_02_deeper_traces_approach_the_reference():
         errors.append(rmse(result.image, reference, interior))
     # depth 1 stops inside the glass (the refracted share is lost); depth 2 gets it out
     assert errors[0] > errors[1] > errors[2] * 0.99 and errors[0] > 5 * errors[2]
+
+
+def test_03_the_refraction_map_is_castline_locals_one_interface_dielectric():
+    # castline_local samples the dielectric once and looks the map up: one interface, as the map; the
+    # same budget as test_01 (Schlick, sample positions, noise) holds.  Without undoing the 1 / eta^2 of
+    # entering the glass the reference would be 2.25 x darker behind the lens (0.17 RMSE).
+    scene = glass()
+    prepared = Prepared(scene)
+    mapped = render(scene, pipeline="raycast", prepared=prepared)
+    interior = (mapped.samples.object_id.reshape(4, 48, 64) >= 0).all(axis=0)
+    reference = mitsuba_reference(scene, prepared.world, integrator="local", spp=1024).image
+    assert rmse(mapped.image, reference, interior) < 0.02

@@ -66,12 +66,17 @@ def register(mi, variant):
             return radiance, hit, []
 
         def mirrored(self, environment, bsdf, context, si, sampler, hit):
-            """weight x env(wo) of one sample of a delta BSDF at the hit; 0 elsewhere."""
+            """weight x env(wo) of one sample of a delta BSDF at the hit; 0 elsewhere.
+
+            A transmitted sample's weight carries the radiance compression 1 / eta^2 of entering the glass,
+            which the exit would undo; one interface looked up stands for both (castline's refraction map),
+            so it is multiplied back by eta^2 (bs.eta = 1 for a reflection).
+            """
             delta = hit & mi.has_flag(bsdf.flags(), mi.BSDFFlags.Delta)
             bs, weight = bsdf.sample(context, si, sampler.next_1d(delta), sampler.next_2d(delta), delta)
             seen = dr.zeros(mi.SurfaceInteraction3f)
             seen.wi = -si.to_world(bs.wo)  # an envmap reads direction -wi
-            return dr.select(delta & (bs.pdf > 0.0), weight * environment.eval(seen, delta), 0.0)
+            return dr.select(delta & (bs.pdf > 0.0), weight * dr.square(bs.eta) * environment.eval(seen, delta), 0.0)
 
     mi.register_integrator(NAME, lambda props: LocalIntegrator(props))
     REGISTERED.add(variant)

@@ -285,12 +285,12 @@ def _dielectric_notes(where, r, scene, integrator):
     if r.chromatic:
         notes.append(f"{where}.ior {r.ior.tolist()}: Mitsuba's dielectric has one index, the reference gets the "
                      f"mean {float(np.mean(r.ior)):g} (no chromatic aberration)")
-    if r.refract.any() and scene.render.environment == "lookup":
+    if r.refract.any() and scene.render.environment == "lookup" and integrator != "local":
         notes.append(f"{where}.refract: render.environment 'lookup' looks env(T) up once after entering the "
                      "surface (one interface), Mitsuba traces the ray through both")
     if integrator == "local":
         notes.append(f"{where}: castline_local samples the dielectric once (reflection or transmission at random, "
-                     "one interface): use integrator 'path'")
+                     "one interface, as castline's refraction map); integrator 'path' traces the glass")
     return notes
 
 
