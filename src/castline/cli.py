@@ -32,6 +32,8 @@ def _parser():
     r.add_argument("--no-progress", action="store_true", help="hide the progress bar")
     p = sub.add_parser("plan", help="print the stages a render of the scene runs and leaves out")
     p.add_argument("scene", nargs="?")
+    p.add_argument("--environment", choices=("lookup", "trace"),
+                   help="reflection and refraction: single map lookups, or rays traced by the ray caster")
     c = sub.add_parser("compare", help="ray caster, rasterizer and a Mitsuba reference, every pair measured")
     c.add_argument("scene", nargs="?", help="scene TOML file (default: the bundled default scene)")
     c.add_argument("-o", "--output", metavar="DIR", help="folder for the sheet, JSON and CSV (default out/)")

@@ -114,8 +114,9 @@ def translation_notes(scene, integrator="direct"):
                      f"Mitsuba's regular {k}x{k} grid ({k * k} samples): other sample positions")
     closed = [o.name for o in scene.objects if o.closed]
     if closed:
-        notes.append(f"closed objects ({', '.join(closed)}): castline culls their back faces, Mitsuba draws "
-                     "them (two-sided diffuse); the images differ only where a back face is seen")
+        seen_inside = " (castline's traced rays see them too)" if scene.render.environment == "trace" else ""
+        notes.append(f"closed objects ({', '.join(closed)}): castline culls their back faces from the camera, "
+                     f"Mitsuba draws them{seen_inside}; the images differ only where a back face is seen")
     if integrator in ("direct", "path"):
         notes.append(f"Mitsuba's {integrator} integrator casts shadow rays"
                      + (" and follows interreflections" if integrator == "path" else "")
