@@ -290,3 +290,26 @@ def test_07_the_plan_names_the_environment_stages(tmp_path, maps):
     assert not plan.runs("traced reflection and refraction") and not plan.runs("irradiance map")
     assert "3 lookups" in next(s.why for s in plan.stages if s.name == "refraction maps")
     assert not plan.runs("environment mip pyramid")
+
+
+def test_10_the_environment_flag_switches_the_mode_and_warns_of_sharp_blur(tmp_path, maps, capsys):
+    from castline import cli
+
+    scene_file(tmp_path, maps["sky"], material="reflect = 1.0\nblur = 0.2")
+    path = tmp_path / "scene.toml"
+    assert cli.main(["plan", str(path), "--environment", "trace"]) == 0
+    captured = capsys.readouterr()
+    assert "[run ] traced reflection and refraction" in captured.out
+    assert 'materials.surface.blur: needs environment.filter = "mip"' in captured.err  # read sharp, and said so
+    assert cli.main(["plan", str(path)]) == 0
+    assert "[skip] traced reflection and refraction  render.environment is 'lookup'" in capsys.readouterr().out
+
+
+def test_11_traced_renders_do_not_depend_on_the_thread_count(tmp_path, maps):
+    import dataclasses
+
+    scene = scene_file(tmp_path, maps["sky"], material="reflect = 0.5\nrefract = 1.0\nior = [1.4, 1.5, 1.6]\n"
+                                                        "fresnel = true", render='environment = "trace"', floor=True)
+    images = [render(dataclasses.replace(scene, render=dataclasses.replace(scene.render, threads=threads)),
+                     pipeline="raycast").image for threads in (1, 2)]
+    assert np.array_equal(images[0], images[1])
