@@ -4,18 +4,22 @@ An icosphere(subdivisions=6) (81,920 triangles) fills most of a 1024x1024
 frame, classic Phong with two lights.  In the same run:
 
 * castline: the whole frame (ray generation, intersection on all cores,
-  shading, resolve);
+  shading, resolve), through each Embree path: Embree's C API from numba
+  kernels (the default where it loads) and embreex's ``run``;
+* castline visibility alone (the SurfaceSamples of the frame), both paths;
 * (a) one ``embreex`` ``scene.run`` over the same rays on one thread;
 * (b) Mitsuba 3 (llvm_ad_rgb where usable, else scalar_rgb) rendering the same
-  view: diffuse BSDF, one directional light, ``direct`` integrator, 1 spp.
+  view: diffuse BSDF, one directional light, ``direct`` integrator, 1 spp;
+* (c) Mitsuba's ``aov`` integrator (positions only: visibility alone).
 
-Prints medians of several runs, timed round-robin so all three see the same
-machine load; first-call (compile) times separately.
-Run: ``python comparisons/bench_raycast.py [--repeats 7] [--size 1024]``.
+Prints medians of several runs, timed round-robin so all see the same
+machine load; first-call (compile) times separately; every ratio.
+Run: ``python comparisons/bench_raycast.py [--repeats 7] [--size 1024] [--json FILE]``.
 """
 
 import argparse
 import dataclasses
+import json
 import sys
 import tempfile
 import time
@@ -27,7 +31,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _common import icosphere_scene, interleaved_medians, machine_line  # noqa: E402
 
 from castline import render  # noqa: E402
-from castline.render import Prepared  # noqa: E402
+from castline.render import Prepared, visibility  # noqa: E402
 from castline.raycast import camera_rays  # noqa: E402
 from castline.raycast.embree import EmbreeWorld  # noqa: E402
 from castline.sampling import sample_positions  # noqa: E402
@@ -40,7 +44,9 @@ def mitsuba_frame(scene, world):
     mi, variant = load_mitsuba()
     one_light = dataclasses.replace(scene, lights=scene.lights[:1])
     mi_scene = build_mitsuba_scene(mi, one_light, world)
-    return (lambda: render_mitsuba(mi, one_light, world, mi_scene=mi_scene)), variant
+    aov = build_mitsuba_scene(mi, one_light, world, integrator={"type": "aov", "aovs": "p:position"})
+    return ((lambda: render_mitsuba(mi, one_light, world, mi_scene=mi_scene)),
+            (lambda: render_mitsuba(mi, one_light, world, mi_scene=aov)), variant)
 
 
 def main():
@@ -48,6 +54,7 @@ def main():
     parser.add_argument("--repeats", type=int, default=7)
     parser.add_argument("--size", type=int, default=1024)
     parser.add_argument("--subdivisions", type=int, default=6)
+    parser.add_argument("--json", metavar="FILE", help="also write the medians and ratios as JSON")
     args = parser.parse_args()
     print(machine_line())
     with tempfile.TemporaryDirectory() as tmp:
@@ -61,42 +68,63 @@ def main():
     print(f"scene: icosphere({args.subdivisions}), {len(world.faces):,} triangles, "
           f"{args.size}x{args.size}, classic Phong, 2 directional lights + ambient")
 
-    start = time.perf_counter()
-    first = render(scene, prepared=prepared)
-    print(f"castline first frame (includes numba compile or cache load): {time.perf_counter() - start:.3f} s, "
-          f"{first.samples.hit.mean():.0%} of samples hit")
+    embreex_prepared = Prepared(scene, world=world)
+    embreex_prepared._embree = EmbreeWorld(world, scene.camera, prepared.closed, path="embreex")
+    paths = {"direct": prepared, "embreex": embreex_prepared}
+    print(f"castline Embree path: {prepared.embree.path}")
+    for name, p in paths.items():
+        start = time.perf_counter()
+        first = render(scene, prepared=p)
+        print(f"castline first frame, {name} path (includes numba compile or cache load): "
+              f"{time.perf_counter() - start:.3f} s, {first.samples.hit.mean():.0%} of samples hit")
     camera = scene.camera
     positions = sample_positions(scene.render.pattern, camera.width, camera.height, camera.pixel_center)
-    embree = EmbreeWorld(world, camera, prepared.closed)
+    embree = embreex_prepared.embree
     origins, directions = camera_rays(camera, positions.reshape(-1, 2), frame=embree.origin)
     origins, directions = origins.astype(np.float32), directions.astype(np.float32)
-    frame, variant = mitsuba_frame(scene, world)
+    frame, aov, variant = mitsuba_frame(scene, world)
     from castline.reference.mitsuba import translation_notes
 
     for note in translation_notes(scene):
         print(f"(b) mitsuba reference: {note}")
-    start = time.perf_counter()
-    frame()
-    print(f"(b) mitsuba {variant} first call (kernel compile): {time.perf_counter() - start:.3f} s")
+    for name, call in (("direct", frame), ("aov", aov)):
+        start = time.perf_counter()
+        call()
+        print(f"mitsuba {variant} {name} first call (kernel compile): {time.perf_counter() - start:.3f} s")
     results = {}
 
-    def castline_frame():
-        results["last"] = render(scene, prepared=prepared)
+    def castline_frame(p, key):
+        results[key] = render(scene, prepared=p)
 
     medians = interleaved_medians({
-        "castline": castline_frame,
-        "embreex": lambda: embree.scene.run(origins, directions, output=1),
-        "mitsuba": frame,
+        "castline": lambda: castline_frame(prepared, "castline"),
+        "castline (embreex path)": lambda: castline_frame(embreex_prepared, "castline (embreex path)"),
+        "visibility": lambda: visibility(scene, prepared, "raycast"),
+        "visibility (embreex path)": lambda: visibility(scene, embreex_prepared, "raycast"),
+        "embreex run 1T": lambda: embree.scene.run(origins, directions, output=1),
+        "mitsuba direct": frame,
+        "mitsuba aov": aov,
     }, args.repeats)
-    t_castline, t_embree, t_mitsuba = medians["castline"], medians["embreex"], medians["mitsuba"]
-    stages = ", ".join(f"{k} {v * 1e3:.1f} ms" for k, v in results["last"].timings.items())
     print(f"timed round-robin, {args.repeats} repeats each; medians:")
-    print(f"castline frame            {t_castline * 1e3:8.1f} ms  ({n_rays / t_castline / 1e6:5.1f} Mrays/s; "
-          f"last: {stages})")
-    print(f"(a) embreex scene.run 1T  {t_embree * 1e3:8.1f} ms  ({n_rays / t_embree / 1e6:5.1f} Mrays/s)")
-    print(f"(b) mitsuba {variant:<12}  {t_mitsuba * 1e3:8.1f} ms  (diffuse, 1 directional, direct, 1 spp)")
-    print(f"ratio castline / (a) embreex 1T: {t_castline / t_embree:.2f}  (goal <= 1)")
-    print(f"ratio castline / (b) mitsuba:    {t_castline / t_mitsuba:.2f}  (goal <= 1.5)")
+    for name, seconds in medians.items():
+        stages = ""
+        if name in results:
+            stages = "; last: " + ", ".join(f"{k} {v * 1e3:.1f} ms" for k, v in results[name].timings.items())
+        print(f"  {name:<26} {seconds * 1e3:8.1f} ms  ({n_rays / seconds / 1e6:5.1f} Mrays/s{stages})")
+    ratios = {
+        "castline / mitsuba direct (goal <= 1.0)": medians["castline"] / medians["mitsuba direct"],
+        "castline / embreex run 1T (goal <= 0.5)": medians["castline"] / medians["embreex run 1T"],
+        "visibility / mitsuba aov (goal <= 1.0)": medians["visibility"] / medians["mitsuba aov"],
+        "castline direct / embreex path": medians["castline"] / medians["castline (embreex path)"],
+        "visibility direct / embreex path": medians["visibility"] / medians["visibility (embreex path)"],
+    }
+    for name, ratio in ratios.items():
+        print(f"ratio {name}: {ratio:.2f}")
+    if args.json:
+        Path(args.json).write_text(json.dumps({"machine": machine_line(), "variant": variant, "size": args.size,
+                                               "triangles": int(len(world.faces)), "repeats": args.repeats,
+                                               "medians_s": medians, "ratios": ratios}, indent=2))
+        print(f"wrote {args.json}")
 
 
 if __name__ == "__main__":

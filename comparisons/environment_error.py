@@ -8,8 +8,9 @@ show), renders
 
 * the maps in both pipelines (``environment = "lookup"``) and the ray
   caster's traced rays (``"trace"``) at depths 1, 2, 4 and 8;
-* Mitsuba 3: ``path`` with max_depth = 9 at 256 spp (the converged
-  reference; the mirror sphere needs one bounce: ``castline_local``).
+* Mitsuba 3: ``path`` at 256 spp (max_depth = trace_depth + 1 = 9 where a
+  material refracts, Mitsuba's unbounded default for the mirror teapot; the
+  mirror sphere needs one bounce: ``castline_local``).
 
 and prints (and writes as Markdown and CSV) each render's median seconds
 (numba compilation excluded: every render runs once first) and its RMSE

@@ -44,3 +44,12 @@ def camera_toml(*, position="[0, 0, -10]", look_at="[0, 0, 0]", fov=40.0, width=
     depth = "{depth}"
     {extra}
     """
+
+
+def smooth_sky(directions):
+    """A smooth environment radiance of (..., 3) directions, every axis in it, slopes below 0.6 per radian.
+
+    Bilinear lookups of it err by O(h^2), and by at most 0.6 x a direction's error.
+    """
+    d = directions
+    return 0.5 + 0.3 * d + 0.1 * d[..., [1, 2, 0]] ** 2

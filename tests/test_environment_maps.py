@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+from conftest import smooth_sky
 
 from castline.camera import rotation
 from castline.errors import SceneError
@@ -67,12 +68,6 @@ def test_03_cube_lookup_reads_the_face_and_texel_of_the_direction():
     np.testing.assert_allclose(bilinear.lookup([[1.0, -tc, -1.0]])[0], faces[0][1, 3])  # s = 1: the last texel
 
 
-def smooth_sky(directions):
-    """A smooth radiance with every axis in it: bilinear errors are then O(h^2)."""
-    d = directions
-    return 0.5 + 0.3 * d + 0.1 * d[..., [1, 2, 0]] ** 2
-
-
 def test_04_cube_to_latlong_to_cube_round_trip():
     size = 64
     faces = [smooth_sky(face_directions(k, size)).reshape(size, size, 3) for k in range(6)]
@@ -88,19 +83,27 @@ def test_04_cube_to_latlong_to_cube_round_trip():
 
 
 def test_05_mip_lookups_blur_with_the_width_and_match_level_zero_without_it():
-    texels = np.asarray(__import__("castline.shading.textures", fromlist=["x"]).load_texture(SKY))
+    from castline.shading.textures import load_texture
+
+    texels = load_texture(SKY)  # 256 x 512
     sharp = table("latlong", [texels])
     mip = table("latlong", [texels], filter="mip")
     rng = np.random.default_rng(2)
     d = rng.normal(size=(2000, 3))
     np.testing.assert_allclose(mip.lookup(d, blur=0.0), sharp.lookup(d), atol=0)
-    # a width of 2 pi / W x 2^k reads mip level k exactly: the mean of 2^k x 2^k texels
-    width = texels.shape[1]
-    level3 = mip.lookup(d, blur=8 * 2 * np.pi / width)
-    assert np.std(level3) < np.std(sharp.lookup(d))
-    blur_all = mip.lookup(d, blur=np.pi)
-    spread = blur_all.max(axis=0) - blur_all.min(axis=0)
-    assert (spread < 0.5 * (sharp.lookup(d).max(axis=0) - sharp.lookup(d).min(axis=0))).all()
+    # a width of 8 x 2 pi / W (8 texels) reads mip level 3 alone: at the centre of its texel (i, j) -- column
+    # u = (i + 1/2) / 64, row t_0 = 8 j + 3.5 of level 0, v = t_0 / 255 -- the mean of its 8 x 8 block
+    height, width = texels.shape[:2]
+    for i, j in ((0, 0), (5, 3), (40, 16), (63, 31)):
+        u, v = (i + 0.5) / 64, (8 * j + 3.5) / (height - 1)
+        theta, phi = np.pi * v, 2 * np.pi * u
+        direction = [[np.sin(theta) * np.sin(phi), np.cos(theta), -np.sin(theta) * np.cos(phi)]]
+        block = texels[8 * j:8 * j + 8, 8 * i:8 * i + 8].mean(axis=(0, 1))
+        np.testing.assert_allclose(mip.lookup(direction, blur=8 * 2 * np.pi / width)[0], block, atol=1e-12)
+    # lod 3.5 is the mean of the lookups at lod 3 and lod 4
+    halfway = mip.lookup(d, blur=8 * np.sqrt(2) * 2 * np.pi / width)
+    ends = [mip.lookup(d, blur=k * 2 * np.pi / width) for k in (8, 16)]
+    np.testing.assert_allclose(halfway, 0.5 * (ends[0] + ends[1]), atol=1e-12)
 
 
 def test_06_irradiance_of_known_environments():

@@ -10,6 +10,7 @@ mistake in the eye vector, the normal or the map frame shows.
 
 import numpy as np
 import pytest
+from conftest import smooth_sky
 
 from castline.film import write_image
 from castline.plan import build_plan
@@ -22,6 +23,7 @@ from castline.shading.environment import refract_rows
 from castline.shading.environment_table import EnvironmentTable, latlong_directions
 
 PIPELINES = ("raycast", "scanline")
+ROOT = __import__("pathlib").Path(__file__).resolve().parent.parent
 
 SCENE = """
 [camera]
@@ -42,9 +44,8 @@ pipeline = "both"
 {render}
 
 [environment]
-latlong = "{sky}"
+{environment}
 transform = [{{ rotate_y = 30 }}, {{ rotate_x = 10 }}]
-filter = "bilinear"
 
 [[lights]]
 type = "directional"
@@ -53,10 +54,6 @@ color = [1, 1, 1]
 space = "world"
 
 [materials.surface]
-model = "classic"
-ka = [0, 0, 0]
-kd = [0, 0, 0]
-ks = [0, 0, 0]
 {material}
 
 [materials.floor]
@@ -84,12 +81,6 @@ transform = [{ translate = [0, -1.5, 0] }]
 """
 
 
-def smooth_sky(directions):
-    """Radiance with slopes of at most 0.6 per radian: lookups err by at most 0.6 x their direction's error."""
-    d = directions
-    return 0.5 + 0.3 * d + 0.1 * d[..., [1, 2, 0]] ** 2
-
-
 @pytest.fixture(scope="module")
 def maps(tmp_path_factory):
     folder = tmp_path_factory.mktemp("env")
@@ -99,10 +90,14 @@ def maps(tmp_path_factory):
 
 
 def scene_file(tmp_path, sky, *, material, render="", floor=False,
-               floor_material="kd = [0.5, 0.5, 0.5]\nks = [0, 0, 0]"):
+               floor_material="kd = [0.5, 0.5, 0.5]\nks = [0, 0, 0]", environment=None):
+    """The scene above; ``environment`` replaces the lat-long ``sky`` (bilinear) by other keys."""
     path = tmp_path / "scene.toml"
-    path.write_text(SCENE.format(sky=sky, material=material, render=render, floor=FLOOR if floor else "",
-                                 floor_material=floor_material))
+    environment = environment or f'latlong = "{sky}"\nfilter = "bilinear"'
+    if "model =" not in material:  # a classic material with no colour of its own
+        material = 'model = "classic"\nka = [0, 0, 0]\nkd = [0, 0, 0]\nks = [0, 0, 0]\n' + material
+    path.write_text(SCENE.format(environment=environment, material=material, render=render,
+                                 floor=FLOOR if floor else "", floor_material=floor_material))
     return load_scene(path)
 
 
@@ -135,15 +130,23 @@ def test_01_background_pixels_show_the_environment_along_their_ray(tmp_path, map
     np.testing.assert_allclose(colors[~hit], environment_of(scene).lookup(d[~hit]), rtol=1e-6, atol=1e-7)
 
 
+CUBE = ROOT / "scenes" / "environments" / "sky-cube"
+CUBE_KEYS = "cube = { " + ", ".join(f'{f} = "{CUBE / f}.png"' for f in ("px", "nx", "py", "ny", "pz", "nz")) + " }"
+
+
 @pytest.mark.parametrize("pipeline", PIPELINES)
-def test_02_a_mirror_sphere_is_env_of_reflect_d_n_per_sample(tmp_path, maps, pipeline):
-    scene = scene_file(tmp_path, maps["sky"], material="reflect = 1.0", render='lighting_space = "image"')
+@pytest.mark.parametrize("kind, blur", [("latlong", 0.0), ("cube", 0.0), ("latlong mip", 0.15), ("cube mip", 0.3)])
+def test_02_a_mirror_sphere_is_env_of_reflect_d_n_per_sample(tmp_path, maps, pipeline, kind, blur):
+    environment = {"latlong": None, "cube": CUBE_KEYS, "latlong mip": f'latlong = "{maps["sky"]}"\nfilter = "mip"',
+                   "cube mip": CUBE_KEYS + '\nfilter = "mip"'}[kind]
+    scene = scene_file(tmp_path, maps["sky"], material=f"reflect = 1.0\nblur = {blur}",
+                       render='lighting_space = "image"', environment=environment)
     result = render(scene, pipeline=pipeline)
     d, hit, n = rays_and_normals(scene, result.samples)
     e = -d[hit]
     r = 2.0 * np.einsum("ij,ij->i", n, e)[:, None] * n - e  # the note's R = 2 (N.E) N - E
     assert hit.sum() > 500
-    np.testing.assert_allclose(result.image.reshape(-1, 3)[hit], environment_of(scene).lookup(r), rtol=1e-6,
+    np.testing.assert_allclose(result.image.reshape(-1, 3)[hit], environment_of(scene).lookup(r, blur), rtol=1e-6,
                                atol=1e-7)
 
 
@@ -212,7 +215,21 @@ def test_05_traced_reflections_show_the_other_objects(tmp_path, maps):
     assert "lookups only" in next(s.why for s in raster.stages if s.name == "traced reflection and refraction")
 
 
-def test_09_traced_hits_are_shaded_for_the_rays_origin(tmp_path, maps):
+@pytest.mark.parametrize("pipeline", PIPELINES)
+def test_06_flat_shading_mirrors_in_the_face_normal(tmp_path, maps, pipeline):
+    scene = scene_file(tmp_path, maps["sky"], material='reflect = 1.0\nshading = "flat"')
+    result = render(scene, pipeline=pipeline)
+    d, hit, _ = rays_and_normals(scene, result.samples)
+    world = build_world(scene)
+    n = world.face_normals[world.face_offset[result.samples.object_id[hit]] + result.samples.prim_id[hit]]
+    n = n * np.where(np.einsum("ij,ij->i", n, d[hit]) > 0, -1.0, 1.0)[:, None]
+    e = -d[hit]
+    r = 2.0 * np.einsum("ij,ij->i", n, e)[:, None] * n - e
+    np.testing.assert_allclose(result.image.reshape(-1, 3)[hit], environment_of(scene).lookup(r), rtol=1e-6,
+                               atol=1e-7)
+
+
+def test_07_traced_hits_are_shaded_for_the_rays_origin(tmp_path, maps):
     # a specular floor (ks = 1, spec = 1, kd = 0) lit from straight above: R_L = +Y, so its colour is
     # Ks Le (R_L.E) = E_y, E the unit vector to its eye.  Seen in the mirror, the eye is the mirror point: E = -R.
     scene = scene_file(tmp_path, maps["smooth"], material="reflect = 1.0", floor=True,
@@ -231,20 +248,6 @@ def test_09_traced_hits_are_shaded_for_the_rays_origin(tmp_path, maps):
     np.testing.assert_allclose(colors, np.repeat(-r[keep, 1:2], 3, axis=1), atol=1e-5)
 
 
-@pytest.mark.parametrize("pipeline", PIPELINES)
-def test_08_flat_shading_mirrors_in_the_face_normal(tmp_path, maps, pipeline):
-    scene = scene_file(tmp_path, maps["sky"], material='reflect = 1.0\nshading = "flat"')
-    result = render(scene, pipeline=pipeline)
-    d, hit, _ = rays_and_normals(scene, result.samples)
-    world = build_world(scene)
-    n = world.face_normals[world.face_offset[result.samples.object_id[hit]] + result.samples.prim_id[hit]]
-    n = n * np.where(np.einsum("ij,ij->i", n, d[hit]) > 0, -1.0, 1.0)[:, None]
-    e = -d[hit]
-    r = 2.0 * np.einsum("ij,ij->i", n, e)[:, None] * n - e
-    np.testing.assert_allclose(result.image.reshape(-1, 3)[hit], environment_of(scene).lookup(r), rtol=1e-6,
-                               atol=1e-7)
-
-
 def exit_direction(origins, directions, radius, ior):
     """The direction a ray leaves a glass ball of ``radius`` at the origin after two refractions (analytic)."""
     b = np.einsum("ij,ij->i", origins, directions)
@@ -257,7 +260,7 @@ def exit_direction(origins, directions, radius, ior):
     return t2
 
 
-def test_06_traced_refraction_leaves_a_glass_ball_where_snell_says(tmp_path, maps):
+def test_08_traced_refraction_leaves_a_glass_ball_where_snell_says(tmp_path, maps):
     scene = scene_file(tmp_path, maps["smooth"], material="refract = 1.0\nior = 1.5",
                        render='environment = "trace"\nlighting_space = "world"')
     result = render(scene, pipeline="raycast")
@@ -283,7 +286,7 @@ def test_06_traced_refraction_leaves_a_glass_ball_where_snell_says(tmp_path, map
     assert np.abs(lookup.image.reshape(-1, 3)[hit][inner] - expected).max() > 0.05
 
 
-def test_07_the_plan_names_the_environment_stages(tmp_path, maps):
+def test_09_the_plan_names_the_environment_stages(tmp_path, maps):
     scene = scene_file(tmp_path, maps["sky"], material="reflect = 1.0\nrefract = 0.5\nior = [1.4, 1.5, 1.6]")
     plan = build_plan(scene.with_overrides(pipeline="scanline"))
     assert plan.runs("environment") and plan.runs("reflection maps") and plan.runs("refraction maps")
@@ -305,11 +308,86 @@ def test_10_the_environment_flag_switches_the_mode_and_warns_of_sharp_blur(tmp_p
     assert "[skip] traced reflection and refraction  render.environment is 'lookup'" in capsys.readouterr().out
 
 
-def test_11_traced_renders_do_not_depend_on_the_thread_count(tmp_path, maps):
+def test_11_traced_renders_do_not_depend_on_the_thread_count(tmp_path, maps, monkeypatch):
     import dataclasses
+
+    from castline.raycast import secondary
+
+    monkeypatch.setattr(secondary, "CHUNK", 256)  # many chunks per bounce, so two threads share them
 
     scene = scene_file(tmp_path, maps["sky"], material="reflect = 0.5\nrefract = 1.0\nior = [1.4, 1.5, 1.6]\n"
                                                         "fresnel = true", render='environment = "trace"', floor=True)
     images = [render(dataclasses.replace(scene, render=dataclasses.replace(scene.render, threads=threads)),
                      pipeline="raycast").image for threads in (1, 2)]
     assert np.array_equal(images[0], images[1])
+
+
+FURNACE = """
+[camera]
+position = [{x}, {y}, {z}]
+look_at = [0, 0, 0]
+up = [0, 1, 0]
+fov = 30.0
+width = 64
+height = 48
+projection = "pinhole"
+near = {near}
+far = {far}
+pixel_center = "half"
+depth = "float"
+[render]
+environment = "trace"
+trace_depth = 64
+background = [0.3, 0.5, 0.7]
+[materials.glass]
+ka = [0, 0, 0]
+kd = [0, 0, 0]
+ks = [0, 0, 0]
+shading = "flat"
+reflect = {reflect}
+refract = 1.0
+ior = 1.5
+fresnel = {fresnel}
+[[objects]]
+primitive = "box"
+extents = [{size}, {size}, {size}]
+material = "glass"
+closed = true
+transform = [{{ rotate_y = 25 }}, {{ rotate_x = 15 }}]
+"""
+
+
+@pytest.mark.parametrize("scale", [1e-3, 1.0, 1e3])
+@pytest.mark.parametrize("fresnel", [False, True])
+def test_12_a_glass_cube_in_a_constant_environment_keeps_its_energy(tmp_path, scale, fresnel):
+    # A white furnace: without absorption every interface passes all its light on -- refract alone (fresnel
+    # false: T, or R under total internal reflection, at weight 1) or F + (1 - F) -- so every sample of the
+    # cube sees the constant environment itself.  Lost are only rays dropped below 1e-4 throughput (a few per
+    # path: < 1e-3) and paths longer than 64 bounces.  The cube traps rays near its edges by total internal
+    # reflection, so the TIR rule and the start offsets (at every scale) are what this checks.
+    path = tmp_path / "furnace.toml"
+    path.write_text(FURNACE.format(x=1.8 * scale, y=1.3 * scale, z=-3.0 * scale, near=0.1 * scale, far=100 * scale,
+                                   size=scale, reflect=1.0 if fresnel else 0.0, fresnel=str(fresnel).lower()))
+    result = render(load_scene(path), pipeline="raycast")
+    hit = result.samples.object_id >= 0
+    assert hit.sum() > 1000
+    seen = result.image.reshape(-1, 3)[hit] / np.array([0.3, 0.5, 0.7])
+    if fresnel:
+        assert (seen <= 1 + 1e-6).all() and (seen > 1 - 1e-3).all()
+    else:
+        np.testing.assert_allclose(seen, 1.0, rtol=1e-6)
+
+
+def test_13_a_mirror_model_reflects_at_its_reflectance_and_takes_one_of_the_two_keys(tmp_path, maps):
+    scene = scene_file(tmp_path, maps["sky"], material='model = "mirror"\nspecular_reflectance = [0.9, 0.5, 0.2]')
+    np.testing.assert_allclose(scene.materials["surface"].environment.reflect, [0.9, 0.5, 0.2])
+    result = render(scene, pipeline="raycast")
+    d, hit, n = rays_and_normals(scene, result.samples)
+    e = -d[hit]
+    r = 2.0 * np.einsum("ij,ij->i", n, e)[:, None] * n - e
+    np.testing.assert_allclose(result.image.reshape(-1, 3)[hit], [0.9, 0.5, 0.2] * environment_of(scene).lookup(r),
+                               rtol=1e-6, atol=1e-7)
+    from castline.errors import SceneError
+
+    with pytest.raises(SceneError, match="give one of them"):
+        scene_file(tmp_path, maps["sky"], material='model = "mirror"\nspecular_reflectance = [0.5, 0.5, 0.5]\nreflect = 1.0')

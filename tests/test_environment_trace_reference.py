@@ -31,6 +31,14 @@ from castline.render import Prepared, render
 
 pytest.importorskip("mitsuba")
 
+
+@pytest.fixture(scope="module", autouse=True)
+def llvm():
+    from castline.reference.mitsuba import load_mitsuba
+
+    if not load_mitsuba()[1].startswith("llvm"):
+        pytest.skip("castline_local and 1024-spp path references need an llvm variant of Mitsuba")
+
 ROOT = __import__("pathlib").Path(__file__).resolve().parent.parent
 
 
@@ -52,6 +60,7 @@ def rmse(a, b, mask):
     return float(np.sqrt(np.mean((np.asarray(a, np.float64) - b)[mask] ** 2)))
 
 
+@pytest.mark.slow
 def test_01_traced_glass_converges_toward_mitsubas_dielectric_and_the_map_does_not():
     scene = glass()
     prepared = Prepared(scene)
@@ -87,6 +96,7 @@ def test_02_deeper_traces_approach_the_reference():
     assert errors[0] > errors[1] > errors[2] * 0.99 and errors[0] > 5 * errors[2]
 
 
+@pytest.mark.slow
 def test_03_the_refraction_map_is_castline_locals_one_interface_dielectric():
     # castline_local samples the dielectric once and looks the map up: one interface, as the map; the
     # same budget as test_01 (Schlick, sample positions, noise) holds.  Without undoing the 1 / eta^2 of

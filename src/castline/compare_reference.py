@@ -64,9 +64,9 @@ def compare_with_reference(scene, *, integrator="local", use_cache=True):
     images["mitsuba"], seconds["mitsuba"] = reference.image, reference.seconds
     pairs = [{"a": a, "b": b, **image_metrics(images[a], images[b])} for a, b in combinations(RENDERERS, 2)]
     notes = translation_notes(scene, integrator)
-    # environment terms are not clamped, and an environment alone may exceed 1
+    # environment terms are not clamped: only classic materials without them are
     classic = [name for name, m in scene.materials.items() if m.model == "classic" and not m.environment.any]
-    if classic and scene.environment is None and reference.image.max() > 1.0:
+    if classic and reference.image.max() > 1.0:
         notes.append(f"colour clamping: castline clamps the classic materials' samples ({', '.join(classic)}) "
                      f"to [0, 1]; the reference reaches {reference.image.max():.3g}")
     return ReferenceComparison(images, seconds, pairs, reference.variant, integrator, reference.cached, notes, setup)

@@ -34,8 +34,7 @@ def environment_stages(scene, used):
         source = "nothing is shaded"
     elif not runs:
         source = "no [environment] table and no material reflects, refracts or is lit by the environment"
-    tracing = "raycast" in {"raycast": ("raycast",), "scanline": (), "both": ("raycast",)}[render.pipeline]
-    traced = render.environment == "trace" and tracing and bool(reflect or refract)
+    traced = render.environment == "trace" and render.pipeline in ("raycast", "both") and bool(reflect or refract)
     lookup_who = ", ".join(sorted(set(reflect + refract)))
     if traced:
         trace_why = (f"Embree reflection and refraction rays, up to {render.trace_depth} bounces: {lookup_who}"

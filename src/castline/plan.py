@@ -99,7 +99,7 @@ def build_plan(scene):
     resolves = pattern.count > 1 or render.reconstruction.name != "box"
     stages = [
         Stage("raycast", "raycast" in wanted,
-              "Embree primary rays from the inverted camera matrices" if "raycast" in wanted
+              f"Embree primary rays from the inverted camera matrices ({embree_path()})" if "raycast" in wanted
               else f"pipeline is {render.pipeline!r}"),
         Stage("rasterize", "rasterize" in wanted,
               f"{raster_kind} traversal, fixed-point edges, "
@@ -143,6 +143,13 @@ def build_plan(scene):
     ]
     materials = tuple(_material_lobes(name, scene.materials[name], scene, name in used) for name in scene.materials)
     return Plan(tuple(stages), scene.camera.width, scene.camera.height, pattern.count, materials)
+
+
+def embree_path():
+    """Which Embree path the ray caster takes, and why (importing the binding loads the library once)."""
+    from castline.raycast.embree_direct import describe
+
+    return describe()
 
 
 def _model_label(material):

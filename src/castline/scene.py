@@ -238,7 +238,7 @@ def _check(problem, source, field):
 
 def _choice_problem(value, choices):
     """None when ``value`` is one of ``choices``, else what is wrong."""
-    return None if value in choices else f"{value!r} is not one of {', '.join(map(repr, choices))}"
+    return None if value in choices else f"{_short(value)} is not one of {', '.join(map(repr, choices))}"
 
 
 def _count_problem(value, cap, unit):
@@ -246,7 +246,7 @@ def _count_problem(value, cap, unit):
     if isinstance(value, bool) or not isinstance(value, int):
         return f"expected an integer, got {value!r}"
     if not 1 <= value <= cap:
-        return f"must be in 1..{cap} {unit}, got {value}"
+        return f"must be in 1..{cap} {unit}, got {_short(value)}"
     return None
 
 
@@ -347,9 +347,10 @@ def _is_finite_float(value):
 
 
 def _short(value):
-    """``repr(value)``, with integers too long to read abbreviated."""
+    """``repr(value)``, with integers (or strings) too long to read abbreviated."""
     text = repr(value)
-    return text if len(text) <= 40 else f"{text[:12]}...({len(text)} digits)"
+    unit = "digits" if isinstance(value, int) else "characters"
+    return text if len(text) <= 40 else f"{text[:12]}...({len(text)} {unit})"
 
 
 def load_scene(path):
@@ -549,7 +550,7 @@ def _read_materials(t, warnings):
             eye=m.get("eye", "str", "per_point", choices=("per_point", "constant")),
             model=model,
             textures=textures,
-            environment=read_response(m, warnings),
+            environment=read_response(m),
         )
         if material.spec < 0:
             m.fail("spec", f"must be >= 0, got {material.spec}")
@@ -561,7 +562,7 @@ def _read_materials(t, warnings):
 
 def _warn_sharp_blur(path, materials, environment, warnings):
     """A blurred reflection or refraction needs the pre-filtered (mip) environment: say where it is read sharp."""
-    if environment is not None and environment.filter == "mip":
+    if environment is None or environment.filter == "mip":  # a constant environment looks the same at any blur
         return
     for name, material in materials.items():
         if material.environment.blur > 0.0 and material.environment.mirrors:
@@ -617,9 +618,12 @@ def _read_physical(m, model, warnings, textures=NO_TEXTURES):
         warnings.append(f"{m.source}: {m.path}: clamped to range: " + "; ".join(clamped))
     shading = m.get("shading", "str", "phong", choices=("flat", "gouraud", "phong"))
     eye = m.get("eye", "str", "per_point", choices=("per_point", "constant"))
-    response = read_response(m, warnings)
-    if model == "mirror" and "reflect" not in m.data:  # a perfect mirror shows env(R) at its reflectance
-        response = replace(response, reflect=np.array(values["specular_reflectance"], np.float64))
+    response = read_response(m)
+    if model == "mirror":  # a perfect mirror shows env(R) at its reflectance
+        if "reflect" in m.data and "specular_reflectance" in m.data:
+            m.fail("reflect", "a mirror's reflect is its specular_reflectance: give one of them")
+        if "reflect" not in m.data:
+            response = replace(response, reflect=np.array(values["specular_reflectance"], np.float64))
     return PhysicalMaterial(model, values, shading, eye, textures, response)
 
 

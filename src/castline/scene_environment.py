@@ -48,7 +48,7 @@ class Environment:
 RESPONSE_KEYS = ("reflect", "refract", "ior", "blur", "fresnel", "irradiance")
 
 
-def read_response(m, warnings):
+def read_response(m):
     """The :class:`EnvironmentResponse` of material table ``m`` (a scene ``_Table``); NO_RESPONSE without keys."""
     if not any(key in m.data for key in RESPONSE_KEYS):
         return NO_RESPONSE
@@ -96,7 +96,22 @@ def read_environment(t, read_transform):
     environment = Environment(kind, files, transform, intensity,
                               t.get("filter", "str", "bilinear", choices=ENVIRONMENT_FILTERS))
     t.finish()
+    _check_texels(t, environment)
     return environment
+
+
+def _check_texels(t, environment):
+    """Finite texels, within the radiance cap at this intensity (the error names the field)."""
+    from castline.errors import CastlineError
+    from castline.shading.environment_table import checked_texels
+    from castline.shading.textures import load_texture
+
+    fields = ["latlong"] if environment.kind == "latlong" else [f"cube.{face}" for face in FACES]
+    for key, path in zip(fields, environment.files):
+        try:
+            checked_texels(load_texture(path), path, environment.intensity)
+        except CastlineError as error:
+            t.fail(key, str(error))
 
 
 def _image(t, key, name):

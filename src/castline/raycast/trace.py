@@ -94,6 +94,26 @@ def trace_primary(world, camera, samples, shape, *, closed=None, threads=0, prog
                              bary_derivatives=np.empty((n if derivatives else 0, 4)))
 
     def task(lo, hi):
+        if embree.direct is not None and positions is None:  # generate, intersect and rebuild in one kernel
+            from castline.raycast._direct_kernels import trace_pattern
+
+            trace_pattern(lo, camera.width, camera.height, *pattern_arguments, world_from_screen, AIM_DEPTH,
+                          embree.origin, embree.direct.handle, world.face_offset, world.faces, world.positions,
+                          screen_from_world, MAXINT, int_depth, object_id[lo:hi], prim_id[lo:hi], bary[lo:hi],
+                          world_position[lo:hi], z_float[lo:hi] if not int_depth else z_float,
+                          z_int[lo:hi] if int_depth else z_int)
+        else:
+            _trace_chunk(lo, hi)
+        np.greater_equal(object_id[lo:hi], 0, out=result.hit[lo:hi])
+        if derivatives:
+            ray_bary_derivatives(lo, camera.width, camera.height, *pattern_arguments, world_from_screen, AIM_DEPTH,
+                                 object_id[lo:hi], prim_id[lo:hi], world_position[lo:hi], world.face_offset,
+                                 world.faces, world.positions, result.bary_derivatives[lo:hi])
+        if on_chunk is not None:
+            on_chunk(result, lo, hi)
+
+    def _trace_chunk(lo, hi):
+        """Rays generated into arrays, intersected by ``embree.intersect``, hits rebuilt."""
         origins = np.empty((hi - lo, 3), np.float32)
         directions = np.empty((hi - lo, 3), np.float32)
         if positions is None:
@@ -108,13 +128,6 @@ def trace_primary(world, camera, samples, shape, *, closed=None, threads=0, prog
                               bary[lo:hi], world_position[lo:hi],
                               z_float[lo:hi] if not int_depth else z_float,
                               z_int[lo:hi] if int_depth else z_int)
-        np.greater_equal(object_id[lo:hi], 0, out=result.hit[lo:hi])
-        if derivatives:
-            ray_bary_derivatives(lo, camera.width, camera.height, *pattern_arguments, world_from_screen, AIM_DEPTH,
-                                 object_id[lo:hi], prim_id[lo:hi], world_position[lo:hi], world.face_offset,
-                                 world.faces, world.positions, result.bary_derivatives[lo:hi])
-        if on_chunk is not None:
-            on_chunk(result, lo, hi)
 
     run_chunks(task, n, threads=threads, progress=progress)
     return result

@@ -62,7 +62,7 @@ DISNEY_TO_PRINCIPLED = {"metallic": "metallic", "specular": "specular", "specula
                         "roughness": "roughness", "anisotropic": "anisotropic", "sheen": "sheen",
                         "sheen_tint": "sheen_tint", "clearcoat": "clearcoat", "clearcoat_gloss": "clearcoat_gloss",
                         "subsurface": "flatness"}
-# The weights of a model's own colour (mirror: a delta lobe, none); ggx and disney always have some.
+# The weights of a model's own colour (mirror: a delta lobe, none); other models always have some.
 OWN_COLOUR = {"lambert": ("albedo",), "phong": ("kd", "ks"), "blinn_phong": ("kd", "ks"), "mirror": ()}
 
 
@@ -129,15 +129,15 @@ def response_bsdf(response):
 
 
 def own_colour(material):
-    """Whether the model itself may add colour: a colour texture, a non-zero weight of OWN_COLOUR, or ggx/disney."""
+    """Whether the model itself may add colour: a colour texture, a non-zero weight of OWN_COLOUR, or any other model."""
     if material.textures.color is not None:
         return True
     if material.model == "classic":
         weights = (material.ka, material.kd, material.ks)
-    elif material.model in ("ggx", "disney"):
-        return True
-    else:
+    elif material.model in OWN_COLOUR:
         weights = [material.values[key] for key in OWN_COLOUR[material.model]]
+    else:  # ggx, disney and models added later always have some
+        return True
     return any(np.any(np.asarray(w) > 0) for w in weights)
 
 

@@ -17,6 +17,7 @@ from castline.reference.materials import bsdf_dict, material_notes
 from castline.reference.local import register as register_local
 from castline.sampling import pixel_centre_offset
 from castline.shading.environment_maps import latlong_from_cube
+from castline.shading.environment_table import checked_texels
 from castline.shading.textures import flat_layout, image_size, load_texture
 
 LLVM_CANDIDATES = ("/usr/lib/x86_64-linux-gnu/libLLVM-19.so", "/usr/lib/aarch64-linux-gnu/libLLVM-19.so",
@@ -127,13 +128,13 @@ def translation_notes(scene, integrator="direct"):
         notes.append(f"render.background {scene.render.background.tolist()}: Mitsuba's {integrator} "
                      "integrator shows black where nothing is hit")
     if scene.environment is not None:
-        notes.extend(environment_notes(scene.environment))
+        notes.extend(envmap_notes(scene.environment))
     notes.extend(_grouped([(name, note) for name, material in scene.materials.items()
                            for note in material_notes(name, material, scene, integrator)]))
     return notes
 
 
-def environment_notes(environment):
+def envmap_notes(environment):
     """What the ``envmap`` of :func:`envmap_dict` approximates, one sentence each."""
     notes = []
     if environment.kind == "cube":
@@ -232,7 +233,7 @@ def envmap_texels(environment):
     A grey file gives its channel to all three, alpha is dropped (castline's rule,
     :func:`castline.shading.textures.flat_layout`).
     """
-    images = [load_texture(path) for path in environment.files]
+    images = [checked_texels(load_texture(path), path, environment.intensity) for path in environment.files]
     texels, levels = flat_layout(images)
     faces = [texels[offset:offset + 3 * w * h].reshape(h, w, 3) for offset, w, h in levels]
     image = faces[0] if environment.kind == "latlong" else latlong_from_cube(faces, 4 * faces[0].shape[1])

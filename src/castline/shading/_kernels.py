@@ -380,3 +380,16 @@ def interpolate_rows(values, faces, face, weights, out):
             for i in range(3):
                 acc += weights[s, i] * values[faces[f, i], c]
             out[s, c] = acc
+
+
+@kernel
+def normal_rows(face, bary, flat, faces, normals, face_normals, w_vertex, screen, out):
+    """The shading normal of (n,) hits, as the shader takes it: the face normal where ``flat``, else the
+    interpolated vertex normal (attribute weights of ``bary`` (n, 3)); (n, 3) into ``out``."""
+    for s in range(face.shape[0]):
+        f = face[s]
+        if flat[s]:
+            out[s, 0], out[s, 1], out[s, 2] = face_normals[f, 0], face_normals[f, 1], face_normals[f, 2]
+            continue
+        w0, w1, w2 = vertex_weights(bary[s, 0], bary[s, 1], bary[s, 2], f, faces, w_vertex, screen)
+        out[s, 0], out[s, 1], out[s, 2] = shading_normal(f, w0, w1, w2, faces, normals, face_normals)

@@ -43,7 +43,7 @@ def latlong_uv(dx, dy, dz):
     u = np.arctan2(dx, -dz) / (2.0 * np.pi)
     if u < 0.0:
         u += 1.0
-    if u >= 1.0:  # -0.0 / 2 pi + 1 rounds to 1
+    if u >= 1.0:  # a tiny negative u + 1 rounds to 1
         u = 0.0
     v = np.arccos(min(max(dy / length, -1.0), 1.0)) / np.pi if length > 0.0 else 0.0
     return u, v

@@ -10,8 +10,10 @@ Per sample, in world space whatever the lighting space:
   shading, the interpolated one otherwise) turned to E's side, R = 2 (N.E) N - E,
   T = Snell's refraction into the object (eta = 1 / ior per channel: three
   lookups when the indices differ) and F Schlick's Fresnel term with
-  ``fresnel = true``, else 1 for reflection and 0 inside (1 - F).
-  Total internal reflection (possible for ior < 1) falls back to R, with F = 1.
+  ``fresnel = true``, else 1 for reflection and 0 inside (1 - F)
+  (:func:`interface_weights`).  Under total internal reflection (possible
+  for ior < 1) T falls back to R: without ``fresnel`` the refract weight goes
+  along R; with it F = 1, so the reflect weight carries it all.
 
 Single lookups ignore the surface position (the note's rule): a sphere's
 refraction map sees one interface, not the exit through its back.  The ray
@@ -67,35 +69,56 @@ def schlick(cos_incident, n_from, n_to):
 
 
 @inline_kernel
-def surface_response(env, row, ex, ey, ez, nx, ny, nz):
-    """The map lookups of a response ``row`` seen along unit eye vector E at unit normal N: (r, g, b).
+def interface_weights(row, k, c, entering):
+    """(reflected, transmitted) weights of channel k at an interface: reflect F and refract (1 - F) with Schlick's F.
 
-    N is turned to E's side first; refraction enters the object (n_outside = 1).
+    ``c`` is the cosine on the incident side; ``entering`` the object (n 1 -> ior) or leaving it (ior -> 1).
+    Without ``fresnel`` they are reflect and refract.  Under total internal reflection F = 1.
+    """
+    if row[FRESNEL] == 0.0:
+        return row[REFLECT + k], row[REFRACT + k]
+    f = schlick(c, 1.0, row[IOR + k]) if entering else schlick(c, row[IOR + k], 1.0)
+    return row[REFLECT + k] * f, row[REFRACT + k] * (1.0 - f)
+
+
+@inline_kernel
+def _refracted(env, ex, ey, ez, nx, ny, nz, ior, blur):
+    """env(T) for T refracted into index ``ior`` (T = R under total internal reflection): rgb."""
+    tx, ty, tz, _ = refract(ex, ey, ez, nx, ny, nz, 1.0 / ior)
+    return radiance(env, tx, ty, tz, blur)
+
+
+@inline_kernel
+def surface_response(env, row, ex, ey, ez, nx, ny, nz):
+    """The map lookups of a response ``row`` (RESPONSE_WIDTH,) seen along unit eye vector E at unit normal N: rgb.
+
+    N is turned to E's side first; refraction enters the object (n_outside = 1),
+    one lookup per distinct index.
     """
     c = nx * ex + ny * ey + nz * ez
     if c < 0.0:
         nx, ny, nz, c = -nx, -ny, -nz, -c
     blur = row[BLUR]
-    out = np.zeros(3)
+    r = g = b = 0.0
     if row[REFLECT] > 0.0 or row[REFLECT + 1] > 0.0 or row[REFLECT + 2] > 0.0:
         rx, ry, rz = reflect(ex, ey, ez, nx, ny, nz)
-        mirrored = radiance(env, rx, ry, rz, blur)
-        for k in range(3):
-            f = schlick(c, 1.0, row[IOR + k]) if row[FRESNEL] != 0.0 else 1.0
-            out[k] += row[REFLECT + k] * f * mirrored[k]
+        mr, mg, mb = radiance(env, rx, ry, rz, blur)
+        r += interface_weights(row, 0, c, True)[0] * mr
+        g += interface_weights(row, 1, c, True)[0] * mg
+        b += interface_weights(row, 2, c, True)[0] * mb
     if row[REFRACT] > 0.0 or row[REFRACT + 1] > 0.0 or row[REFRACT + 2] > 0.0:
-        seen = (0.0, 0.0, 0.0)
-        for k in range(3):
-            if k == 0 or row[IOR + k] != row[IOR + k - 1]:  # one lookup per distinct index
-                tx, ty, tz, _ = refract(ex, ey, ez, nx, ny, nz, 1.0 / row[IOR + k])
-                seen = radiance(env, tx, ty, tz, blur)
-            f = schlick(c, 1.0, row[IOR + k]) if row[FRESNEL] != 0.0 else 0.0
-            out[k] += row[REFRACT + k] * (1.0 - f) * seen[k]
+        ior0, ior1, ior2 = row[IOR], row[IOR + 1], row[IOR + 2]
+        seen0 = _refracted(env, ex, ey, ez, nx, ny, nz, ior0, blur)
+        seen1 = seen0 if ior1 == ior0 else _refracted(env, ex, ey, ez, nx, ny, nz, ior1, blur)
+        seen2 = seen1 if ior2 == ior1 else (seen0 if ior2 == ior0 else
+                                            _refracted(env, ex, ey, ez, nx, ny, nz, ior2, blur))
+        r += interface_weights(row, 0, c, True)[1] * seen0[0]
+        g += interface_weights(row, 1, c, True)[1] * seen1[1]
+        b += interface_weights(row, 2, c, True)[1] * seen2[2]
     if row[IRRADIANCE] > 0.0 or row[IRRADIANCE + 1] > 0.0 or row[IRRADIANCE + 2] > 0.0:
-        lit = irradiance(env, nx, ny, nz)
-        for k in range(3):
-            out[k] += row[IRRADIANCE + k] * lit[k]
-    return out[0], out[1], out[2]
+        lr, lg, lb = irradiance(env, nx, ny, nz)
+        r, g, b = r + row[IRRADIANCE] * lr, g + row[IRRADIANCE + 1] * lg, b + row[IRRADIANCE + 2] * lb
+    return r, g, b
 
 
 @kernel

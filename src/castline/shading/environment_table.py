@@ -83,10 +83,17 @@ def _blend(texels, level, x0, x1, y0, y1, a, b):
 
 @inline_kernel
 def _read_level(kind, texels, levels, first, k, face, s, t, nearest):
-    """Level k of the lat-long map or of cube face ``face`` at coordinates (u, v) / (s, t) in [0, 1]."""
+    """Level k of the lat-long map or of cube face ``face`` at coordinates (u, v) / (s, t) in [0, 1].
+
+    A lat-long level k > 0 holds means of 2^k x 2^k blocks: its row j is centred on level 0's row
+    (j + 1/2) H_0 / H_k - 1/2, so level 0's row t_0 = v (H_0 - 1) is read at (t_0 + 1/2) H_k / H_0 - 1/2.
+    """
     level = levels[first[face] + k]
     if kind == LATLONG:
-        return _latlong_read(texels, level, s * level[WIDTH] - 0.5, t * (level[HEIGHT] - 1), nearest)
+        rows = levels[first[face], HEIGHT]
+        t0 = t * (rows - 1)
+        tk = t0 if k == 0 else (t0 + 0.5) * level[HEIGHT] / rows - 0.5
+        return _latlong_read(texels, level, s * level[WIDTH] - 0.5, tk, nearest)
     return _face_read(texels, level, s, t, nearest)
 
 
@@ -162,7 +169,8 @@ class EnvironmentTable:
         self.first = np.zeros(6, np.int64)
         if environment is not None:
             mip = environment.filter == "mip"
-            faces = images if images is not None else [_checked(load_texture(path), path, environment.intensity)
+            faces = images if images is not None else [checked_texels(load_texture(path), path,
+                                                                      environment.intensity)
                                                        for path in environment.files]
             self.images = faces
             pyramids = [mip_pyramid(face) if mip else [face] for face in faces]
@@ -196,10 +204,11 @@ class EnvironmentTable:
                 self.irradiance_texels, self.irradiance_level)
 
     def lookup(self, directions, blur=0.0):
-        """(n, 3) radiance along (n, 3) world directions (the kernel the renderers call)."""
+        """(n, 3) radiance along (n, 3) world directions at width ``blur`` (a number or (n,)): the renderers' kernel."""
         directions = np.ascontiguousarray(directions, np.float64).reshape(-1, 3)
+        blur = np.ascontiguousarray(np.broadcast_to(np.asarray(blur, np.float64), (len(directions),)))
         out = np.empty((len(directions), 3))
-        _radiance_rows(self.args(), directions, float(blur), out)
+        _radiance_rows(self.args(), directions, blur, out)
         return out
 
     def irradiance(self, normals):
@@ -210,7 +219,7 @@ class EnvironmentTable:
         return out
 
 
-def _checked(texels, path, intensity):
+def checked_texels(texels, path, intensity):
     """Texels with negatives (compression noise of some HDR files) set to 0; non-finite or huge ones are an error."""
     if not np.isfinite(texels).all():
         raise CastlineError(f"{path}: environment map has non-finite texels (inf or NaN)")
@@ -223,7 +232,8 @@ def _checked(texels, path, intensity):
 @kernel
 def _radiance_rows(env, directions, blur, out):
     for q in range(directions.shape[0]):
-        out[q, 0], out[q, 1], out[q, 2] = radiance(env, directions[q, 0], directions[q, 1], directions[q, 2], blur)
+        out[q, 0], out[q, 1], out[q, 2] = radiance(env, directions[q, 0], directions[q, 1], directions[q, 2],
+                                                   blur[q])
 
 
 @kernel
@@ -254,8 +264,10 @@ def irradiance_map(source):
     solid = np.repeat(np.sin(theta) * (np.pi / rows) * (2.0 * np.pi / cols), cols)
     radiance_grid = source.lookup(_world(source, w), blur=2.0 * np.pi / cols) * solid[:, None]
     normals = latlong_directions(*IRRADIANCE_SIZE).reshape(-1, 3)
-    cosines = np.maximum(normals @ w.T, 0.0)
-    return (cosines @ radiance_grid).reshape(*IRRADIANCE_SIZE, 3)
+    table = np.empty((len(normals), 3))
+    for lo in range(0, len(normals), 256):  # 256 x 8192 cosines at a time (16 MB)
+        table[lo:lo + 256] = np.maximum(normals[lo:lo + 256] @ w.T, 0.0) @ radiance_grid
+    return table.reshape(*IRRADIANCE_SIZE, 3)
 
 
 def _world(table, directions):

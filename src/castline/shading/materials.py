@@ -22,7 +22,7 @@ class PhysicalMaterial:
     shading : {"phong", "gouraud", "flat"}
     eye : {"per_point", "constant"}
     textures : MaterialTextures
-    environment : EnvironmentResponse or None
+    environment : EnvironmentResponse
         Its ``reflect``, ``refract``, ... keys.
     """
 

@@ -106,6 +106,9 @@ class Shader:
     """
 
     def __init__(self, scene, world, textures=None, environment=None, *, traced=False):
+        """``environment``: the scene's :class:`EnvironmentTable` where the plan runs the environment pass, else
+        None; ``traced``: the ray caster traces reflection and refraction, so the maps leave them out (and
+        flat and Gouraud colours are shaded for every face, since traced rays see faces the camera does not)."""
         self.world = world
         self.tables = ShadingTables(scene, textures)
         # dp/du, dp/dv per face, only for anisotropic materials (their tangent) and bump and normal maps

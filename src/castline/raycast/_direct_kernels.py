@@ -1,0 +1,43 @@
+"""numba kernels of the direct Embree path: generate, intersect and rebuild in one pass, no Python per ray.
+
+Imported only where :data:`castline.raycast.embree_direct.LIBRARY` loaded.
+The rays are the float32 rays of the embreex path, bit for bit (the same
+float64 arithmetic of :func:`castline.rays.screen_ray`, then rounded), so
+both paths give the same ids.
+"""
+
+import numpy as np
+
+from castline._numba import kernel
+from castline.raycast._kernels import rebuild_one
+from castline.raycast.embree_direct import SCRATCH_WORDS, intersect_one
+from castline.rays import screen_ray
+from castline.sampling import sample_position
+
+
+@kernel
+def trace_pattern(lo, width, height, offsets, jitter_first, jitter_count, seed, world_from_screen, z_far, frame,
+                  scene, face_offset, faces, vertices, screen_from_world, maxint, int_depth, object_id, prim_out,
+                  bary, world_position, z_float, z_int):
+    """Samples ``lo, lo + 1, ...`` (ordered (k, row, col)) traced through Embree scene ``scene``: the outputs' rows.
+
+    Origins are relative to ``frame`` (the scene's origin), as its vertices.
+    """
+    scratch = np.empty(SCRATCH_WORDS, np.uint32)
+    for r in range(object_id.shape[0]):
+        x, y = sample_position(lo + r, width, height, offsets, jitter_first, jitter_count, seed)
+        ox, oy, oz, dx, dy, dz = screen_ray(x, y, world_from_screen, z_far)
+        g, p, u, v = intersect_one(scene, scratch, np.float32(ox - frame[0]), np.float32(oy - frame[1]),
+                                   np.float32(oz - frame[2]), np.float32(dx), np.float32(dy), np.float32(dz))
+        rebuild_one(r, g, p, u, v, face_offset, faces, vertices, screen_from_world, maxint, int_depth, object_id,
+                    prim_out, bary, world_position, z_float, z_int)
+
+
+@kernel
+def intersect_rows(scene, origins, directions, geom_id, prim_id, u, v):
+    """First hits of (n, 3) float32 rays (origins relative to the scene's origin): embreex ``run``'s outputs."""
+    scratch = np.empty(SCRATCH_WORDS, np.uint32)
+    for r in range(origins.shape[0]):
+        geom_id[r], prim_id[r], u[r], v[r] = intersect_one(scene, scratch, origins[r, 0], origins[r, 1],
+                                                           origins[r, 2], directions[r, 0], directions[r, 1],
+                                                           directions[r, 2])

@@ -1,0 +1,74 @@
+"""The two Embree paths: Embree's C API called from numba kernels, and embreex's ``run``, give the same hits.
+
+Both build the same scene (the robust flag, float32 vertices relative to the
+camera, dropped faces collapsed) and trace the same float32 rays, so every
+id, barycentric and depth must be identical, bit for bit -- on grazing,
+clipped, culled and jittered cases and on secondary rays.
+"""
+
+import numpy as np
+import pytest
+
+from castline import build_plan, load_scene
+from castline.raycast import embree_direct
+from castline.raycast.embree import EmbreeWorld
+from castline.raycast.trace import trace_primary
+from castline.render import Prepared
+
+ROOT = __import__("pathlib").Path(__file__).resolve().parent.parent
+
+pytestmark = pytest.mark.skipif(embree_direct.LIBRARY is None, reason=f"{embree_direct.UNAVAILABLE}")
+
+
+def traced(scene, path):
+    prepared = Prepared(scene)
+    embree = EmbreeWorld(prepared.world, scene.camera, prepared.closed, path=path)
+    pattern = scene.render.pattern
+    return trace_primary(prepared.world, scene.camera, pattern, (pattern.count, scene.camera.height,
+                                                                scene.camera.width),
+                         closed=prepared.closed, embree=embree, threads=2)
+
+
+@pytest.mark.parametrize("name, spp", [("default.toml", 1), ("mirror-teapot.toml", 4), ("clipping.toml", 4),
+                                       ("textured-floor.toml", 1), ("shading-gouraud.toml", 9)])
+def test_01_both_paths_give_the_same_samples_bit_for_bit(name, spp):
+    scene = load_scene(ROOT / "scenes" / name).with_overrides(width=160, height=120, spp=spp)
+    a, b = traced(scene, "embreex"), traced(scene, "direct")
+    assert a.hit.any() and (~a.hit).any()
+    for field in ("object_id", "prim_id", "bary", "screen_z", "world_position", "hit"):
+        assert np.array_equal(getattr(a, field), getattr(b, field)), field
+
+
+def test_02_jittered_samples_and_secondary_rays_agree_too(tmp_path):
+    scene = load_scene(ROOT / "scenes" / "default.toml")
+    scene = scene.with_overrides(width=96, height=72)
+    text = (ROOT / "scenes" / "default.toml").read_text().replace("spp = 1", 'spp = 4\npattern = "jitter"\nseed = 7')
+    path = tmp_path / "jitter.toml"
+    path.write_text(text)
+    jittered = load_scene(path).with_overrides(width=96, height=72)
+    a, b = traced(jittered, "embreex"), traced(jittered, "direct")
+    assert np.array_equal(a.object_id, b.object_id) and np.array_equal(a.bary, b.bary)
+    # random rays from inside the scene, as traced reflections start (no culling)
+    prepared = Prepared(scene)
+    rng = np.random.default_rng(3)
+    worlds = [EmbreeWorld(prepared.world, scene.camera, np.zeros(len(scene.objects), bool), path=p)
+              for p in ("embreex", "direct")]
+    origins = (rng.uniform(-3, 3, (20000, 3)) - worlds[0].origin).astype(np.float32)  # relative to the camera
+    directions = rng.normal(size=(20000, 3)).astype(np.float32)
+    directions /= np.linalg.norm(directions, axis=1, keepdims=True)
+    hits = [w.intersect(origins, directions) for w in worlds]
+    assert (hits[0][0] >= 0).sum() > 1000
+    for x, y in zip(*hits):
+        assert np.array_equal(x, y)
+
+
+def test_03_the_plan_names_the_path_and_the_fallback_says_why(monkeypatch):
+    scene = load_scene(ROOT / "scenes" / "default.toml")
+    raycast = next(s for s in build_plan(scene).stages if s.name == "raycast")
+    assert "Embree 4 C API called from numba kernels" in raycast.why
+    monkeypatch.setattr(embree_direct, "LIBRARY", None)
+    monkeypatch.setattr(embree_direct, "UNAVAILABLE", "no libembree4 in the embreex wheel (embreex.libs)")
+    raycast = next(s for s in build_plan(scene).stages if s.name == "raycast")
+    assert "embreex run (the direct Embree path is unavailable: no libembree4" in raycast.why
+    prepared = Prepared(scene)
+    assert EmbreeWorld(prepared.world, scene.camera, prepared.closed).path == "embreex"
