@@ -13,7 +13,8 @@ show), renders
   mirror sphere needs one bounce: ``castline_local``).
 
 and prints (and writes as Markdown and CSV) each render's median seconds
-(numba compilation excluded: every render runs once first) and its RMSE
+(numba compilation excluded: every render runs once first; Mitsuba's
+include its JIT compilation, rendered anew each run) and its RMSE
 against the trace at depth 8 and against Mitsuba, plus a sheet per scene.
 All castline renders are 4 spp (2 x 2 grid, box), the reference's grid too.
 """
@@ -84,7 +85,7 @@ def measure(label, scene, integrator, repeats):
                                    for name, pipeline, variant in renders}, repeats)
     world = prepared.world
     reference = mitsuba_reference(scene.with_overrides(environment="trace"), world, integrator=integrator,
-                                  spp=REFERENCE_SPP if integrator == "path" else 4)
+                                  spp=REFERENCE_SPP if integrator == "path" else 4, use_cache=False)
     exact = images[f"raycast trace depth {DEPTHS[-1]}"]
     for name, _, _ in renders:
         rows.append({"scene": label, "render": name, "seconds": seconds[name],

@@ -232,3 +232,18 @@ def test_11_non_finite_or_huge_maps_are_errors_and_negatives_read_as_zero(tmp_pa
     write_image(tmp_path / "huge.exr", texels)
     with pytest.raises(CastlineError, match="huge.exr: environment texels up to 1e.09 x intensity 10000 exceed"):
         EnvironmentTable(Environment("latlong", (tmp_path / "huge.exr",), intensity=1e4), np.zeros(3))
+
+
+def test_12_interface_weights_leaving_glass_take_the_outside_angle_and_total_reflection_reflects_all():
+    from castline.shading.environment_shading import FRESNEL, IOR, REFLECT, REFRACT, RESPONSE_WIDTH, interface_weights
+
+    row = np.zeros(RESPONSE_WIDTH)
+    row[REFLECT:REFLECT + 3], row[REFRACT:REFRACT + 3], row[IOR:IOR + 3], row[FRESNEL] = 0.5, 0.8, 1.5, 1.0
+    cos_outside = 0.8
+    cos_inside = np.sqrt(1 - (1 - cos_outside**2) / 1.5**2)  # Snell: the same path, inside the glass
+    np.testing.assert_allclose(interface_weights(row, 1, cos_inside, False), interface_weights(row, 1, cos_outside, True))
+    f = 0.04 + 0.96 * (1 - cos_outside) ** 5
+    np.testing.assert_allclose(interface_weights(row, 1, cos_outside, True), (0.5 * f, 0.8 * (1 - f)))
+    assert interface_weights(row, 0, 0.5, False) == (0.5, 0.0)  # beyond the critical angle: F = 1
+    row[FRESNEL] = 0.0
+    assert interface_weights(row, 2, 0.5, False) == (0.5, 0.8)  # without fresnel: the weights themselves

@@ -96,7 +96,6 @@ def test_02_deeper_traces_approach_the_reference():
     assert errors[0] > errors[1] > errors[2] * 0.99 and errors[0] > 5 * errors[2]
 
 
-@pytest.mark.slow
 def test_03_the_refraction_map_is_castline_locals_one_interface_dielectric():
     # castline_local samples the dielectric once and looks the map up: one interface, as the map; the
     # same budget as test_01 (Schlick, sample positions, noise) holds.  Without undoing the 1 / eta^2 of

@@ -98,14 +98,17 @@ class DirectScene:
     ----------
     meshes : list of ((n, 3) float32, (m, 3) int32)
     origin : (3,) float64
+    robust : bool
+        Embree's robust (watertight) triangle test; castline always sets it
+        (``comparisons/embree_robust.py`` measures what it costs and buys).
     """
 
-    def __init__(self, meshes, origin):
+    def __init__(self, meshes, origin, *, robust=True):
         lib = LIBRARY
         self.origin = origin
         self.device = lib.rtcNewDevice(None)
         self.scene = lib.rtcNewScene(self.device)
-        lib.rtcSetSceneFlags(self.scene, SCENE_FLAG_ROBUST)
+        lib.rtcSetSceneFlags(self.scene, SCENE_FLAG_ROBUST if robust else 0)
         self._buffers = []  # shared buffers: Embree reads these arrays, they must outlive the scene
         for vertices, faces in meshes:
             padded = np.zeros((len(vertices), 4), np.float32)  # 16-byte stride, as embreex

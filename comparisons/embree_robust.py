@@ -1,0 +1,104 @@
+"""Does the ray caster need Embree's robust flag?  Holes in closed meshes, and the time, with and without it.
+
+    python comparisons/embree_robust.py [--rays 1000000] [--repeats 5]
+
+Rays from the camera aimed at points exactly on the edges and at the
+vertices of a closed mesh (an icosphere of 82k triangles; edges of faces
+well turned towards the camera, so none is a silhouette) must all hit: each miss is a hole, a ray slipping between two
+triangles that share the edge.  Counted for the direct Embree path with and
+without ``RTC_SCENE_FLAG_ROBUST``; timed on the primary rays of a 1024^2 frame.
+"""
+
+import argparse
+import sys
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _common import icosphere_scene, interleaved_medians, machine_line  # noqa: E402
+
+from castline.raycast import embree_direct  # noqa: E402
+from castline.raycast._direct_kernels import intersect_rows  # noqa: E402
+from castline.render import Prepared  # noqa: E402
+from castline.world import build_world  # noqa: E402
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def edge_targets(world, eye, count, rng):
+    """(count, 3) points on random edges (at random fractions) and vertices of faces that face the eye.
+
+    Only faces turned towards the eye by more than 0.3 (cosine) are drawn from, so on these convex or
+    nearly convex meshes each target is the first surface along its ray and no edge is a silhouette:
+    every ray must hit.
+    """
+    centres = world.positions[world.faces].mean(axis=1)
+    towards = -np.einsum("ij,ij->i", world.face_normals, (centres - eye) / np.linalg.norm(centres - eye, axis=1,
+                                                                                          keepdims=True))
+    front = np.flatnonzero(towards > 0.3)
+    faces = world.faces[front[rng.integers(0, len(front), count)]]
+    corner = rng.integers(0, 3, count)
+    a = world.positions[faces[np.arange(count), corner]]
+    b = world.positions[faces[np.arange(count), (corner + 1) % 3]]
+    t = rng.random(count)[:, None]
+    t[: count // 10] = 0.0  # a tenth exactly at vertices
+    return a + t * (b - a)
+
+
+def holes(scene, world, targets, robust):
+    """Misses of camera rays aimed at ``targets`` (points on the surface the camera sees or not)."""
+    origin = scene.camera.eye_world
+    meshes = [(np.ascontiguousarray(world.object_positions(k) - origin, np.float32),
+               np.asarray(world.object_faces(k), np.int32)) for k in range(len(world.face_offset) - 1)]
+    direct = embree_direct.DirectScene(meshes, origin, robust=robust)
+    d = targets - origin
+    d /= np.linalg.norm(d, axis=1, keepdims=True)
+    n = len(d)
+    out = np.empty(n, np.int32), np.empty(n, np.int32), np.empty(n, np.float32), np.empty(n, np.float32)
+    intersect_rows(direct.handle, np.zeros((n, 3), np.float32), d.astype(np.float32), *out)
+    return int((out[0] < 0).sum()), direct
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--rays", type=int, default=1_000_000)
+    parser.add_argument("--repeats", type=int, default=5)
+    args = parser.parse_args()
+    if embree_direct.LIBRARY is None:
+        raise SystemExit(f"the direct Embree path is unavailable: {embree_direct.UNAVAILABLE}")
+    print(machine_line())
+    import tempfile
+
+    rng = np.random.default_rng(0)
+    with tempfile.TemporaryDirectory() as tmp:
+        sphere = icosphere_scene(tmp, subdivisions=6, size=1024)
+    cases = [("icosphere(6)", sphere)]
+    for label, scene in cases:
+        world = build_world(scene)
+        targets = edge_targets(world, scene.camera.eye_world, args.rays, rng)
+        counts, scenes = {}, {}
+        for robust in (True, False):
+            counts[robust], scenes[robust] = holes(scene, world, targets, robust)
+        print(f"{label}: {len(world.faces):,} triangles, {args.rays:,} rays at edges and vertices: "
+              f"holes robust {counts[True]}, not robust {counts[False]}")
+        prepared = Prepared(scene)
+        from castline.raycast.trace import camera_rays
+        from castline.sampling import sample_positions
+
+        camera = scene.camera
+        positions = sample_positions(scene.render.pattern, camera.width, camera.height, camera.pixel_center)
+        origins, directions = camera_rays(camera, positions.reshape(-1, 2), frame=scenes[True].origin)
+        origins, directions = origins.astype(np.float32), directions.astype(np.float32)
+        n = len(origins)
+        out = np.empty(n, np.int32), np.empty(n, np.int32), np.empty(n, np.float32), np.empty(n, np.float32)
+        medians = interleaved_medians({f"robust {r}": (lambda r=r: intersect_rows(scenes[r].handle, origins,
+                                                                                   directions, *out))
+                                       for r in (True, False)}, args.repeats)
+        for name, seconds in medians.items():
+            print(f"  primary rays of a 1024^2 frame, one thread, {name}: {seconds * 1e3:.1f} ms")
+        del prepared
+
+
+if __name__ == "__main__":
+    main()
