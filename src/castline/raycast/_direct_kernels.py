@@ -9,7 +9,7 @@ both paths give the same ids.
 import numpy as np
 
 from castline._numba import kernel
-from castline.raycast._kernels import rebuild_one
+from castline.raycast._kernels import rebuild_hits
 from castline.raycast.embree_direct import SCRATCH_WORDS, intersect_one
 from castline.rays import screen_ray
 from castline.sampling import sample_position
@@ -21,16 +21,21 @@ def trace_pattern(lo, width, height, offsets, jitter_first, jitter_count, seed, 
                   bary, world_position, z_float, z_int):
     """Samples ``lo, lo + 1, ...`` (ordered (k, row, col)) traced through Embree scene ``scene``: the outputs' rows.
 
-    Origins are relative to ``frame`` (the scene's origin), as its vertices.
+    Origins are relative to ``frame`` (the scene's origin), as its vertices.  Each ray is generated and
+    intersected in turn, then all hits rebuilt by :func:`rebuild_hits` (one tight loop).
     """
+    n = object_id.shape[0]
+    geom_id, prim_id = np.empty(n, np.int32), np.empty(n, np.int32)
+    u, v = np.empty(n, np.float32), np.empty(n, np.float32)
     scratch = np.empty(SCRATCH_WORDS, np.uint32)
-    for r in range(object_id.shape[0]):
+    for r in range(n):
         x, y = sample_position(lo + r, width, height, offsets, jitter_first, jitter_count, seed)
         ox, oy, oz, dx, dy, dz = screen_ray(x, y, world_from_screen, z_far)
-        g, p, u, v = intersect_one(scene, scratch, np.float32(ox - frame[0]), np.float32(oy - frame[1]),
-                                   np.float32(oz - frame[2]), np.float32(dx), np.float32(dy), np.float32(dz))
-        rebuild_one(r, g, p, u, v, face_offset, faces, vertices, screen_from_world, maxint, int_depth, object_id,
-                    prim_out, bary, world_position, z_float, z_int)
+        geom_id[r], prim_id[r], u[r], v[r] = intersect_one(scene, scratch, np.float32(ox - frame[0]),
+                                                           np.float32(oy - frame[1]), np.float32(oz - frame[2]),
+                                                           np.float32(dx), np.float32(dy), np.float32(dz))
+    rebuild_hits(geom_id, prim_id, u, v, face_offset, faces, vertices, screen_from_world, maxint, int_depth,
+                 object_id, prim_out, bary, world_position, z_float, z_int)
 
 
 @kernel

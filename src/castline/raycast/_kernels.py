@@ -39,47 +39,40 @@ def generate_pattern_rays(lo, width, height, offsets, jitter_first, jitter_count
 @kernel
 def rebuild_hits(geom_id, prim_id, u, v, face_offset, faces, vertices, screen_from_world, maxint,
                  int_depth, object_id, prim_out, bary, world_position, z_float, z_int):
-    """Barycentrics, float64 hit points and screen depth from Embree's (geomID, primID, u, v) of every ray."""
-    for s in range(geom_id.shape[0]):
-        rebuild_one(s, geom_id[s], prim_id[s], u[s], v[s], face_offset, faces, vertices, screen_from_world, maxint,
-                    int_depth, object_id, prim_out, bary, world_position, z_float, z_int)
-
-
-@inline_kernel
-def rebuild_one(s, g, prim, u, v, face_offset, faces, vertices, screen_from_world, maxint, int_depth, object_id,
-                prim_out, bary, world_position, z_float, z_int):
-    """Sample s of the outputs from one Embree hit (g = -1: a miss).
+    """Barycentrics, float64 hit points and screen depth from Embree's (geomID, primID, u, v).
 
     A hit whose screen z is not below ``maxint`` (beyond the far plane) becomes a miss; with a
     float z-buffer the test is in float32, exactly as the rasterizer's.
     """
     m = screen_from_world
-    if g >= 0:
-        f = face_offset[g] + prim
-        b1 = np.float64(u)
-        b2 = np.float64(v)
-        b0 = 1.0 - b1 - b2
-        px = b0 * vertices[faces[f, 0], 0] + b1 * vertices[faces[f, 1], 0] + b2 * vertices[faces[f, 2], 0]
-        py = b0 * vertices[faces[f, 0], 1] + b1 * vertices[faces[f, 1], 1] + b2 * vertices[faces[f, 2], 1]
-        pz = b0 * vertices[faces[f, 0], 2] + b1 * vertices[faces[f, 1], 2] + b2 * vertices[faces[f, 2], 2]
-        zs = (m[2, 0] * px + m[2, 1] * py + m[2, 2] * pz + m[2, 3]) / \
-             (m[3, 0] * px + m[3, 1] * py + m[3, 2] * pz + m[3, 3])
-        # visible only below MAXINT in the buffer's own format (float32 rounds z up to MAXINT near it)
-        if (zs < maxint) if int_depth else (np.float32(zs) < np.float32(maxint)):
-            object_id[s] = g
-            prim_out[s] = prim
-            bary[s, 0], bary[s, 1], bary[s, 2] = b0, b1, b2
-            world_position[s, 0], world_position[s, 1], world_position[s, 2] = px, py, pz
-            if int_depth:
-                z_int[s] = np.int32(np.floor(zs))
-            else:
-                z_float[s] = np.float32(zs)
-            return
-    object_id[s] = -1
-    prim_out[s] = -1
-    bary[s, 0] = bary[s, 1] = bary[s, 2] = 0.0
-    world_position[s, 0] = world_position[s, 1] = world_position[s, 2] = 0.0
-    if int_depth:
-        z_int[s] = maxint
-    else:
-        z_float[s] = np.float32(maxint)
+    for s in range(geom_id.shape[0]):
+        g = geom_id[s]
+        if g >= 0:
+            f = face_offset[g] + prim_id[s]
+            b1 = np.float64(u[s])
+            b2 = np.float64(v[s])
+            b0 = 1.0 - b1 - b2
+            px = b0 * vertices[faces[f, 0], 0] + b1 * vertices[faces[f, 1], 0] + b2 * vertices[faces[f, 2], 0]
+            py = b0 * vertices[faces[f, 0], 1] + b1 * vertices[faces[f, 1], 1] + b2 * vertices[faces[f, 2], 1]
+            pz = b0 * vertices[faces[f, 0], 2] + b1 * vertices[faces[f, 1], 2] + b2 * vertices[faces[f, 2], 2]
+            zs = (m[2, 0] * px + m[2, 1] * py + m[2, 2] * pz + m[2, 3]) / \
+                 (m[3, 0] * px + m[3, 1] * py + m[3, 2] * pz + m[3, 3])
+            # visible only below MAXINT in the buffer's own format (float32 rounds z up to MAXINT near it)
+            if (zs < maxint) if int_depth else (np.float32(zs) < np.float32(maxint)):
+                object_id[s] = g
+                prim_out[s] = prim_id[s]
+                bary[s, 0], bary[s, 1], bary[s, 2] = b0, b1, b2
+                world_position[s, 0], world_position[s, 1], world_position[s, 2] = px, py, pz
+                if int_depth:
+                    z_int[s] = np.int32(np.floor(zs))
+                else:
+                    z_float[s] = np.float32(zs)
+                continue
+        object_id[s] = -1
+        prim_out[s] = -1
+        bary[s, 0] = bary[s, 1] = bary[s, 2] = 0.0
+        world_position[s, 0] = world_position[s, 1] = world_position[s, 2] = 0.0
+        if int_depth:
+            z_int[s] = maxint
+        else:
+            z_float[s] = np.float32(maxint)

@@ -104,7 +104,7 @@ class DirectScene:
     """
 
     def __init__(self, meshes, origin, *, robust=True):
-        lib = LIBRARY
+        lib = self._library = LIBRARY  # kept: module globals may be gone when the scene is released at exit
         self.origin = origin
         self.device = lib.rtcNewDevice(None)
         self.scene = lib.rtcNewScene(self.device)
@@ -131,8 +131,8 @@ class DirectScene:
 
     def __del__(self):
         if getattr(self, "scene", None):
-            LIBRARY.rtcReleaseScene(self.scene)
-            LIBRARY.rtcReleaseDevice(self.device)
+            self._library.rtcReleaseScene(self.scene)
+            self._library.rtcReleaseDevice(self.device)
 
 
 if LIBRARY is not None:

@@ -231,11 +231,9 @@ def textured_sample(tex, m, f, obj, u, v, dudx, dvdx, dudy, dvdy, px, py, pz, nx
 
 @inline_kernel
 def eye_objects(objects, scratch, obj, eye_points, s, space_from_world):
-    """The per-object table a sample is shaded with: ``objects``, or for a secondary ray (``eye_points`` not empty)
-    ``scratch`` with object ``obj``'s eye point moved to the ray's origin ``eye_points[s]`` (world) in lighting space.
+    """The per-object table a secondary ray's hit is shaded with: ``scratch`` (a copy of ``objects``) with object
+    ``obj``'s eye point moved to the ray's origin ``eye_points[s]`` (world) in lighting space.
     """
-    if eye_points.shape[0] == 0:
-        return objects
     x, y, z = eye_points[s, 0], eye_points[s, 1], eye_points[s, 2]
     if objects[obj, IN_WORLD] == 0.0:
         m = space_from_world[obj]
@@ -288,7 +286,8 @@ def shade_samples(object_id, prim_id, bary, world_position, eye_points, object_m
     holds dp/du, dp/dv per face where some material is anisotropic, else
     (0, 6).  A scene without textures compiles none of the texture code.
     ``eye_points`` (n, 3) are the origins of secondary rays (their eyes), or
-    (0, 3) for camera samples; flat and Gouraud colours stay the camera's.
+    None for camera samples (a specialisation without the eye code); flat
+    and Gouraud colours stay the camera's.
     """
     scratch_objects = objects.copy()
     for s in range(object_id.shape[0]):
@@ -296,7 +295,9 @@ def shade_samples(object_id, prim_id, bary, world_position, eye_points, object_m
         if obj < 0:
             out[s, 0], out[s, 1], out[s, 2] = background[0], background[1], background[2]
             continue
-        objs = eye_objects(objects, scratch_objects, obj, eye_points, s, space_from_world)
+        objs = objects
+        if eye_points is not None:  # pruned at compile time for camera samples (None)
+            objs = eye_objects(objects, scratch_objects, obj, eye_points, s, space_from_world)
         _plain_sample(s, obj, face_offset[obj] + prim_id[s], object_mode[obj], int(objects[obj, MATERIAL]), bary,
                       world_position, faces, normals, face_normals, frames, w_vertex, screen, face_slot,
                       corner_colors, model, params, constant_eye, objs, space_from_world, normal_matrix,
@@ -324,7 +325,9 @@ def shade_textured_samples(object_id, prim_id, bary, world_position, eye_points,
         if obj < 0:
             out[s, 0], out[s, 1], out[s, 2] = background[0], background[1], background[2]
             continue
-        objs = eye_objects(objects, scratch_objects, obj, eye_points, s, space_from_world)
+        objs = objects
+        if eye_points is not None:  # pruned at compile time for camera samples (None)
+            objs = eye_objects(objects, scratch_objects, obj, eye_points, s, space_from_world)
         f = face_offset[obj] + prim_id[s]
         mode = object_mode[obj]
         m = int(objects[obj, MATERIAL])

@@ -158,7 +158,7 @@ class Shader:
         """
         self._run(samples, out, 0, samples.count, directions=directions, eye_points=eye_points)
 
-    def _run(self, samples, out, lo, hi, *, directions=np.zeros((0, 3)), eye_points=np.zeros((0, 3))):
+    def _run(self, samples, out, lo, hi, *, directions=np.zeros((0, 3)), eye_points=None):
         world, tables = self.world, self.tables
         shared = (tables.object_mode, world.face_offset, world.faces, world.normals, world.face_normals, self.frames)
         lights = (self.face_slot, self.corner_colors, self.background, *tables.args())
