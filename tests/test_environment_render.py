@@ -391,3 +391,12 @@ def test_13_a_mirror_model_reflects_at_its_reflectance_and_takes_one_of_the_two_
 
     with pytest.raises(SceneError, match="give one of them"):
         scene_file(tmp_path, maps["sky"], material='model = "mirror"\nspecular_reflectance = [0.5, 0.5, 0.5]\nreflect = 1.0')
+
+
+def test_14_the_pipeline_comparison_says_when_only_the_ray_caster_traces(tmp_path, maps):
+    from castline.compare import compare_pipelines
+
+    traced = scene_file(tmp_path, maps["sky"], material="reflect = 1.0", render='environment = "trace"', floor=True)
+    assert "the ray caster traces reflection and refraction" in compare_pipelines(traced).summary()
+    looked_up = scene_file(tmp_path, maps["sky"], material="reflect = 1.0", floor=True)
+    assert "traces" not in compare_pipelines(looked_up).summary()

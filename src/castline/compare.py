@@ -97,7 +97,15 @@ class Comparison:
         return (f"{self.differing_samples} of {total} samples differ in visibility "
                 f"({explained + ', ' if explained else ''}{self.unexplained_samples} unexplained)"
                 f"; {self.differing_pixels} pixels differ by more than half an 8-bit step, "
-                  f"max difference {self.max_difference:.4g}")
+                f"max difference {self.max_difference:.4g}" + self._traced_note())
+
+    def _traced_note(self):
+        """Where the ray caster traced reflection and refraction and the rasterizer looked maps up, say so."""
+        if self.raycast.plan.runs("traced reflection and refraction") and not self.raster.plan.runs(
+                "traced reflection and refraction"):
+            return ("; the ray caster traces reflection and refraction, the rasterizer looks them up in the "
+                    "maps: that is most of the difference")
+        return ""
 
 
 def embree_error_pixels(world, camera, embree_origin, faces, screen_points):
