@@ -8,6 +8,8 @@ classic Phong (per-sample normals, two directional lights + ambient).
   mesh is prepared once, as llvmpipe's vertex buffer is uploaded once;
 * llvmpipe: the same mesh and the same clip matrix, depth-tested, per-pixel
   Phong in GLSL, through moderngl (pixels read back, so the frame is done);
+* castline LEE: the same frame with ``raster = "lee"`` (edge tests over each
+  triangle's bounding box instead of the scan-line walk);
 * castline raycast: the whole ray-cast frame (BVH built once, outside).
 
 Set-up for llvmpipe (Debian)::
@@ -16,12 +18,13 @@ Set-up for llvmpipe (Debian)::
     pip install moderngl
     # run with EGL_PLATFORM=surfaceless GALLIUM_DRIVER=llvmpipe (set below if unset)
 
-Run: ``python comparisons/bench_raster.py [--repeats 7]``.  Medians of frames
+Run: ``python comparisons/bench_raster.py [--repeats 7] [--json FILE]``.  Medians of frames
 timed round-robin (so all columns see the same machine load); compile and
 first-call times are kept out of the rows.
 """
 
 import argparse
+import json
 import os
 import sys
 import tempfile
@@ -126,16 +129,18 @@ class Llvmpipe:
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=7)
+    parser.add_argument("--json", metavar="FILE", help="also write the rows (medians and ratios) as JSON")
     args = parser.parse_args()
     print(machine_line())
+    rows = []
     try:
         gl = Llvmpipe()
         print(f"llvmpipe: {gl.renderer}")
     except Exception as error:  # report why the peer is missing, keep the other columns
         gl = None
         print(f"llvmpipe could not be started: {type(error).__name__}: {error}")
-    header = (f"{'triangles':>9} {'size':>9} | {'scanline ms':>11} {'llvmpipe ms':>11} {'raycast ms':>10} | "
-              f"{'scan/llvmpipe':>13} {'scan/raycast':>12}")
+    header = (f"{'triangles':>9} {'size':>9} | {'scanline ms':>11} {'LEE ms':>8} {'llvmpipe ms':>11} "
+              f"{'raycast ms':>10} | {'scan/llvmpipe':>13} {'scan/raycast':>12} {'LEE/scan':>8}")
     print(header)
     print("-" * len(header))
     compile_reported = False
@@ -147,11 +152,17 @@ def main():
                 prepared.embree  # noqa: B018 -- BVH built once, outside the raycast timings
                 world = prepared.world
 
+                lee = scene.with_overrides(raster="lee")
+
                 def scanline_frame():  # a fresh Prepared: the vertex stage runs every frame
                     return render(scene, pipeline="scanline", prepared=Prepared(scene, world=world))
 
+                def lee_frame():
+                    return render(lee, pipeline="scanline", prepared=Prepared(lee, world=world))
+
                 start = time.perf_counter()
                 scanline_frame()  # compile / cache load
+                lee_frame()
                 first_scan = time.perf_counter() - start
                 start = time.perf_counter()
                 render(scene, pipeline="raycast", prepared=prepared)
@@ -160,21 +171,29 @@ def main():
                     print(f"first frames (numba compile or cache load, kept out of the rows): "
                           f"scanline {first_scan:.2f} s, raycast {first_ray:.2f} s")
                     compile_reported = True
-                frames = {"scanline": scanline_frame,
+                frames = {"scanline": scanline_frame, "lee": lee_frame,
                           "raycast": lambda: render(scene, pipeline="raycast", prepared=prepared)}
                 if gl is not None:
                     frames["llvmpipe"] = gl.frame(scene, world)
                     frames["llvmpipe"]()
                 medians = interleaved_medians(frames, args.repeats)  # round-robin: the same load for all
-                t_scan, t_ray = medians["scanline"], medians["raycast"]
+                t_scan, t_lee, t_ray = medians["scanline"], medians["lee"], medians["raycast"]
                 if gl is not None:
                     t_gl = medians["llvmpipe"]
                     gl_cols = f"{t_gl * 1e3:11.1f}", f"{t_scan / t_gl:13.2f}"
                 else:
                     gl_cols = f"{'n/a':>11}", f"{'n/a':>13}"
-                print(f"{len(prepared.world.faces):>9,} {f'{size}x{size}':>9} | {t_scan * 1e3:11.1f} {gl_cols[0]} "
-                      f"{t_ray * 1e3:10.1f} | {gl_cols[1]} {t_scan / t_ray:12.2f}")
+                print(f"{len(prepared.world.faces):>9,} {f'{size}x{size}':>9} | {t_scan * 1e3:11.1f} "
+                      f"{t_lee * 1e3:8.1f} {gl_cols[0]} {t_ray * 1e3:10.1f} | {gl_cols[1]} {t_scan / t_ray:12.2f} "
+                      f"{t_lee / t_scan:8.2f}")
+                rows.append({"triangles": int(len(prepared.world.faces)), "size": size, "medians_s": medians,
+                             "ratios": {"scanline/llvmpipe": t_scan / medians["llvmpipe"] if gl else None,
+                                        "scanline/raycast": t_scan / t_ray, "lee/scanline": t_lee / t_scan}})
     print("goal: scan/llvmpipe <= 1 and scan/raycast < 1 on every row")
+    if args.json:
+        Path(args.json).write_text(json.dumps({"machine": machine_line(), "repeats": args.repeats,
+                                               "llvmpipe": gl.renderer if gl else None, "rows": rows}, indent=2))
+        print(f"wrote {args.json}")
 
 
 if __name__ == "__main__":
