@@ -7,7 +7,7 @@ is the constant ``render.background`` colour: background pixels, reflection
 and refraction lookups all see it.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -36,6 +36,9 @@ class Environment:
     intensity : float
         Radiance scale.
     filter : {"nearest", "bilinear", "mip"}
+    texels : tuple of (h, w, 3) float64, or None
+        The files' linear texels as the scene reader checked them (negatives read as 0), so renders and
+        references do not read the files again; None: read them from ``files`` when needed.
     """
 
     kind: str
@@ -43,6 +46,7 @@ class Environment:
     world_from_environment: object = IDENTITY
     intensity: float = 1.0
     filter: str = "bilinear"
+    texels: tuple = field(default=None, compare=False, repr=False)
 
 
 RESPONSE_KEYS = ("reflect", "refract", "ior", "blur", "fresnel", "irradiance")
@@ -93,25 +97,26 @@ def read_environment(t, read_transform):
     intensity = t.get("intensity", "number", 1.0)
     if not 0.0 <= intensity <= MAX_INTENSITY:
         t.fail("intensity", f"must be in [0, {MAX_INTENSITY:g}], got {intensity}")
-    environment = Environment(kind, files, transform, intensity,
-                              t.get("filter", "str", "bilinear", choices=ENVIRONMENT_FILTERS))
+    filter_name = t.get("filter", "str", "bilinear", choices=ENVIRONMENT_FILTERS)
     t.finish()
-    _check_texels(t, environment)
-    return environment
+    return Environment(kind, files, transform, intensity, filter_name,
+                       _checked_texels(t, kind, files, intensity))
 
 
-def _check_texels(t, environment):
-    """Finite texels, within the radiance cap at this intensity (the error names the field)."""
+def _checked_texels(t, kind, files, intensity):
+    """The files' texels: finite, within the radiance cap at this intensity (the error names the field)."""
     from castline.errors import CastlineError
     from castline.shading.environment_table import checked_texels
     from castline.shading.textures import load_texture
 
-    fields = ["latlong"] if environment.kind == "latlong" else [f"cube.{face}" for face in FACES]
-    for key, path in zip(fields, environment.files):
+    fields = ["latlong"] if kind == "latlong" else [f"cube.{face}" for face in FACES]
+    texels = []
+    for key, path in zip(fields, files):
         try:
-            checked_texels(load_texture(path), path, environment.intensity)
+            texels.append(checked_texels(load_texture(path), path, intensity))
         except CastlineError as error:
             t.fail(key, str(error))
+    return tuple(texels)
 
 
 def _image(t, key, name):

@@ -29,7 +29,7 @@ import numpy as np
 
 from castline._numba import kernel
 from castline.raycast.trace import camera_rays
-from castline.sampling import sample_positions
+from castline.sampling import offsets_at
 from castline.shading._kernels import normal_rows
 from castline.shading.context import MATERIAL
 from castline.shading.shader import MODES
@@ -144,8 +144,12 @@ class TracedEnvironment:
         hits = hits[rows[:, REFLECT:REFRACT + 3].any(axis=1)]
         if not len(hits):
             return
-        positions = sample_positions(scene.render.pattern, camera.width, camera.height, camera.pixel_center)
-        _, directions = camera_rays(camera, positions.reshape(-1, 2)[hits])
+        # the screen positions of the hit samples only (ordered (k, row, col)): grid point + offset
+        per_frame = camera.width * camera.height
+        sample, row, col = hits // per_frame, (hits % per_frame) // camera.width, hits % camera.width
+        positions = np.stack([col, row], axis=1) + offsets_at(scene.render.pattern, camera.pixel_center, sample, col,
+                                                              row, camera.width)
+        _, directions = camera_rays(camera, positions)
         rays = self._spawn(samples.object_id[hits], samples.prim_id[hits], samples.bary[hits],
                            samples.world_position[hits], directions, np.ones((len(hits), 3)), hits)
         total = np.zeros((len(colors), 3))

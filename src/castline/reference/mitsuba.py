@@ -17,8 +17,8 @@ from castline.reference.materials import bsdf_dict, material_notes
 from castline.reference.local import register as register_local
 from castline.sampling import pixel_centre_offset
 from castline.shading.environment_maps import latlong_from_cube
-from castline.shading.environment_table import checked_texels
-from castline.shading.textures import flat_layout, image_size, load_texture
+from castline.shading.environment_table import environment_texels
+from castline.shading.textures import flat_layout, image_size
 
 LLVM_CANDIDATES = ("/usr/lib/x86_64-linux-gnu/libLLVM-19.so", "/usr/lib/aarch64-linux-gnu/libLLVM-19.so",
                    "/usr/lib/llvm-19/lib/libLLVM-19.so")
@@ -233,8 +233,7 @@ def envmap_texels(environment):
     A grey file gives its channel to all three, alpha is dropped (castline's rule,
     :func:`castline.shading.textures.flat_layout`).
     """
-    images = [checked_texels(load_texture(path), path, environment.intensity) for path in environment.files]
-    texels, levels = flat_layout(images)
+    texels, levels = flat_layout(environment_texels(environment))
     faces = [texels[offset:offset + 3 * w * h].reshape(h, w, 3) for offset, w, h in levels]
     image = faces[0] if environment.kind == "latlong" else latlong_from_cube(faces, 4 * faces[0].shape[1])
     return np.ascontiguousarray(image, np.float32)

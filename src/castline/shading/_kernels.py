@@ -385,14 +385,19 @@ def interpolate_rows(values, faces, face, weights, out):
             out[s, c] = acc
 
 
+@inline_kernel
+def sample_normal(f, flat, b0, b1, b2, faces, normals, face_normals, w_vertex, screen):
+    """The normal a sample of face f is shaded with: the face normal under flat shading, else the interpolated
+    vertex normal at the attribute weights of barycentrics (b0, b1, b2)."""
+    if flat:
+        return face_normals[f, 0], face_normals[f, 1], face_normals[f, 2]
+    w0, w1, w2 = vertex_weights(b0, b1, b2, f, faces, w_vertex, screen)
+    return shading_normal(f, w0, w1, w2, faces, normals, face_normals)
+
+
 @kernel
 def normal_rows(face, bary, flat, faces, normals, face_normals, w_vertex, screen, out):
-    """The shading normal of (n,) hits, as the shader takes it: the face normal where ``flat``, else the
-    interpolated vertex normal (attribute weights of ``bary`` (n, 3)); (n, 3) into ``out``."""
+    """:func:`sample_normal` of (n,) hits (faces, (n, 3) barycentrics, flat or not) into ``out`` (n, 3)."""
     for s in range(face.shape[0]):
-        f = face[s]
-        if flat[s]:
-            out[s, 0], out[s, 1], out[s, 2] = face_normals[f, 0], face_normals[f, 1], face_normals[f, 2]
-            continue
-        w0, w1, w2 = vertex_weights(bary[s, 0], bary[s, 1], bary[s, 2], f, faces, w_vertex, screen)
-        out[s, 0], out[s, 1], out[s, 2] = shading_normal(f, w0, w1, w2, faces, normals, face_normals)
+        out[s, 0], out[s, 1], out[s, 2] = sample_normal(face[s], flat[s], bary[s, 0], bary[s, 1], bary[s, 2], faces,
+                                                        normals, face_normals, w_vertex, screen)

@@ -26,7 +26,7 @@ import numpy as np
 from castline._numba import inline_kernel, kernel
 from castline.rays import screen_ray
 from castline.sampling import sample_position
-from castline.shading._kernels import shading_normal, vertex_weights
+from castline.shading._kernels import sample_normal
 from castline.shading.context import MATERIAL
 from castline.shading.environment import reflect, refract
 from castline.shading.environment_table import irradiance, radiance
@@ -145,11 +145,8 @@ def add_environment(lo, object_id, prim_id, bary, directions, object_mode, face_
         if not row[REFLECT:IRRADIANCE + 3].any():
             continue
         f = face_offset[obj] + prim_id[s]
-        if object_mode[obj] == 0:
-            nx, ny, nz = face_normals[f, 0], face_normals[f, 1], face_normals[f, 2]
-        else:
-            w0, w1, w2 = vertex_weights(bary[s, 0], bary[s, 1], bary[s, 2], f, faces, w_vertex, screen)
-            nx, ny, nz = shading_normal(f, w0, w1, w2, faces, normals, face_normals)
+        nx, ny, nz = sample_normal(f, object_mode[obj] == 0, bary[s, 0], bary[s, 1], bary[s, 2], faces, normals,
+                                   face_normals, w_vertex, screen)
         if nx == 0.0 and ny == 0.0 and nz == 0.0:  # a degenerate face has no normal to mirror in
             continue
         r, g, b = surface_response(env, row, -dx, -dy, -dz, nx, ny, nz)

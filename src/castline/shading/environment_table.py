@@ -27,7 +27,7 @@ import numpy as np
 from castline._numba import inline_kernel, kernel
 from castline.errors import CastlineError
 from castline.shading.environment import cube_face, latlong_coordinates, latlong_uv
-from castline.shading.textures import HEIGHT, WIDTH, flat_layout, load_texture, mip_pyramid, texel
+from castline.shading.textures import HEIGHT, WIDTH, blend_texels, flat_layout, load_texture, mip_pyramid, texel
 
 CONSTANT, LATLONG, CUBE = 0, 1, 2
 NEAREST, BILINEAR, MIP = 0, 1, 2
@@ -50,7 +50,7 @@ def _latlong_read(texels, level, s, t, nearest):
     a, b = s - x, t - y
     x0, x1 = np.int64(x) % width, (np.int64(x) + 1) % width
     y0, y1 = min(max(np.int64(y), 0), height - 1), min(max(np.int64(y) + 1, 0), height - 1)
-    return _blend(texels, level, x0, x1, y0, y1, a, b)
+    return blend_texels(texels, level, x0, x1, y0, y1, a, b)
 
 
 @inline_kernel
@@ -64,21 +64,8 @@ def _face_read(texels, level, s, t, nearest):
     x0, y0 = np.floor(x), np.floor(y)
     a, b = x - x0, y - y0
     i0, j0 = np.int64(x0), np.int64(y0)
-    return _blend(texels, level, min(max(i0, 0), n - 1), min(max(i0 + 1, 0), n - 1), min(max(j0, 0), n - 1),
+    return blend_texels(texels, level, min(max(i0, 0), n - 1), min(max(i0 + 1, 0), n - 1), min(max(j0, 0), n - 1),
                   min(max(j0 + 1, 0), n - 1), a, b)
-
-
-@inline_kernel
-def _blend(texels, level, x0, x1, y0, y1, a, b):
-    """(1-a)(1-b) C00 + a (1-b) C10 + (1-a) b C01 + a b C11 of four (wrapped) texels: (r, g, b)."""
-    w00, w10, w01, w11 = (1.0 - a) * (1.0 - b), a * (1.0 - b), (1.0 - a) * b, a * b
-    r = (w00 * texel(texels, level, x0, y0, 0) + w10 * texel(texels, level, x1, y0, 0)
-         + w01 * texel(texels, level, x0, y1, 0) + w11 * texel(texels, level, x1, y1, 0))
-    g = (w00 * texel(texels, level, x0, y0, 1) + w10 * texel(texels, level, x1, y0, 1)
-         + w01 * texel(texels, level, x0, y1, 1) + w11 * texel(texels, level, x1, y1, 1))
-    bl = (w00 * texel(texels, level, x0, y0, 2) + w10 * texel(texels, level, x1, y0, 2)
-          + w01 * texel(texels, level, x0, y1, 2) + w11 * texel(texels, level, x1, y1, 2))
-    return r, g, bl
 
 
 @inline_kernel
@@ -156,7 +143,7 @@ class EnvironmentTable:
     irradiance : bool
         Also build the irradiance map.
     images : list of (h, w, 3) float64, optional
-        The linear texels of ``environment.files`` (default: read from the files).
+        The linear texels of ``environment.files`` (default: :func:`environment_texels`).
     """
 
     def __init__(self, environment, background, *, irradiance=False, images=None):
@@ -169,9 +156,7 @@ class EnvironmentTable:
         self.first = np.zeros(6, np.int64)
         if environment is not None:
             mip = environment.filter == "mip"
-            faces = images if images is not None else [checked_texels(load_texture(path), path,
-                                                                      environment.intensity)
-                                                       for path in environment.files]
+            faces = images if images is not None else environment_texels(environment)
             self.images = faces
             pyramids = [mip_pyramid(face) if mip else [face] for face in faces]
             levels = [level for pyramid in pyramids for level in pyramid]
@@ -217,6 +202,13 @@ class EnvironmentTable:
         out = np.empty((len(normals), 3))
         _irradiance_rows(self.args(), normals, out)
         return out
+
+
+def environment_texels(environment):
+    """The linear texels of an :class:`Environment`'s files: those the scene reader checked, else read and checked."""
+    if environment.texels is not None:
+        return list(environment.texels)
+    return [checked_texels(load_texture(path), path, environment.intensity) for path in environment.files]
 
 
 def checked_texels(texels, path, intensity):

@@ -88,6 +88,12 @@ def bilinear(texels, level, u, v, wrap, gl):
     a, b = s - x, t - y
     x0, y0 = wrap_index(np.int64(x), width, wrap), wrap_index(np.int64(y), height, wrap)
     x1, y1 = wrap_index(np.int64(x) + 1, width, wrap), wrap_index(np.int64(y) + 1, height, wrap)
+    return blend_texels(texels, level, x0, x1, y0, y1, a, b)
+
+
+@inline_kernel
+def blend_texels(texels, level, x0, x1, y0, y1, a, b):
+    """(1-a)(1-b) C(x0, y0) + a (1-b) C(x1, y0) + (1-a) b C(x0, y1) + a b C(x1, y1) of four wrapped texels: rgb."""
     w00, w10, w01, w11 = (1.0 - a) * (1.0 - b), a * (1.0 - b), (1.0 - a) * b, a * b
     r = (w00 * texel(texels, level, x0, y0, 0) + w10 * texel(texels, level, x1, y0, 0)
          + w01 * texel(texels, level, x0, y1, 0) + w11 * texel(texels, level, x1, y1, 0))
