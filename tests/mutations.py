@@ -257,8 +257,8 @@ MUTATIONS = [
          killer="tests/test_validate.py::test_02_each_mistake_is_named_first_with_its_evidence",
          why="the pixel-centre diagnosis needs the direction of the shift"),
     dict(name="fill-rule-none-ignored", file="raster/_kernels.py",
-         old="                if inclusive:\n                    k0 = k1 = k2 = 0\n",
-         new="                if False:\n                    k0 = k1 = k2 = 0\n",
+         old="            if inclusive:\n                k0 = k1 = k2 = 0\n",
+         new="            if False:\n                k0 = k1 = k2 = 0\n",
          killer="tests/test_validate.py::test_05_a_rasterizer_without_the_top_left_rule_is_named",
          why='render.fill_rule = "none" makes every edge inclusive'),
     # --- issue 7: stratified jitter per pixel -------------------------------------------------------
@@ -289,10 +289,10 @@ MUTATIONS = [
          killer="tests/test_jitter.py::test_04_the_rasterizer_covers_exactly_the_jittered_positions_in_both_traversals",
          why="the bounding box misses samples jittered right of their grid point"),
     dict(name="jitter-lee-depth-at-grid-point", file="raster/_kernels.py",
-         old="""                                z = (zcorner[t, 0] + gx * (i + cx + qx / SUBPIXEL - x0)
-                                     + gy * (j + cy + qy / SUBPIXEL - y0))""",
-         new="""                                z = (zcorner[t, 0] + gx * (i + cx - x0)
-                                     + gy * (j + cy - y0))""",
+         old="""                            z = (zcorner[t, 0] + gx * (i + cx + qx / SUBPIXEL - x0)
+                                 + gy * (j + cy + qy / SUBPIXEL - y0))""",
+         new="""                            z = (zcorner[t, 0] + gx * (i + cx - x0)
+                                 + gy * (j + cy - y0))""",
          killer="tests/test_jitter.py::test_05_both_pipelines_hit_the_surface_at_the_jittered_positions",
          why="LEE depth of a jittered sample taken at its grid point"),
     dict(name="jitter-film-y-weight-from-x", file="film.py",
@@ -300,10 +300,10 @@ MUTATIONS = [
          killer="tests/test_jitter.py::test_06_the_film_weighs_each_jittered_sample_at_its_own_position",
          why="the film weighs a jittered sample's row by its x offset"),
     dict(name="jitter-scanline-depth-without-y-step", file="raster/_kernels.py",
-         old="""                                 + gy * (j + cy + qy / SUBPIXEL - y0))
-                            _depth_test""",
-         new="""                                 + gy * (j + cy - y0))
-                            _depth_test""",
+         old="""                             + gy * (j + cy + qy / SUBPIXEL - y0))
+                        _depth_test""",
+         new="""                             + gy * (j + cy - y0))
+                        _depth_test""",
          killer="tests/test_jitter.py::test_05_both_pipelines_hit_the_surface_at_the_jittered_positions",
          why="scan-line depth of a jittered sample taken at its row's grid y"),
     # --- issue 8: physically based shading ------------------------------------------------------------
@@ -686,6 +686,17 @@ def _schlick_mitsuba""",
          new='        return np.int32(scratch[k + GEOM_ID]), np.int32(scratch[k + PRIM_ID]), ray[k + HIT_V], ray[k + HIT_U]\n',
          killer='tests/test_embree_paths.py::test_01_both_paths_give_the_same_samples_bit_for_bit[default.toml-1]',
          why="RTCHit's u precedes v"),
+    # --- issue 11: compile what the scene needs, parallel loops on Python threads ---------------------------
+    dict(name='model-table-always-classic', file='shading/shader.py',
+         old='        self.model = None if (model == models.CLASSIC).all() else model\n',
+         new='        self.model = None\n',
+         killer='tests/test_physical.py::test_02_lambert_with_albedo_kd_is_the_classic_diffuse_and_ambient_term',
+         why='a None model table compiles the classic model only: a physical scene must keep its table'),
+    dict(name='run-rows-first-row-only', file='threads.py',
+         old='    run_chunks(lambda lo, hi: kernel(lo, hi, *args), n,',
+         new='    run_chunks(lambda lo, hi: kernel(lo, lo + 1, *args), n,',
+         killer='tests/test_raster.py::test_02_edges_through_sample_positions_follow_the_top_left_rule',
+         why='each chunk of a parallel loop must run all its rows'),
 ]
 
 REPO = Path(__file__).resolve().parents[1]

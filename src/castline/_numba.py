@@ -8,7 +8,15 @@ editing one of those delete the ``*.nbi`` / ``*.nbc`` files under
 and NaN semantics), numpy's error model (a float division by zero gives inf
 or NaN as IEEE 754 says, where Python's model would raise ZeroDivisionError
 from inside a kernel; the callers guard every division whose inf would
-matter), ``nogil`` so kernels can run beside Embree threads.
+matter), ``nogil`` so kernels run on Python threads beside each other and
+beside Embree (:mod:`castline.threads`).
+
+Every kernel is a plain ``njit`` function: no ``inline="always"`` (numba
+would type and lower an inlined helper again in every caller; LLVM inlines
+the small ones anyway when it links the callee) and no ``parallel=True``
+(each such kernel costs 1-2.5 s of first-use compile for its parfor pass).
+A ``None`` argument specialises the function that receives it: a branch on
+``x is None`` is pruned at compile time there, and only there.
 """
 
 import numba
@@ -24,8 +32,3 @@ def kernel(function):
 def inline_kernel(function):
     """Compile a small helper that numba inlines into its callers (no call overhead)."""
     return numba.njit(inline="always", **KERNEL)(function)
-
-
-def parallel_kernel(function):
-    """Compile a kernel whose ``prange`` loops run on numba's thread pool."""
-    return numba.njit(parallel=True, **KERNEL)(function)

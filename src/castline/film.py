@@ -9,12 +9,12 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from numba import prange
 
-from castline._numba import parallel_kernel
+from castline._numba import kernel
 from castline.errors import CastlineError
 from castline.filters import profile
 from castline.sampling import sample_offset
+from castline.threads import run_rows
 
 
 def resolve(sample_colors, pattern, shape, reconstruction=None):
@@ -41,21 +41,21 @@ def resolve(sample_colors, pattern, shape, reconstruction=None):
     if box:
         return np.tensordot(pattern.weights, samples, axes=1).astype(np.float32)
     image = np.empty((height, width, 3))
-    _resolve_filtered(np.ascontiguousarray(samples, np.float64), *pattern.kernel_arguments("integer"),
-                      pattern.weights, reconstruction.code, reconstruction.radius, reconstruction.reach, image)
+    run_rows(_resolve_filtered, height, np.ascontiguousarray(samples, np.float64), *pattern.kernel_arguments("integer"),
+             pattern.weights, reconstruction.code, reconstruction.radius, reconstruction.reach, image)
     return image.astype(np.float32)
 
 
-@parallel_kernel
-def _resolve_filtered(samples, offsets, jitter_first, jitter_count, seed, weights, code, radius, reach, image):
-    """The film equation with a tent or Gaussian filter, one output row per task.
+@kernel
+def _resolve_filtered(lo, hi, samples, offsets, jitter_first, jitter_count, seed, weights, code, radius, reach, image):
+    """The film equation with a tent or Gaussian filter, output rows ``lo..hi - 1``.
 
     Each source sample's offset (fixed, or jittered per pixel) is computed
     once per output row and spread over the row's pixels within ``reach``;
     the border is normalised by the weights that exist.
     """
     k, height, width = samples.shape[:3]
-    for j in prange(height):
+    for j in range(lo, hi):
         total = np.zeros((width, 3))
         norm = np.zeros(width)
         for jj in range(max(0, j - reach), min(height, j + reach + 1)):

@@ -22,9 +22,9 @@ Two conventions both pipelines take from here, so they cannot drift apart:
 from dataclasses import dataclass
 
 import numpy as np
-from numba import prange
 
-from castline._numba import parallel_kernel
+from castline._numba import kernel
+from castline.threads import run_rows
 
 # A face whose doubled area is below this fraction of its longest edge squared has no area: its
 # corners are collinear up to float64 rounding (aspect ratio beyond 1e12).
@@ -133,15 +133,15 @@ def dropped_faces(world, camera, closed):
     (F,) bool
     """
     out = np.empty(len(world.faces), np.bool_)
-    _mark_dropped(world.positions, world.faces, world.face_normals, world.degenerate, world.face_object,
+    run_rows(_mark_dropped, len(world.faces), world.positions, world.faces, world.face_normals, world.degenerate, world.face_object,
                   np.asarray(closed, np.bool_), np.asarray(camera.eye_world, np.float64), out)
     return out
 
 
-@parallel_kernel
-def _mark_dropped(positions, faces, face_normals, degenerate, face_object, closed, eye, out):
-    """The rule of :func:`dropped_faces`, one face per iteration."""
-    for f in prange(faces.shape[0]):
+@kernel
+def _mark_dropped(lo, hi, positions, faces, face_normals, degenerate, face_object, closed, eye, out):
+    """The rule of :func:`dropped_faces` for faces ``lo..hi - 1``."""
+    for f in range(lo, hi):
         p0 = faces[f, 0]
         # the eye is behind (or in) the plane of the face: every ray sees its back
         facing = (face_normals[f, 0] * (eye[0] - positions[p0, 0]) + face_normals[f, 1] * (eye[1] - positions[p0, 1])

@@ -12,9 +12,8 @@ corners, evaluated per sample (never accumulated).
 """
 
 import numpy as np
-from numba import prange
 
-from castline._numba import inline_kernel, kernel, parallel_kernel
+from castline._numba import inline_kernel, kernel
 from castline.sampling import POSITION_STEPS, jitter_steps, sample_offset
 
 SUBPIXEL = POSITION_STEPS  # 8 sub-pixel bits, the grid jittered sample positions lie on
@@ -51,17 +50,15 @@ def _snapped_corners(xy, t, cx, cy):
 
 
 @kernel
-def bin_triangles(xy, centres, width, height, tile, tiles_x, counts, items, fill):
+def bin_triangles(xy, c_lo_x, c_hi_x, c_lo_y, c_hi_y, width, height, tile, tiles_x, counts, items, fill):
     """Count (``fill`` False) or list (``fill`` True) triangles per tile in submission order.
 
-    ``centres`` (m, 2) holds the extreme sample offsets from the integer grid.
+    ``c_lo_x .. c_hi_y`` bound the sample offsets from the integer grid.
     A triangle goes into every tile that its bounding box, widened by the
     sample offsets and one pixel, touches (clamped to the viewport); the tile
     kernel then tests exact fixed-point bounds, so a spare tile costs only time.
     """
     cursor = counts.copy() if fill else counts
-    c_lo_x, c_hi_x = centres[:, 0].min(), centres[:, 0].max()
-    c_lo_y, c_hi_y = centres[:, 1].min(), centres[:, 1].max()
     for t in range(xy.shape[0]):
         x_lo = min(xy[t, 0, 0], xy[t, 1, 0], xy[t, 2, 0]) - c_hi_x - 1.0
         x_hi = max(xy[t, 0, 0], xy[t, 1, 0], xy[t, 2, 0]) - c_lo_x + 1.0
@@ -128,10 +125,124 @@ def _snap_origin(offsets, jitter_first, s):
     return 0.0, 0.0
 
 
-@parallel_kernel
-def raster_tiles(xy, zcorner, offsets, jitter_first, jitter_count, seed, tile_order, bin_start, bin_items, tiles_x,
-                 tile, width, height, scanline, int_depth, count, inclusive, zbuf_i, zbuf_f, tri_buf):
-    """Traverse every tile's triangles in submission order; tiles run in parallel.
+@kernel
+def raster_tile(b, xy, zcorner, offsets, jitter_first, jitter_count, seed, bin_start, bin_items, tiles_x, tile, width,
+                height, scanline, int_depth, count, inclusive, zbuf_i, zbuf_f, tri_buf):
+    """Tile b of :func:`raster_tiles`."""
+    jittered = jitter_first.shape[0] > 0
+    tx0 = (b % tiles_x) * tile
+    ty0 = (b // tiles_x) * tile
+    tx1 = min(tx0 + tile, width) - 1
+    ty1 = min(ty0 + tile, height) - 1
+    for s in range(tri_buf.shape[0]):
+        for j in range(ty0, ty1 + 1):
+            for i in range(tx0, tx1 + 1):
+                tri_buf[s, j, i] = 0 if count else -1
+                if int_depth:
+                    zbuf_i[s, j, i] = 2147483647  # MAXINT
+                else:
+                    zbuf_f[s, j, i] = np.float32(2147483647.0)
+    for item in range(bin_start[b], bin_start[b + 1]):
+        t = bin_items[item]
+        # float depth plane of the unsnapped corners: z = z0 + gx (x - x0) + gy (y - y0)
+        x0, y0 = xy[t, 0, 0], xy[t, 0, 1]
+        dx1, dy1 = xy[t, 1, 0] - x0, xy[t, 1, 1] - y0
+        dx2, dy2 = xy[t, 2, 0] - x0, xy[t, 2, 1] - y0
+        det = dx1 * dy2 - dy1 * dx2
+        if not det != 0.0:
+            continue  # no area on screen (edge-on, or collapsed by float rounding): covers nothing
+        dz1, dz2 = zcorner[t, 1] - zcorner[t, 0], zcorner[t, 2] - zcorner[t, 0]
+        gx = (dz1 * dy2 - dz2 * dy1) / det
+        gy = (dx1 * dz2 - dx2 * dz1) / det
+        for s in range(offsets.shape[0]):
+            cx, cy = _snap_origin(offsets, jitter_first, s)
+            # the range of the sample's steps from its grid point: one value for a fixed pattern
+            qx_lo = qx_hi = qy_lo = qy_hi = 0
+            if jittered:
+                qx_lo, qy_lo = jitter_first[s, 0], jitter_first[s, 1]
+                qx_hi, qy_hi = qx_lo + jitter_count[s, 0] - 1, qy_lo + jitter_count[s, 1] - 1
+            # culled back faces never get here: a clockwise triangle is drawn reordered
+            area, X0, Y0, X1, Y1, X2, Y2 = _snapped_corners(xy, t, cx, cy)
+            if area == 0:
+                continue  # degenerate after snapping: covers nothing
+            i0 = max(_ceil_div(min(X0, X1, X2) - qx_hi, SUBPIXEL), tx0)
+            i1 = min((max(X0, X1, X2) - qx_lo) // SUBPIXEL, tx1)
+            j0 = max(_ceil_div(min(Y0, Y1, Y2) - qy_hi, SUBPIXEL), ty0)
+            j1 = min((max(Y0, Y1, Y2) - qy_lo) // SUBPIXEL, ty1)
+            if i0 > i1 or j0 > j1:
+                continue
+            # Edge k is opposite corner k.
+            a0, b0, c0, k0 = _edge(X1, Y1, X2, Y2)
+            a1, b1, c1, k1 = _edge(X2, Y2, X0, Y0)
+            a2, b2, c2, k2 = _edge(X0, Y0, X1, Y1)
+            if inclusive:
+                k0 = k1 = k2 = 0
+            if scanline:
+                # Corners sorted by y; the long edge joins top and bottom (opposite the middle
+                # corner); the short edge switches at the middle corner's row.
+                ys = (Y0, Y1, Y2)
+                top, mid, bottom = 0, 1, 2
+                if ys[mid] < ys[top]:
+                    top, mid = mid, top
+                if ys[bottom] < ys[mid]:
+                    mid, bottom = bottom, mid
+                if ys[mid] < ys[top]:
+                    top, mid = mid, top
+                y_mid = ys[mid]
+            for j in range(j0, j1 + 1):
+                py = SUBPIXEL * j
+                if scanline:
+                    lo, hi = i0, i1
+                    for e in range(3):
+                        # upper half: long edge + edge opposite the bottom corner; lower half:
+                        # long edge + edge opposite the top corner; at the middle row: all three.
+                        # Jittered, the span holds every step the row's samples can take (a superset)
+                        # and each sample is tested on its own.
+                        if (py + qy_hi < y_mid and e == top) or (py + qy_lo > y_mid and e == bottom):
+                            continue
+                        ea, eb, ec, ek = (a0, b0, c0, k0) if e == 0 else ((a1, b1, c1, k1) if e == 1
+                                                                           else (a2, b2, c2, k2))
+                        rest = eb * py + ec + ek + max(eb * qy_lo, eb * qy_hi) + max(ea * qx_lo, ea * qx_hi)
+                        if ea > 0:
+                            lo = max(lo, _ceil_div(-rest, SUBPIXEL * ea))
+                        elif ea < 0:
+                            hi = min(hi, rest // (-SUBPIXEL * ea))
+                        elif rest < 0:
+                            hi = lo - 1
+                    for i in range(lo, hi + 1):
+                        qx = qy = 0
+                        if jittered:
+                            qx, qy = jitter_steps(jitter_first, jitter_count, seed, s, i, j, width)
+                            if not _covers(a0, b0, c0, k0, a1, b1, c1, k1, a2, b2, c2, k2,
+                                           SUBPIXEL * i + qx, py + qy):
+                                continue
+                        z = (zcorner[t, 0] + gx * (i + cx + qx / SUBPIXEL - x0)
+                             + gy * (j + cy + qy / SUBPIXEL - y0))
+                        _depth_test(s, j, i, z, int_depth, zbuf_i, zbuf_f, tri_buf, t, count)
+                elif jittered:  # each sample at its own step: the edge functions evaluated directly
+                    for i in range(i0, i1 + 1):
+                        qx, qy = jitter_steps(jitter_first, jitter_count, seed, s, i, j, width)
+                        if _covers(a0, b0, c0, k0, a1, b1, c1, k1, a2, b2, c2, k2, SUBPIXEL * i + qx, py + qy):
+                            z = (zcorner[t, 0] + gx * (i + cx + qx / SUBPIXEL - x0)
+                                 + gy * (j + cy + qy / SUBPIXEL - y0))
+                            _depth_test(s, j, i, z, int_depth, zbuf_i, zbuf_f, tri_buf, t, count)
+                else:
+                    e0 = a0 * SUBPIXEL * i0 + b0 * py + c0 + k0
+                    e1 = a1 * SUBPIXEL * i0 + b1 * py + c1 + k1
+                    e2 = a2 * SUBPIXEL * i0 + b2 * py + c2 + k2
+                    for i in range(i0, i1 + 1):
+                        if e0 >= 0 and e1 >= 0 and e2 >= 0:
+                            z = zcorner[t, 0] + gx * (i + cx - x0) + gy * (j + cy - y0)
+                            _depth_test(s, j, i, z, int_depth, zbuf_i, zbuf_f, tri_buf, t, count)
+                        e0 += SUBPIXEL * a0
+                        e1 += SUBPIXEL * a1
+                        e2 += SUBPIXEL * a2
+
+
+@kernel
+def raster_tiles(lo, hi, tile_order, xy, zcorner, offsets, jitter_first, jitter_count, seed, bin_start, bin_items,
+                 tiles_x, tile, width, height, scanline, int_depth, count, inclusive, zbuf_i, zbuf_f, tri_buf):
+    """Traverse the triangles of tiles ``tile_order[lo:hi]`` in submission order; ranges run in parallel.
 
     Each tile owns its pixels, so the z-buffer has no races and the result is
     independent of the thread count.  Each tile first clears its own part of
@@ -142,120 +253,13 @@ def raster_tiles(xy, zcorner, offsets, jitter_first, jitter_count, seed, tile_or
     triangles that share it, and the depth test keeps the first drawn.
     The pattern arguments are :meth:`SamplePattern.kernel_arguments`.
     """
-    jittered = jitter_first.shape[0] > 0
-    for q in prange(tile_order.shape[0]):
-        b = tile_order[q]
-        tx0 = (b % tiles_x) * tile
-        ty0 = (b // tiles_x) * tile
-        tx1 = min(tx0 + tile, width) - 1
-        ty1 = min(ty0 + tile, height) - 1
-        for s in range(tri_buf.shape[0]):
-            for j in range(ty0, ty1 + 1):
-                for i in range(tx0, tx1 + 1):
-                    tri_buf[s, j, i] = 0 if count else -1
-                    if int_depth:
-                        zbuf_i[s, j, i] = 2147483647  # MAXINT
-                    else:
-                        zbuf_f[s, j, i] = np.float32(2147483647.0)
-        for item in range(bin_start[b], bin_start[b + 1]):
-            t = bin_items[item]
-            # float depth plane of the unsnapped corners: z = z0 + gx (x - x0) + gy (y - y0)
-            x0, y0 = xy[t, 0, 0], xy[t, 0, 1]
-            dx1, dy1 = xy[t, 1, 0] - x0, xy[t, 1, 1] - y0
-            dx2, dy2 = xy[t, 2, 0] - x0, xy[t, 2, 1] - y0
-            det = dx1 * dy2 - dy1 * dx2
-            if not det != 0.0:
-                continue  # no area on screen (edge-on, or collapsed by float rounding): covers nothing
-            dz1, dz2 = zcorner[t, 1] - zcorner[t, 0], zcorner[t, 2] - zcorner[t, 0]
-            gx = (dz1 * dy2 - dz2 * dy1) / det
-            gy = (dx1 * dz2 - dx2 * dz1) / det
-            for s in range(offsets.shape[0]):
-                cx, cy = _snap_origin(offsets, jitter_first, s)
-                # the range of the sample's steps from its grid point: one value for a fixed pattern
-                qx_lo = qx_hi = qy_lo = qy_hi = 0
-                if jittered:
-                    qx_lo, qy_lo = jitter_first[s, 0], jitter_first[s, 1]
-                    qx_hi, qy_hi = qx_lo + jitter_count[s, 0] - 1, qy_lo + jitter_count[s, 1] - 1
-                # culled back faces never get here: a clockwise triangle is drawn reordered
-                area, X0, Y0, X1, Y1, X2, Y2 = _snapped_corners(xy, t, cx, cy)
-                if area == 0:
-                    continue  # degenerate after snapping: covers nothing
-                i0 = max(_ceil_div(min(X0, X1, X2) - qx_hi, SUBPIXEL), tx0)
-                i1 = min((max(X0, X1, X2) - qx_lo) // SUBPIXEL, tx1)
-                j0 = max(_ceil_div(min(Y0, Y1, Y2) - qy_hi, SUBPIXEL), ty0)
-                j1 = min((max(Y0, Y1, Y2) - qy_lo) // SUBPIXEL, ty1)
-                if i0 > i1 or j0 > j1:
-                    continue
-                # Edge k is opposite corner k.
-                a0, b0, c0, k0 = _edge(X1, Y1, X2, Y2)
-                a1, b1, c1, k1 = _edge(X2, Y2, X0, Y0)
-                a2, b2, c2, k2 = _edge(X0, Y0, X1, Y1)
-                if inclusive:
-                    k0 = k1 = k2 = 0
-                if scanline:
-                    # Corners sorted by y; the long edge joins top and bottom (opposite the middle
-                    # corner); the short edge switches at the middle corner's row.
-                    ys = (Y0, Y1, Y2)
-                    top, mid, bottom = 0, 1, 2
-                    if ys[mid] < ys[top]:
-                        top, mid = mid, top
-                    if ys[bottom] < ys[mid]:
-                        mid, bottom = bottom, mid
-                    if ys[mid] < ys[top]:
-                        top, mid = mid, top
-                    y_mid = ys[mid]
-                for j in range(j0, j1 + 1):
-                    py = SUBPIXEL * j
-                    if scanline:
-                        lo, hi = i0, i1
-                        for e in range(3):
-                            # upper half: long edge + edge opposite the bottom corner; lower half:
-                            # long edge + edge opposite the top corner; at the middle row: all three.
-                            # Jittered, the span holds every step the row's samples can take (a superset)
-                            # and each sample is tested on its own.
-                            if (py + qy_hi < y_mid and e == top) or (py + qy_lo > y_mid and e == bottom):
-                                continue
-                            ea, eb, ec, ek = (a0, b0, c0, k0) if e == 0 else ((a1, b1, c1, k1) if e == 1
-                                                                               else (a2, b2, c2, k2))
-                            rest = eb * py + ec + ek + max(eb * qy_lo, eb * qy_hi) + max(ea * qx_lo, ea * qx_hi)
-                            if ea > 0:
-                                lo = max(lo, _ceil_div(-rest, SUBPIXEL * ea))
-                            elif ea < 0:
-                                hi = min(hi, rest // (-SUBPIXEL * ea))
-                            elif rest < 0:
-                                hi = lo - 1
-                        for i in range(lo, hi + 1):
-                            qx = qy = 0
-                            if jittered:
-                                qx, qy = jitter_steps(jitter_first, jitter_count, seed, s, i, j, width)
-                                if not _covers(a0, b0, c0, k0, a1, b1, c1, k1, a2, b2, c2, k2,
-                                               SUBPIXEL * i + qx, py + qy):
-                                    continue
-                            z = (zcorner[t, 0] + gx * (i + cx + qx / SUBPIXEL - x0)
-                                 + gy * (j + cy + qy / SUBPIXEL - y0))
-                            _depth_test(s, j, i, z, int_depth, zbuf_i, zbuf_f, tri_buf, t, count)
-                    elif jittered:  # each sample at its own step: the edge functions evaluated directly
-                        for i in range(i0, i1 + 1):
-                            qx, qy = jitter_steps(jitter_first, jitter_count, seed, s, i, j, width)
-                            if _covers(a0, b0, c0, k0, a1, b1, c1, k1, a2, b2, c2, k2, SUBPIXEL * i + qx, py + qy):
-                                z = (zcorner[t, 0] + gx * (i + cx + qx / SUBPIXEL - x0)
-                                     + gy * (j + cy + qy / SUBPIXEL - y0))
-                                _depth_test(s, j, i, z, int_depth, zbuf_i, zbuf_f, tri_buf, t, count)
-                    else:
-                        e0 = a0 * SUBPIXEL * i0 + b0 * py + c0 + k0
-                        e1 = a1 * SUBPIXEL * i0 + b1 * py + c1 + k1
-                        e2 = a2 * SUBPIXEL * i0 + b2 * py + c2 + k2
-                        for i in range(i0, i1 + 1):
-                            if e0 >= 0 and e1 >= 0 and e2 >= 0:
-                                z = zcorner[t, 0] + gx * (i + cx - x0) + gy * (j + cy - y0)
-                                _depth_test(s, j, i, z, int_depth, zbuf_i, zbuf_f, tri_buf, t, count)
-                            e0 += SUBPIXEL * a0
-                            e1 += SUBPIXEL * a1
-                            e2 += SUBPIXEL * a2
+    for q in range(lo, hi):
+        raster_tile(tile_order[q], xy, zcorner, offsets, jitter_first, jitter_count, seed, bin_start, bin_items,
+                    tiles_x, tile, width, height, scanline, int_depth, count, inclusive, zbuf_i, zbuf_f, tri_buf)
 
 
-@parallel_kernel
-def rebuild_samples(tri_buf, xy, inv_w, clip_slot, clip_bary, face, face_object, face_offset, offsets,
+@kernel
+def rebuild_samples(lo, hi, tri_buf, xy, inv_w, clip_slot, clip_bary, face, face_object, face_offset, offsets,
                     jitter_first, jitter_count, seed, faces, positions, object_id, prim_id, bary, world_position):
     """Per sample: object, primitive, perspective-correct source barycentrics, world point.
 
@@ -268,10 +272,10 @@ def rebuild_samples(tri_buf, xy, inv_w, clip_slot, clip_bary, face, face_object,
     The clamped weights sum to at least 1, so the normalisation is finite.
     Where rounding at the sample cancels a sliver's area exactly, the corners
     get equal screen weights.  The pattern arguments are
-    :meth:`SamplePattern.kernel_arguments`.
+    :meth:`SamplePattern.kernel_arguments`.  Rows ``lo..hi - 1`` of the (k height) sample rows.
     """
     k, height, width = tri_buf.shape
-    for r in prange(k * height):
+    for r in range(lo, hi):
         s = r // height
         j = r % height
         for i in range(width):
@@ -332,12 +336,12 @@ OUT_RIGHT, OUT_LEFT, OUT_UP, OUT_DOWN, OUT_NEAR, OUT_FAR, OUT_GUARD = 1, 2, 4, 8
 OUT_FRUSTUM = OUT_RIGHT | OUT_LEFT | OUT_UP | OUT_DOWN | OUT_NEAR | OUT_FAR
 
 
-@parallel_kernel
-def project_vertices(positions, ndc_from_world, screen, side_x, side_y, guard_x, guard_y, has_far,
+@kernel
+def project_vertices(lo, hi, positions, ndc_from_world, screen, side_x, side_y, guard_x, guard_y, has_far,
                      clip, xy, z, outcode):
-    """Clip coordinates, outcodes and (in front of the near plane) screen position of every vertex."""
+    """Clip coordinates, outcodes and (in front of the near plane) screen position of vertices ``lo..hi - 1``."""
     m = ndc_from_world
-    for v in prange(positions.shape[0]):
+    for v in range(lo, hi):
         px, py, pz = positions[v, 0], positions[v, 1], positions[v, 2]
         x = m[0, 0] * px + m[0, 1] * py + m[0, 2] * pz + m[0, 3]
         y = m[1, 0] * px + m[1, 1] * py + m[1, 2] * pz + m[1, 3]
@@ -366,14 +370,14 @@ def project_vertices(positions, ndc_from_world, screen, side_x, side_y, guard_x,
             xy[v, 0] = xy[v, 1] = z[v] = np.nan  # never read: such faces are clipped first
 
 
-@parallel_kernel
-def classify_faces(faces, outcode, dropped, status):
-    """Vertex stage, per face: 0 dropped, 1 drawn as is, -1 needs homogeneous clipping.
+@kernel
+def classify_faces(lo, hi, faces, outcode, dropped, status):
+    """Vertex stage, per face of ``lo..hi - 1``: 0 dropped, 1 drawn as is, -1 needs homogeneous clipping.
 
     Dropped: faces of ``world.dropped_faces`` (no area, or culled back faces),
     and faces with all corners beyond one frustum plane (the AND of their outcodes).
     """
-    for f in prange(faces.shape[0]):
+    for f in range(lo, hi):
         a, b, c = faces[f, 0], faces[f, 1], faces[f, 2]
         if dropped[f] or outcode[a] & outcode[b] & outcode[c] & OUT_FRUSTUM:
             status[f] = 0
@@ -383,10 +387,10 @@ def classify_faces(faces, outcode, dropped, status):
             status[f] = 1
 
 
-@parallel_kernel
-def emit_faces(faces, clip, vertex_xy, vertex_z, status, slot, xy, z, inv_w, face, clip_slot):
-    """Write every face with status 1 into its output slot (projected, unclipped)."""
-    for f in prange(faces.shape[0]):
+@kernel
+def emit_faces(lo, hi, faces, clip, vertex_xy, vertex_z, status, slot, xy, z, inv_w, face, clip_slot):
+    """Write every face of ``lo..hi - 1`` with status 1 into its output slot (projected, unclipped)."""
+    for f in range(lo, hi):
         if status[f] != 1:
             continue
         t = slot[f]

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from castline.raster import _kernels
+from castline.threads import run_rows
 from castline.world import dropped_faces
 
 # Guard band: 2**20 pixels in screen space (fixed-point products stay < 2**62).
@@ -116,10 +117,11 @@ def vertex_stage(world, camera, closed):
     n_vertices = len(world.positions)
     clip, vertex_xy = np.empty((n_vertices, 4)), np.empty((n_vertices, 2))
     vertex_z, outcode = np.empty(n_vertices), np.empty(n_vertices, np.uint8)
-    _kernels.project_vertices(world.positions, camera.ndc_from_world.matrix, screen, side_x, side_y,
-                              guard_x, guard_y, camera.projection == "pinhole", clip, vertex_xy, vertex_z, outcode)
+    run_rows(_kernels.project_vertices, n_vertices, world.positions, camera.ndc_from_world.matrix, screen, side_x,
+             side_y, guard_x, guard_y, camera.projection == "pinhole", clip, vertex_xy, vertex_z, outcode)
     status = np.empty(len(world.faces), np.int8)
-    _kernels.classify_faces(world.faces, outcode, dropped_faces(world, camera, closed), status)
+    run_rows(_kernels.classify_faces, len(world.faces), world.faces, outcode, dropped_faces(world, camera, closed),
+             status)
     planes = clip_planes(guard_x, guard_y)
     pieces = {}
     for f in np.flatnonzero(status < 0):  # few faces: a plain loop is clear and cheap
@@ -134,7 +136,8 @@ def vertex_stage(world, camera, closed):
     total = int(count.sum())
     xy, z, inv_w = np.empty((total, 3, 2)), np.empty((total, 3)), np.empty((total, 3))
     face, clip_slot = np.empty(total, np.int64), np.empty(total, np.int64)
-    _kernels.emit_faces(world.faces, clip, vertex_xy, vertex_z, status, slot, xy, z, inv_w, face, clip_slot)
+    run_rows(_kernels.emit_faces, len(world.faces), world.faces, clip, vertex_xy, vertex_z, status, slot, xy, z, inv_w,
+             face, clip_slot)
     clip_bary = []
     for f, triangles in pieces.items():
         for k, (points, bary) in enumerate(triangles):

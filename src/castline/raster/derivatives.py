@@ -11,10 +11,10 @@ so clipping does not enter.
 """
 
 import numpy as np
-from numba import prange
 
-from castline._numba import inline_kernel, parallel_kernel
+from castline._numba import inline_kernel, kernel
 from castline.sampling import sample_position
+from castline.threads import run_rows
 
 
 @inline_kernel
@@ -25,10 +25,11 @@ def _homogeneous(m, p):
             m[3, 0] * p[0] + m[3, 1] * p[1] + m[3, 2] * p[2] + m[3, 3])
 
 
-@parallel_kernel
-def _bary_derivatives(object_id, face_offset, prim_id, faces, positions, m, width, height, offsets, jitter_first,
+@kernel
+def _bary_derivatives(lo, hi, object_id, face_offset, prim_id, faces, positions, m, width, height, offsets, jitter_first,
                       jitter_count, seed, out):
-    for n in prange(object_id.shape[0]):
+    """:func:`screen_bary_derivatives` of samples ``lo..hi - 1``."""
+    for n in range(lo, hi):
         obj = object_id[n]
         if obj < 0:
             out[n, 0] = out[n, 1] = out[n, 2] = out[n, 3] = 0.0
@@ -71,7 +72,7 @@ def screen_bary_derivatives(samples, world, camera, pattern):
     pattern : SamplePattern
     """
     out = np.empty((samples.count, 4))
-    _bary_derivatives(samples.object_id, world.face_offset, samples.prim_id, world.faces, world.positions,
+    run_rows(_bary_derivatives, samples.count, samples.object_id, world.face_offset, samples.prim_id, world.faces, world.positions,
                       camera.screen_from_world.matrix, camera.width, camera.height,
                       *pattern.kernel_arguments(camera.pixel_center), out)
     return out

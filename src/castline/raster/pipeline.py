@@ -1,6 +1,5 @@
 """The rasterizer front end: vertex stage -> tile bins -> fixed-point traversal -> samples."""
 
-import numba
 import numpy as np
 
 from castline.raster import _kernels
@@ -8,6 +7,7 @@ from castline.raster.clip import vertex_stage
 from castline.raster.derivatives import screen_bary_derivatives
 from castline.sampling import POSITION_STEPS
 from castline.surface import SurfaceSamples
+from castline.threads import run_rows, thread_count
 
 TILE = 64
 
@@ -44,24 +44,24 @@ def traverse(tris, camera, pattern, *, algorithm="lee", count=False, fill_rule="
     k, height, width = pattern.count, camera.height, camera.width
     tiles_x, tiles_y = -(-width // TILE), -(-height // TILE)
     counts = np.zeros(tiles_x * tiles_y, np.int64)
-    _kernels.bin_triangles(tris.xy, extremes, width, height, TILE, tiles_x, counts, np.empty(0, np.int64), False)
+    lo, hi = extremes.min(axis=0), extremes.max(axis=0)
+    reach = (float(lo[0]), float(hi[0]), float(lo[1]), float(hi[1]))  # the offsets' range in x, then in y
+    _kernels.bin_triangles(tris.xy, *reach, width, height, TILE, tiles_x, counts, np.empty(0, np.int64), False)
     bin_start = np.concatenate([[0], np.cumsum(counts)])
     items = np.empty(bin_start[-1], np.int64)
-    _kernels.bin_triangles(tris.xy, extremes, width, height, TILE, tiles_x, bin_start[:-1].copy(), items, True)
-    tile_order = np.argsort(-counts, kind="stable")  # busiest tiles first: better load balance
+    _kernels.bin_triangles(tris.xy, *reach, width, height, TILE, tiles_x, bin_start[:-1].copy(), items, True)
+    # Chunks of tiles go to the threads as they free up; each chunk takes every c-th of the tiles sorted
+    # busiest first, so the chunks cost about the same.
+    busiest_first = np.argsort(-counts, kind="stable")
+    chunks = 4 * thread_count()
+    tile_order = np.concatenate([busiest_first[c::chunks] for c in range(chunks)])
     int_depth = camera.depth == "int"
     zbuf_i = np.empty((k, height, width) if int_depth else (1, 1, 1), np.int32)  # cleared per tile
     zbuf_f = np.empty((1, 1, 1) if int_depth else (k, height, width), np.float32)
     tri_buf = np.empty((k, height, width), np.int32)
-    previous = numba.get_parallel_chunksize()
-    numba.set_parallel_chunksize(1)  # tiles are handed out one at a time
-    try:
-        _kernels.raster_tiles(tris.xy, tris.z, *arguments, tile_order, bin_start, items,
-                              tiles_x, TILE, width, height, algorithm == "scanline", int_depth, count,
-                              fill_rule == "none",
-                              zbuf_i, zbuf_f, tri_buf)
-    finally:
-        numba.set_parallel_chunksize(previous)
+    run_rows(_kernels.raster_tiles, len(tile_order), tile_order, tris.xy, tris.z, *arguments, bin_start, items,
+             tiles_x, TILE, width, height, algorithm == "scanline", int_depth, count, fill_rule == "none", zbuf_i,
+             zbuf_f, tri_buf)
     return tri_buf, (zbuf_i if int_depth else zbuf_f)
 
 
@@ -95,10 +95,9 @@ def rasterize(world, camera, pattern, closed, *, algorithm="lee", triangles=None
     prim_id = np.empty(n, np.int32)
     bary = np.empty((n, 3))
     world_position = np.empty((n, 3))
-    _kernels.rebuild_samples(tri_buf, tris.xy, tris.inv_w, tris.clip_slot, tris.clip_bary, tris.face, world.face_object,
-                             world.face_offset, *pattern.kernel_arguments(camera.pixel_center), world.faces,
-                             world.positions,
-                             object_id, prim_id, bary, world_position)
+    run_rows(_kernels.rebuild_samples, k * height, tri_buf, tris.xy, tris.inv_w, tris.clip_slot, tris.clip_bary,
+             tris.face, world.face_object, world.face_offset, *pattern.kernel_arguments(camera.pixel_center),
+             world.faces, world.positions, object_id, prim_id, bary, world_position)
     samples = SurfaceSamples(
         shape=(k, height, width), hit=object_id >= 0, object_id=object_id, prim_id=prim_id, bary=bary,
         screen_z=zbuf.reshape(-1), world_position=world_position)

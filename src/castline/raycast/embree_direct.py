@@ -21,7 +21,7 @@ import os
 
 import numpy as np
 
-from castline._numba import inline_kernel
+from castline._numba import kernel
 
 INVALID_ID = 0xFFFFFFFF
 SCENE_FLAG_ROBUST = 1 << 2
@@ -149,7 +149,7 @@ if LIBRARY is not None:
             return builder.inttoptr(args[0], cgutils.voidptr_t)
         return types.voidptr(address), codegen
 
-    @inline_kernel
+    @kernel
     def intersect_one(scene, scratch, ox, oy, oz, dx, dy, dz):
         """The first hit of one float32 ray: (geomID, primID, u, v); -1, -1, 0, 0 on a miss.
 

@@ -8,9 +8,10 @@ once, not again inside a parallel kernel.
 """
 
 import numpy as np
-from numba import prange
+from numba import types
+from numba.extending import overload
 
-from castline._numba import inline_kernel, kernel, parallel_kernel
+from castline._numba import inline_kernel, kernel
 from castline.shading import classic, models
 from castline.shading.context import (EYE_POINT, IN_WORLD, MATERIAL, surface_in_lighting_space,
                                       tangent_in_lighting_space)
@@ -87,15 +88,35 @@ def physical(px, py, pz, nx, ny, nz, tx, ty, tz, obj, model_id, p, constant_eye,
     return r, g, b
 
 
-@inline_kernel
-def shade_point(px, py, pz, nx, ny, nz, tx, ty, tz, obj, model_id, row, constant_eye, objects, space_from_world,
+def shade_point(px, py, pz, nx, ny, nz, tx, ty, tz, obj, model, m, row, constant_eye, objects, space_from_world,
                 normal_matrix, light_dirs, light_colors, ambient):
-    """The one dispatch point: the classic model, or a physically based one, with material row ``row``: (r, g, b)."""
-    if model_id == models.CLASSIC:
-        return classic.shade(px, py, pz, nx, ny, nz, obj, row, constant_eye, objects, space_from_world,
-                             normal_matrix, light_dirs, light_colors, ambient)
-    return physical(px, py, pz, nx, ny, nz, tx, ty, tz, obj, model_id, row, constant_eye, objects, space_from_world,
-                    normal_matrix, light_dirs, light_colors, ambient)
+    """The one dispatch point: material ``m``'s model (``model[m]``) with material row ``row``: (r, g, b).
+
+    Kernels only (a numba overload, inlined into its callers).  ``model`` is
+    None in a scene of classic materials only: the caller is then compiled
+    without the physically based models, chosen by type at compile time.
+    """
+    raise TypeError("shade_point is called from numba kernels only")
+
+
+@overload(shade_point, inline="always")
+def _shade_point(px, py, pz, nx, ny, nz, tx, ty, tz, obj, model, m, row, constant_eye, objects, space_from_world,
+                 normal_matrix, light_dirs, light_colors, ambient):
+    if isinstance(model, types.NoneType):
+        def classic_only(px, py, pz, nx, ny, nz, tx, ty, tz, obj, model, m, row, constant_eye, objects,
+                         space_from_world, normal_matrix, light_dirs, light_colors, ambient):
+            return classic.shade(px, py, pz, nx, ny, nz, obj, row, constant_eye, objects, space_from_world,
+                                 normal_matrix, light_dirs, light_colors, ambient)
+        return classic_only
+
+    def any_model(px, py, pz, nx, ny, nz, tx, ty, tz, obj, model, m, row, constant_eye, objects, space_from_world,
+                  normal_matrix, light_dirs, light_colors, ambient):
+        if model[m] == models.CLASSIC:
+            return classic.shade(px, py, pz, nx, ny, nz, obj, row, constant_eye, objects, space_from_world,
+                                 normal_matrix, light_dirs, light_colors, ambient)
+        return physical(px, py, pz, nx, ny, nz, tx, ty, tz, obj, model[m], row, constant_eye, objects,
+                        space_from_world, normal_matrix, light_dirs, light_colors, ambient)
+    return any_model
 
 
 @kernel
@@ -106,7 +127,7 @@ def shade_points(points, normals, tangents, obj, model, params, constant_eye, ob
         m = int(objects[obj[s], MATERIAL])
         out[s, 0], out[s, 1], out[s, 2] = shade_point(
             points[s, 0], points[s, 1], points[s, 2], normals[s, 0], normals[s, 1], normals[s, 2], tangents[s, 0],
-            tangents[s, 1], tangents[s, 2], obj[s], model[m], params[m], constant_eye, objects, space_from_world,
+            tangents[s, 1], tangents[s, 2], obj[s], model, m, params[m], constant_eye, objects, space_from_world,
             normal_matrix, light_dirs, light_colors, ambient)
 
 
@@ -270,7 +291,7 @@ def _plain_sample(s, obj, f, mode, m, bary, world_position, faces, normals, face
     if frames.shape[0] > 0:
         tx, ty, tz = frames[f, 0], frames[f, 1], frames[f, 2]
     out[s, 0], out[s, 1], out[s, 2] = shade_point(
-        world_position[s, 0], world_position[s, 1], world_position[s, 2], nx, ny, nz, tx, ty, tz, obj, model[m],
+        world_position[s, 0], world_position[s, 1], world_position[s, 2], nx, ny, nz, tx, ty, tz, obj, model, m,
         params[m], constant_eye, objects, space_from_world, normal_matrix, light_dirs, light_colors, ambient)
 
 
@@ -331,27 +352,30 @@ def shade_textured_samples(object_id, prim_id, bary, world_position, eye_points,
         f = face_offset[obj] + prim_id[s]
         mode = object_mode[obj]
         m = int(objects[obj, MATERIAL])
-        if not (slots[m, COLOR] >= 0 or slots[m, ROUGHNESS] >= 0 or slots[m, BUMP] >= 0 or slots[m, NORMAL_MAP] >= 0):
-            _plain_sample(s, obj, f, mode, m, bary, world_position, faces, normals, face_normals, frames, w_vertex,
-                          screen, face_slot, corner_colors, model, params, constant_eye, objs, space_from_world,
-                          normal_matrix, light_dirs, light_colors, ambient, out)
-            continue
         w0, w1, w2 = vertex_weights(bary[s, 0], bary[s, 1], bary[s, 2], f, faces, w_vertex, screen)
-        u, v, dudx, dvdx, dudy, dvdy = sample_uv(f, w0, w1, w2, bary[s, 0], bary[s, 1], bary[s, 2], faces, uvs,
-                                                 w_vertex, screen, bary_derivatives, s, footprint)
         px, py, pz = world_position[s, 0], world_position[s, 1], world_position[s, 2]
         if mode != 2:  # only a colour texture acts here (the others need per-sample normals)
-            tr, tg, tb = sample(tex, slots[m, COLOR], obj, u, v, px, py, pz, dudx, dvdx, dudy, dvdy)
+            tr = tg = tb = 1.0
+            if slots[m, COLOR] >= 0:
+                u, v, dudx, dvdx, dudy, dvdy = sample_uv(f, w0, w1, w2, bary[s, 0], bary[s, 1], bary[s, 2], faces,
+                                                         uvs, w_vertex, screen, bary_derivatives, s, footprint)
+                tr, tg, tb = sample(tex, slots[m, COLOR], obj, u, v, px, py, pz, dudx, dvdx, dudy, dvdy)
             _corner_blend(corner_colors, face_slot, f, mode, w0, w1, w2, tr, tg, tb, out, s)
             continue
         nx, ny, nz = shading_normal(f, w0, w1, w2, faces, normals, face_normals)
         tx = ty = tz = 0.0
         if frames.shape[0] > 0:
             tx, ty, tz = frames[f, 0], frames[f, 1], frames[f, 2]
-        scratch[:] = params[m]
-        nx, ny, nz = textured_sample(tex, m, f, obj, u, v, dudx, dvdx, dudy, dvdy, px, py, pz, nx, ny, nz, frames,
-                                     scratch)
-        out[s, 0], out[s, 1], out[s, 2] = shade_point(px, py, pz, nx, ny, nz, tx, ty, tz, obj, model[m], scratch,
+        row = params[m]
+        if slots[m, COLOR] >= 0 or slots[m, ROUGHNESS] >= 0 or slots[m, BUMP] >= 0 or slots[m, NORMAL_MAP] >= 0:
+            u, v, dudx, dvdx, dudy, dvdy = sample_uv(f, w0, w1, w2, bary[s, 0], bary[s, 1], bary[s, 2], faces, uvs,
+                                                     w_vertex, screen, bary_derivatives, s, footprint)
+            scratch[:] = params[m]
+            nx, ny, nz = textured_sample(tex, m, f, obj, u, v, dudx, dvdx, dudy, dvdy, px, py, pz, nx, ny, nz,
+                                         frames, scratch)
+            row = scratch
+        # one call site of the (inlined) dispatch per kernel
+        out[s, 0], out[s, 1], out[s, 2] = shade_point(px, py, pz, nx, ny, nz, tx, ty, tz, obj, model, m, row,
                                                       constant_eye, objs, space_from_world, normal_matrix,
                                                       light_dirs, light_colors, ambient)
 
@@ -365,18 +389,18 @@ def mark_faces(object_id, prim_id, object_mode, face_offset, mode, marked):
             marked[face_offset[obj] + prim_id[s]] = True
 
 
-@parallel_kernel
-def attribute_weight_rows(bary, face, faces, w_vertex, screen, out):
-    """``vertex_weights`` for (n,) samples: (n, 3) barycentrics -> (n, 3) attribute weights."""
-    for s in prange(face.shape[0]):
+@kernel
+def attribute_weight_rows(lo, hi, bary, face, faces, w_vertex, screen, out):
+    """``vertex_weights`` for samples ``lo..hi - 1``: (n, 3) barycentrics -> (n, 3) attribute weights."""
+    for s in range(lo, hi):
         out[s, 0], out[s, 1], out[s, 2] = vertex_weights(bary[s, 0], bary[s, 1], bary[s, 2], face[s], faces,
                                                          w_vertex, screen)
 
 
-@parallel_kernel
-def interpolate_rows(values, faces, face, weights, out):
-    """out[s] = sum_i weights[s, i] * values[faces[face[s], i]] for (n,) samples."""
-    for s in prange(face.shape[0]):
+@kernel
+def interpolate_rows(lo, hi, values, faces, face, weights, out):
+    """out[s] = sum_i weights[s, i] * values[faces[face[s], i]] for samples ``lo..hi - 1``."""
+    for s in range(lo, hi):
         f = face[s]
         for c in range(values.shape[1]):
             acc = 0.0

@@ -9,8 +9,8 @@ Isotropic models do not depend on the choice.
 
 import numpy as np
 
-from castline._numba import inline_kernel, parallel_kernel
-from numba import prange
+from castline._numba import inline_kernel, kernel
+from castline.threads import run_rows
 
 TANGENT_MIN = 1e-9  # a tangent shorter than this after removing its normal part is degenerate
 
@@ -36,9 +36,10 @@ def tangent_frame(nx, ny, nz, tx, ty, tz):
     return ux, uy, uz, ny * uz - nz * uy, nz * ux - nx * uz, nx * uy - ny * ux
 
 
-@parallel_kernel
-def _face_uv_derivatives(positions, uvs, faces, face_object, has_uvs, out):
-    for f in prange(faces.shape[0]):
+@kernel
+def _face_uv_derivatives(lo, hi, positions, uvs, faces, face_object, has_uvs, out):
+    """dp/du, dp/dv of faces ``lo..hi - 1`` into ``out`` (F, 6)."""
+    for f in range(lo, hi):
         for k in range(6):
             out[f, k] = 0.0
         if not has_uvs[face_object[f]]:
@@ -59,7 +60,7 @@ def _face_uv_derivatives(positions, uvs, faces, face_object, has_uvs, out):
 def face_uv_derivatives(world):
     """(F, 6) float64 world dp/du and dp/dv of every face (zeros where the object has no uvs or they are degenerate)."""
     out = np.empty((len(world.faces), 6))
-    _face_uv_derivatives(world.positions, world.uvs, world.faces, world.face_object, world.has_uvs, out)
+    run_rows(_face_uv_derivatives, len(world.faces), world.positions, world.uvs, world.faces, world.face_object, world.has_uvs, out)
     return out
 
 

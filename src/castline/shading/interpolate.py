@@ -8,6 +8,7 @@ expose it for arrays.
 import numpy as np
 
 from castline.shading import _kernels
+from castline.threads import run_rows
 
 
 def clip_w(world, camera):
@@ -39,8 +40,8 @@ def attribute_weights(bary, face, world, camera, interpolation):
     screen = interpolation == "screen"
     w_vertex = clip_w(world, camera) if screen else np.ones(1)
     out = np.empty((len(face), 3))
-    _kernels.attribute_weight_rows(np.ascontiguousarray(bary, np.float64), np.ascontiguousarray(face, np.int64),
-                                   world.faces, w_vertex, screen, out)
+    run_rows(_kernels.attribute_weight_rows, len(face), np.ascontiguousarray(bary, np.float64),
+             np.ascontiguousarray(face, np.int64), world.faces, w_vertex, screen, out)
     return out
 
 
@@ -48,6 +49,6 @@ def interpolate(values, faces, face, weights):
     """Blend per-vertex values: (V, d) values, (n,) faces, (n, 3) weights -> (n, d) float64."""
     values = np.ascontiguousarray(values, dtype=np.float64)
     out = np.empty((len(face), values.shape[1]))
-    _kernels.interpolate_rows(values, faces, np.ascontiguousarray(face, np.int64),
+    run_rows(_kernels.interpolate_rows, len(face), values, faces, np.ascontiguousarray(face, np.int64),
                               np.ascontiguousarray(weights, np.float64), out)
     return out

@@ -60,7 +60,8 @@ class ShadingTables:
     """The scene's material table, lights and lighting frames as flat arrays for the kernels.
 
     The material table is built once per scene: ``model`` (M,) int32 (ids of
-    :mod:`castline.shading.models`), ``params`` (M, ROW_WIDTH) float64 (each
+    :mod:`castline.shading.models`; None when every material is classic, so
+    the kernels compile without the physically based models), ``params`` (M, ROW_WIDTH) float64 (each
     model's column layout) and ``constant_eye`` (M,) float64.  ``textures``
     reuses a :class:`TextureTable` of the same scene (else one is built).
     """
@@ -68,7 +69,8 @@ class ShadingTables:
     def __init__(self, scene, textures=None):
         names = list(scene.materials)
         materials = [scene.materials[n] for n in names]
-        self.model = np.array([models.MODEL_IDS[m.model] for m in materials], np.int32)
+        model = np.array([models.MODEL_IDS[m.model] for m in materials], np.int32)
+        self.model = None if (model == models.CLASSIC).all() else model
         self.params = np.stack([material_row(m) for m in materials])
         self.constant_eye = np.array([float(m.eye == "constant") for m in materials])
         self.anisotropic = any(is_anisotropic(m) for m in materials)
