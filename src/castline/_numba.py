@@ -32,3 +32,15 @@ def kernel(function):
 def inline_kernel(function):
     """Compile a small helper that numba inlines into its callers (no call overhead)."""
     return numba.njit(inline="always", **KERNEL)(function)
+
+
+def loop_kernel(function):
+    """Compile a per-sample loop kernel without reference counting (numba's NRT off).
+
+    Every array view and every array argument of an inlined helper otherwise
+    costs two atomic reference-count updates; at the ~17 arrays a shading
+    helper takes, that was 80 % of a classic Phong sample (243 ns a sample on
+    one core, 54 ns without).  Such a kernel cannot allocate: its callers pass
+    the scratch arrays it needs, and its arrays are borrowed from them.
+    """
+    return numba.njit(_nrt=False, **KERNEL)(function)

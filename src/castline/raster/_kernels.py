@@ -13,7 +13,7 @@ corners, evaluated per sample (never accumulated).
 
 import numpy as np
 
-from castline._numba import inline_kernel, kernel
+from castline._numba import inline_kernel, kernel, loop_kernel
 from castline.sampling import POSITION_STEPS, jitter_steps, sample_offset
 
 SUBPIXEL = POSITION_STEPS  # 8 sub-pixel bits, the grid jittered sample positions lie on
@@ -125,7 +125,7 @@ def _snap_origin(offsets, jitter_first, s):
     return 0.0, 0.0
 
 
-@kernel
+@loop_kernel
 def raster_tile(b, xy, zcorner, offsets, jitter_first, jitter_count, seed, bin_start, bin_items, tiles_x, tile, width,
                 height, scanline, int_depth, count, inclusive, zbuf_i, zbuf_f, tri_buf):
     """Tile b of :func:`raster_tiles`."""
@@ -239,7 +239,7 @@ def raster_tile(b, xy, zcorner, offsets, jitter_first, jitter_count, seed, bin_s
                         e2 += SUBPIXEL * a2
 
 
-@kernel
+@loop_kernel
 def raster_tiles(lo, hi, tile_order, xy, zcorner, offsets, jitter_first, jitter_count, seed, bin_start, bin_items,
                  tiles_x, tile, width, height, scanline, int_depth, count, inclusive, zbuf_i, zbuf_f, tri_buf):
     """Traverse the triangles of tiles ``tile_order[lo:hi]`` in submission order; ranges run in parallel.
@@ -258,7 +258,7 @@ def raster_tiles(lo, hi, tile_order, xy, zcorner, offsets, jitter_first, jitter_
                     tiles_x, tile, width, height, scanline, int_depth, count, inclusive, zbuf_i, zbuf_f, tri_buf)
 
 
-@kernel
+@loop_kernel
 def rebuild_samples(lo, hi, tri_buf, xy, inv_w, clip_slot, clip_bary, face, face_object, face_offset, offsets,
                     jitter_first, jitter_count, seed, faces, positions, object_id, prim_id, bary, world_position):
     """Per sample: object, primitive, perspective-correct source barycentrics, world point.

@@ -7,7 +7,7 @@ core while the other core works on the next chunk.
 
 import numpy as np
 
-from castline._numba import inline_kernel, kernel
+from castline._numba import inline_kernel, loop_kernel
 from castline.rays import screen_ray
 from castline.sampling import sample_position
 
@@ -20,14 +20,14 @@ def _ray(x, y, m, z_far, frame, origins, directions, row):
     directions[row, 0], directions[row, 1], directions[row, 2] = dx, dy, dz
 
 
-@kernel
+@loop_kernel
 def generate_rays(positions, world_from_screen, z_far, frame, origins, directions):
     """Rays through (n, 2) screen positions into (n, 3) origins (relative to ``frame``) and unit directions."""
     for s in range(positions.shape[0]):
         _ray(positions[s, 0], positions[s, 1], world_from_screen, z_far, frame, origins, directions, s)
 
 
-@kernel
+@loop_kernel
 def generate_pattern_rays(lo, width, height, offsets, jitter_first, jitter_count, seed, world_from_screen, z_far,
                           frame, origins, directions):
     """Rays of samples ``lo, lo + 1, ...`` ordered (k, row, col): sample k of pixel (i, j) (``sample_position``)."""
@@ -36,7 +36,7 @@ def generate_pattern_rays(lo, width, height, offsets, jitter_first, jitter_count
         _ray(x, y, world_from_screen, z_far, frame, origins, directions, r)
 
 
-@kernel
+@loop_kernel
 def rebuild_hits(geom_id, prim_id, u, v, face_offset, faces, vertices, screen_from_world, maxint,
                  int_depth, object_id, prim_out, bary, world_position, z_float, z_int):
     """Barycentrics, float64 hit points and screen depth from Embree's (geomID, primID, u, v).

@@ -63,13 +63,12 @@ class EmbreeWorld:
             Embree's barycentrics: ``p = (1 - u - v) v0 + u v1 + v v2``.
         """
         if self.direct is not None:
-            from castline.raycast._direct_kernels import intersect_rows
+            from castline.raycast._direct_kernels import intersect_rows, work_arrays
+            from castline.raycast.embree_direct import SCRATCH_WORDS
 
-            n = len(origins)
-            geom_id, prim_id, u, v = np.empty(n, np.int32), np.empty(n, np.int32), np.empty(n, np.float32), \
-                np.empty(n, np.float32)
+            geom_id, prim_id, u, v, scratch = work_arrays(len(origins), SCRATCH_WORDS)
             intersect_rows(self.direct.handle, np.ascontiguousarray(origins, np.float32),
-                           np.ascontiguousarray(directions, np.float32), geom_id, prim_id, u, v)
+                           np.ascontiguousarray(directions, np.float32), geom_id, prim_id, u, v, scratch)
             return geom_id, prim_id, u, v
         out = self.scene.run(origins, directions, output=1)
         return out["geomID"], out["primID"], out["u"], out["v"]

@@ -11,9 +11,9 @@ import numpy as np
 from numba import types
 from numba.extending import overload
 
-from castline._numba import inline_kernel, kernel
+from castline._numba import inline_kernel, kernel, loop_kernel
 from castline.shading import classic, models
-from castline.shading.context import (EYE_POINT, IN_WORLD, MATERIAL, surface_in_lighting_space,
+from castline.shading.context import (EYE_POINT, IN_WORLD, MATERIAL, affine, surface_in_lighting_space,
                                       tangent_in_lighting_space)
 from castline.shading.frame import tangent_frame
 from castline.shading.microfacet import ALPHA_MIN
@@ -73,9 +73,8 @@ def physical(px, py, pz, nx, ny, nz, tx, ty, tz, obj, model_id, p, constant_eye,
     tx, ty, tz = tangent_in_lighting_space(tx, ty, tz, obj, objects, space_from_world)
     xx, xy, xz, yx, yy, yz = tangent_frame(nx, ny, nz, tx, ty, tz)
     vx, vy, vz = ex * xx + ey * xy + ez * xz, ex * yx + ey * yy + ez * yz, ex * nx + ey * ny + ez * nz
-    lights = light_dirs[obj]
-    for k in range(lights.shape[0]):
-        wx, wy, wz = lights[k, 0], lights[k, 1], lights[k, 2]
+    for k in range(light_dirs.shape[1]):
+        wx, wy, wz = light_dirs[obj, k, 0], light_dirs[obj, k, 1], light_dirs[obj, k, 2]
         lz = wx * nx + wy * ny + wz * nz
         if not (lz > 0.0 and vz > 0.0):
             continue
@@ -119,7 +118,7 @@ def _shade_point(px, py, pz, nx, ny, nz, tx, ty, tz, obj, model, m, row, constan
     return any_model
 
 
-@kernel
+@loop_kernel
 def shade_points(points, normals, tangents, obj, model, params, constant_eye, objects, space_from_world,
                  normal_matrix, light_dirs, light_colors, ambient, out):
     """Colour of (p, 3) world points with (p, 3) world normals and tangent guesses of objects ``obj``."""
@@ -257,9 +256,7 @@ def eye_objects(objects, scratch, obj, eye_points, s, space_from_world):
     """
     x, y, z = eye_points[s, 0], eye_points[s, 1], eye_points[s, 2]
     if objects[obj, IN_WORLD] == 0.0:
-        m = space_from_world[obj]
-        x, y, z = (m[0, 0] * x + m[0, 1] * y + m[0, 2] * z + m[0, 3], m[1, 0] * x + m[1, 1] * y + m[1, 2] * z + m[1, 3],
-                   m[2, 0] * x + m[2, 1] * y + m[2, 2] * z + m[2, 3])
+        x, y, z = affine(space_from_world, obj, x, y, z, 1.0)
     scratch[obj, EYE_POINT], scratch[obj, EYE_POINT + 1], scratch[obj, EYE_POINT + 2] = x, y, z
     return scratch
 
@@ -267,11 +264,11 @@ def eye_objects(objects, scratch, obj, eye_points, s, space_from_world):
 @inline_kernel
 def _corner_blend(corner_colors, face_slot, f, mode, w0, w1, w2, tr, tg, tb, out, s):
     """out[s] = the flat face colour (mode 0) or the Gouraud blend of its corners (1), times (tr, tg, tb)."""
-    c = corner_colors[face_slot[f]]
+    q = face_slot[f]
     k0, k1, k2 = (1.0, 0.0, 0.0) if mode == 0 else (w0, w1, w2)
-    out[s, 0] = tr * (k0 * c[0, 0] + k1 * c[1, 0] + k2 * c[2, 0])
-    out[s, 1] = tg * (k0 * c[0, 1] + k1 * c[1, 1] + k2 * c[2, 1])
-    out[s, 2] = tb * (k0 * c[0, 2] + k1 * c[1, 2] + k2 * c[2, 2])
+    out[s, 0] = tr * (k0 * corner_colors[q, 0, 0] + k1 * corner_colors[q, 1, 0] + k2 * corner_colors[q, 2, 0])
+    out[s, 1] = tg * (k0 * corner_colors[q, 0, 1] + k1 * corner_colors[q, 1, 1] + k2 * corner_colors[q, 2, 1])
+    out[s, 2] = tb * (k0 * corner_colors[q, 0, 2] + k1 * corner_colors[q, 1, 2] + k2 * corner_colors[q, 2, 2])
 
 
 @inline_kernel
@@ -295,8 +292,8 @@ def _plain_sample(s, obj, f, mode, m, bary, world_position, faces, normals, face
         params[m], constant_eye, objects, space_from_world, normal_matrix, light_dirs, light_colors, ambient)
 
 
-@kernel
-def shade_samples(object_id, prim_id, bary, world_position, eye_points, object_mode, face_offset, faces, normals, face_normals,
+@loop_kernel
+def shade_samples(object_id, prim_id, bary, world_position, eye_points, scratch_objects, object_mode, face_offset, faces, normals, face_normals,
                   frames, w_vertex, screen, face_slot, corner_colors, background, model, params, constant_eye,
                   objects, space_from_world, normal_matrix, light_dirs, light_colors, ambient, out):
     """Colour of every sample of an untextured scene in one pass: background, flat, Gouraud or Phong.
@@ -308,9 +305,9 @@ def shade_samples(object_id, prim_id, bary, world_position, eye_points, object_m
     (0, 6).  A scene without textures compiles none of the texture code.
     ``eye_points`` (n, 3) are the origins of secondary rays (their eyes), or
     None for camera samples (a specialisation without the eye code); flat
-    and Gouraud colours stay the camera's.
+    and Gouraud colours stay the camera's.  ``scratch_objects`` is a copy of
+    ``objects`` the eye code may overwrite.
     """
-    scratch_objects = objects.copy()
     for s in range(object_id.shape[0]):
         obj = object_id[s]
         if obj < 0:
@@ -325,8 +322,9 @@ def shade_samples(object_id, prim_id, bary, world_position, eye_points, object_m
                       light_dirs, light_colors, ambient, out)
 
 
-@kernel
-def shade_textured_samples(object_id, prim_id, bary, world_position, eye_points, bary_derivatives, object_mode,
+@loop_kernel
+def shade_textured_samples(object_id, prim_id, bary, world_position, eye_points, scratch_objects, scratch,
+                           bary_derivatives, object_mode,
                            face_offset,
                            faces, normals, face_normals, frames, uvs, w_vertex, screen, footprint, face_slot,
                            corner_colors, background, model, params, constant_eye, objects, space_from_world,
@@ -337,10 +335,9 @@ def shade_textured_samples(object_id, prim_id, bary, world_position, eye_points,
     colour set to 1); under Phong shading the material's row is copied to a
     scratch row and its textured columns filled per sample.  ``tex`` is
     :meth:`TextureTable.args`; ``frames`` also serves bump and normal maps.
+    ``scratch`` (ROW_WIDTH,) holds a textured material row.
     """
     slots = tex[5]
-    scratch = np.empty(params.shape[1])
-    scratch_objects = objects.copy()
     for s in range(object_id.shape[0]):
         obj = object_id[s]
         if obj < 0:
@@ -370,7 +367,8 @@ def shade_textured_samples(object_id, prim_id, bary, world_position, eye_points,
         if slots[m, COLOR] >= 0 or slots[m, ROUGHNESS] >= 0 or slots[m, BUMP] >= 0 or slots[m, NORMAL_MAP] >= 0:
             u, v, dudx, dvdx, dudy, dvdy = sample_uv(f, w0, w1, w2, bary[s, 0], bary[s, 1], bary[s, 2], faces, uvs,
                                                      w_vertex, screen, bary_derivatives, s, footprint)
-            scratch[:] = params[m]
+            for c in range(params.shape[1]):  # element by element: a slice copy needs numba's NRT
+                scratch[c] = params[m, c]
             nx, ny, nz = textured_sample(tex, m, f, obj, u, v, dudx, dvdx, dudy, dvdy, px, py, pz, nx, ny, nz,
                                          frames, scratch)
             row = scratch

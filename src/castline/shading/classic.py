@@ -64,9 +64,8 @@ def shade(px, py, pz, nx, ny, nz, obj, mat, constant_eye, objects, space_from_wo
     ne = nx * ex + ny * ey + nz * ez
     s_r = s_g = s_b = 0.0
     d_r = d_g = d_b = 0.0
-    lights = light_dirs[obj]
-    for k in range(lights.shape[0]):
-        lx, ly, lz = lights[k, 0], lights[k, 1], lights[k, 2]
+    for k in range(light_dirs.shape[1]):
+        lx, ly, lz = light_dirs[obj, k, 0], light_dirs[obj, k, 1], light_dirs[obj, k, 2]
         nl = nx * lx + ny * ly + nz * lz
         if nl > 0.0 and ne > 0.0:
             sign = 1.0

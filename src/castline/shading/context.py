@@ -15,6 +15,22 @@ MATERIAL, EYE_POINT, EYE_DIRECTION, IN_WORLD = 0, 1, 4, 7
 
 
 @inline_kernel
+def affine(matrices, obj, x, y, z, w):
+    """The first three rows of ``matrices[obj]`` (3 x 3 or 4 x 4) times (x, y, z, w): a point (w = 1) or a
+    direction (w = 0; a 3 x 3 matrix has no translation column to weigh).
+
+    Indexed element by element: a view ``matrices[obj]`` per sample would cost two atomic reference-count
+    updates, and threads sharing the array would contend for its counter.
+    """
+    t0 = t1 = t2 = 0.0
+    if w != 0.0 and matrices.shape[2] == 4:
+        t0, t1, t2 = w * matrices[obj, 0, 3], w * matrices[obj, 1, 3], w * matrices[obj, 2, 3]
+    return (matrices[obj, 0, 0] * x + matrices[obj, 0, 1] * y + matrices[obj, 0, 2] * z + t0,
+            matrices[obj, 1, 0] * x + matrices[obj, 1, 1] * y + matrices[obj, 1, 2] * z + t1,
+            matrices[obj, 2, 0] * x + matrices[obj, 2, 1] * y + matrices[obj, 2, 2] * z + t2)
+
+
+@inline_kernel
 def surface_in_lighting_space(px, py, pz, nx, ny, nz, obj, constant_eye, objects, space_from_world, normal_matrix):
     """The shading context of a world point and normal in its object's lighting space.
 
@@ -25,14 +41,8 @@ def surface_in_lighting_space(px, py, pz, nx, ny, nz, obj, constant_eye, objects
         x, y, z = px, py, pz
         ax, ay, az = nx, ny, nz
     else:
-        m = space_from_world[obj]
-        q = normal_matrix[obj]
-        x = m[0, 0] * px + m[0, 1] * py + m[0, 2] * pz + m[0, 3]
-        y = m[1, 0] * px + m[1, 1] * py + m[1, 2] * pz + m[1, 3]
-        z = m[2, 0] * px + m[2, 1] * py + m[2, 2] * pz + m[2, 3]
-        ax = q[0, 0] * nx + q[0, 1] * ny + q[0, 2] * nz
-        ay = q[1, 0] * nx + q[1, 1] * ny + q[1, 2] * nz
-        az = q[2, 0] * nx + q[2, 1] * ny + q[2, 2] * nz
+        x, y, z = affine(space_from_world, obj, px, py, pz, 1.0)
+        ax, ay, az = affine(normal_matrix, obj, nx, ny, nz, 0.0)
     length = np.sqrt(ax * ax + ay * ay + az * az)
     if length > 0.0:  # a degenerate face has no normal: it gets the ambient term only
         length = 1.0 / length
@@ -54,6 +64,4 @@ def tangent_in_lighting_space(tx, ty, tz, obj, objects, space_from_world):
     """A world tangent direction moved into the lighting space (a similarity: angles are kept)."""
     if objects[obj, IN_WORLD] != 0.0:
         return tx, ty, tz
-    m = space_from_world[obj]
-    return (m[0, 0] * tx + m[0, 1] * ty + m[0, 2] * tz, m[1, 0] * tx + m[1, 1] * ty + m[1, 2] * tz,
-            m[2, 0] * tx + m[2, 1] * ty + m[2, 2] * tz)
+    return affine(space_from_world, obj, tx, ty, tz, 0.0)

@@ -23,7 +23,7 @@ there this pass adds only the background and the irradiance term.
 
 import numpy as np
 
-from castline._numba import inline_kernel, kernel
+from castline._numba import inline_kernel, loop_kernel
 from castline.rays import screen_ray
 from castline.sampling import sample_position
 from castline.shading._kernels import sample_normal
@@ -121,7 +121,7 @@ def surface_response(env, row, ex, ey, ez, nx, ny, nz):
     return r, g, b
 
 
-@kernel
+@loop_kernel
 def add_environment(lo, object_id, prim_id, bary, directions, object_mode, face_offset, faces, normals, face_normals,
                     w_vertex, screen, objects, responses, width, height, offsets, jitter_first,
                     jitter_count, seed, world_from_screen, z_far, env, out):

@@ -164,14 +164,16 @@ class Shader:
         world, tables = self.world, self.tables
         shared = (tables.object_mode, world.face_offset, world.faces, world.normals, world.face_normals, self.frames)
         lights = (self.face_slot, self.corner_colors, self.background, *tables.args())
+        scratch_objects = tables.objects.copy()  # the eye code of secondary rays writes this range's own copy
         if not tables.textures.specs:  # compiles and runs no texture code
             _kernels.shade_samples(samples.object_id[lo:hi], samples.prim_id[lo:hi], samples.bary[lo:hi],
-                                   samples.world_position[lo:hi], eye_points, *shared, self.w_vertex, self.screen, *lights,
-                                   out[lo:hi])
+                                   samples.world_position[lo:hi], eye_points, scratch_objects, *shared, self.w_vertex,
+                                   self.screen, *lights, out[lo:hi])
         else:
             derivatives = samples.bary_derivatives
             _kernels.shade_textured_samples(samples.object_id[lo:hi], samples.prim_id[lo:hi], samples.bary[lo:hi],
-                                            samples.world_position[lo:hi], eye_points,
+                                            samples.world_position[lo:hi], eye_points, scratch_objects,
+                                            np.empty(tables.params.shape[1]),
                                             derivatives[lo:hi] if len(derivatives) else derivatives, *shared,
                                             world.uvs, self.w_vertex, self.screen, self.footprint, *lights,
                                             tables.textures.args(), out[lo:hi])
