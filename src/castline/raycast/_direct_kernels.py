@@ -10,16 +10,15 @@ import numpy as np
 
 from castline._numba import loop_kernel
 from castline.raycast._kernels import rebuild_hits
-from castline.raycast.embree_direct import (LANES, PACKET_SCRATCH_WORDS, SCRATCH_WORDS, intersect_one,
-                                            intersect_packet, lane_hit, packet_offset, set_lane)
+from castline.raycast.embree_direct import SCRATCH_WORDS, intersect_one
 from castline.rays import screen_ray
 from castline.sampling import sample_position
 
 
-def work_arrays(n, words=PACKET_SCRATCH_WORDS):
-    """Scratch arrays for n rays: geomID, primID (int32), u, v (float32), and ``words`` uint32 for the record."""
+def work_arrays(n):
+    """Scratch arrays for n rays: geomID, primID (int32), u, v (float32), and the ray-hit record (uint32)."""
     return (np.empty(n, np.int32), np.empty(n, np.int32), np.empty(n, np.float32), np.empty(n, np.float32),
-            np.empty(words, np.uint32))
+            np.empty(SCRATCH_WORDS, np.uint32))
 
 
 @loop_kernel
@@ -28,23 +27,16 @@ def trace_pattern(lo, width, height, offsets, jitter_first, jitter_count, seed, 
                   scratch, object_id, prim_out, bary, world_position, z_float, z_int):
     """Samples ``lo, lo + 1, ...`` (ordered (k, row, col)) traced through Embree scene ``scene``: the outputs' rows.
 
-    Origins are relative to ``frame`` (the scene's origin), as its vertices.  Rays go to Embree in packets
-    of 16 consecutive samples (a strip of a row: coherent), then all hits are rebuilt by
-    :func:`rebuild_hits` (one tight loop).  ``geom_id`` .. ``scratch`` are :func:`work_arrays`.
+    Origins are relative to ``frame`` (the scene's origin), as its vertices.  Each ray is generated and
+    intersected in turn, then all hits rebuilt by :func:`rebuild_hits` (one tight loop).  ``geom_id`` ..
+    ``scratch`` are :func:`work_arrays`.
     """
-    n = object_id.shape[0]
-    k = packet_offset(scratch)
-    for first in range(0, n, LANES):
-        count = min(LANES, n - first)
-        for i in range(count):
-            x, y = sample_position(lo + first + i, width, height, offsets, jitter_first, jitter_count, seed)
-            ox, oy, oz, dx, dy, dz = screen_ray(x, y, world_from_screen, z_far)
-            set_lane(scratch, k, i, np.float32(ox - frame[0]), np.float32(oy - frame[1]), np.float32(oz - frame[2]),
-                     np.float32(dx), np.float32(dy), np.float32(dz))
-        intersect_packet(scene, scratch, k, count)
-        for i in range(count):
-            r = first + i
-            geom_id[r], prim_id[r], u[r], v[r] = lane_hit(scratch, k, i)
+    for r in range(object_id.shape[0]):
+        x, y = sample_position(lo + r, width, height, offsets, jitter_first, jitter_count, seed)
+        ox, oy, oz, dx, dy, dz = screen_ray(x, y, world_from_screen, z_far)
+        geom_id[r], prim_id[r], u[r], v[r] = intersect_one(scene, scratch, np.float32(ox - frame[0]),
+                                                           np.float32(oy - frame[1]), np.float32(oz - frame[2]),
+                                                           np.float32(dx), np.float32(dy), np.float32(dz))
     rebuild_hits(geom_id, prim_id, u, v, face_offset, faces, vertices, screen_from_world, maxint, int_depth,
                  object_id, prim_out, bary, world_position, z_float, z_int)
 

@@ -64,9 +64,8 @@ class EmbreeWorld:
         """
         if self.direct is not None:
             from castline.raycast._direct_kernels import intersect_rows, work_arrays
-            from castline.raycast.embree_direct import SCRATCH_WORDS
 
-            geom_id, prim_id, u, v, scratch = work_arrays(len(origins), SCRATCH_WORDS)
+            geom_id, prim_id, u, v, scratch = work_arrays(len(origins))
             intersect_rows(self.direct.handle, np.ascontiguousarray(origins, np.float32),
                            np.ascontiguousarray(directions, np.float32), geom_id, prim_id, u, v, scratch)
             return geom_id, prim_id, u, v

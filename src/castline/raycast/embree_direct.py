@@ -3,9 +3,7 @@
 embreex exposes a Python-level ``run`` only; the ``libembree4`` it ships has
 the whole C API.  Scenes are built here with ctypes (device, scene with the
 robust flag, shared vertex and index buffers, commit: the same settings as
-embreex's), and kernels call ``rtcIntersect16`` (camera rays, in packets of
-16 neighbouring samples) and ``rtcIntersect1`` (secondary rays, incoherent)
-by their symbol names, which
+embreex's), and kernels call ``rtcIntersect1`` by its symbol name, which
 numba resolves against the library loaded with ``load_library_permanently``
 -- so the kernels can be cached on disk (a ctypes function pointer would
 be a per-process address).  Where the library cannot be found or loaded,
@@ -15,8 +13,6 @@ The ray-hit record is ``RTCRayHit`` (Embree 4.4, ``rtcore_ray.h``): the
 ray's org, tnear, dir, time, tfar, mask, id, flags (12 x 4 bytes), then the
 hit's Ng (3 floats), u, v, primID, geomID, instID[1] (and instPrimID[1]
 where the library has instance arrays), 16-byte aligned: at most 96 bytes.
-``RTCRayHit16`` holds each of those fields as 16 lanes, 64-byte aligned,
-and ``rtcIntersect16`` takes a 64-byte aligned int32 valid mask (-1: trace).
 """
 
 import ctypes
@@ -38,13 +34,6 @@ RAY_WORDS = 24  # 96 bytes, the largest layout
 SCRATCH_WORDS = RAY_WORDS + 4  # room to align the record to 16 bytes inside any scratch array
 ORG, TNEAR, DIR, TIME, TFAR, MASK, ID, FLAGS = 0, 3, 4, 7, 8, 9, 10, 11
 HIT_U, HIT_V, PRIM_ID, GEOM_ID, INST_ID = 15, 16, 17, 18, 19
-# RTCRayHit16: each field above as 16 lanes (field index x 16 words), 64-byte aligned; then the valid mask.
-LANES = 16
-PACKET_TFAR, PACKET_MASK, PACKET_ID, PACKET_FLAGS = 8 * LANES, 9 * LANES, 10 * LANES, 11 * LANES
-PACKET_U, PACKET_V, PACKET_PRIM_ID, PACKET_GEOM_ID = 15 * LANES, 16 * LANES, 17 * LANES, 18 * LANES
-PACKET_INST_ID = 19 * LANES  # instID[1] and, where the library has instance arrays, instPrimID[1]
-PACKET_VALID = 21 * LANES  # 1344 bytes in: 64-byte aligned again
-PACKET_SCRATCH_WORDS = PACKET_VALID + LANES + 16  # room to align the record to 64 bytes
 
 
 def library_path():
@@ -79,8 +68,7 @@ def _load():
                   "rtcSetSharedGeometryBuffer": (None, [void, ctypes.c_int, ctypes.c_uint, ctypes.c_int, void,
                                                         ctypes.c_size_t, ctypes.c_size_t, ctypes.c_size_t]),
                   "rtcAttachGeometry": (ctypes.c_uint, [void, void]), "rtcReleaseGeometry": (None, [void]),
-                  "rtcGetDeviceError": (ctypes.c_int, [void]), "rtcIntersect1": (None, [void, void, void]),
-                  "rtcIntersect16": (None, [void, void, void, void])}
+                  "rtcGetDeviceError": (ctypes.c_int, [void]), "rtcIntersect1": (None, [void, void, void])}
     for name, (restype, argtypes) in signatures.items():
         function = getattr(library, name, None)
         if function is None:
@@ -96,7 +84,7 @@ def describe():
     """One line for the plan: which Embree path the ray caster takes, and why."""
     if LIBRARY is None:
         return f"embreex run (the direct Embree path is unavailable: {UNAVAILABLE})"
-    return "Embree 4 C API called from numba kernels (camera rays in packets of 16)"
+    return "Embree 4 C API called from numba kernels"
 
 
 class DirectScene:
@@ -180,40 +168,3 @@ if LIBRARY is not None:
         if scratch[k + GEOM_ID] == INVALID_ID:
             return np.int32(-1), np.int32(-1), np.float32(0.0), np.float32(0.0)
         return np.int32(scratch[k + GEOM_ID]), np.int32(scratch[k + PRIM_ID]), ray[k + HIT_U], ray[k + HIT_V]
-
-    _intersect16 = types.ExternalFunction("rtcIntersect16",
-                                          types.void(types.voidptr, types.voidptr, types.voidptr, types.voidptr))
-
-    @inline_kernel
-    def packet_offset(scratch):
-        """Word offset of the 64-byte aligned RTCRayHit16 record in a (PACKET_SCRATCH_WORDS,) uint32 array."""
-        return ((-scratch.ctypes.data) % 64) // 4
-
-    @inline_kernel
-    def set_lane(scratch, k, i, ox, oy, oz, dx, dy, dz):
-        """Ray ``i`` of the packet at word ``k`` of ``scratch``: float32 origin and direction, marked valid."""
-        ray = scratch.view(np.float32)
-        ray[k + i], ray[k + LANES + i], ray[k + 2 * LANES + i], ray[k + 3 * LANES + i] = ox, oy, oz, 0.0
-        ray[k + 4 * LANES + i], ray[k + 5 * LANES + i], ray[k + 6 * LANES + i] = dx, dy, dz
-        ray[k + 7 * LANES + i], ray[k + PACKET_TFAR + i] = 0.0, NO_HIT_DISTANCE
-        scratch[k + PACKET_MASK + i], scratch[k + PACKET_ID + i], scratch[k + PACKET_FLAGS + i] = INVALID_ID, 0, 0
-        scratch[k + PACKET_PRIM_ID + i], scratch[k + PACKET_GEOM_ID + i] = INVALID_ID, INVALID_ID
-        scratch[k + PACKET_INST_ID + i] = INVALID_ID
-        scratch[k + PACKET_VALID + i] = INVALID_ID  # -1: valid
-
-    @inline_kernel
-    def intersect_packet(scene, scratch, k, count):
-        """Trace lanes ``0 .. count - 1`` of the packet at word ``k`` (set by :func:`set_lane`) with rtcIntersect16."""
-        for i in range(count, LANES):
-            scratch[k + PACKET_VALID + i] = 0
-        address = scratch.ctypes.data + 4 * k
-        _intersect16(_pointer(address + 4 * PACKET_VALID), _pointer(scene), _pointer(address), _pointer(np.uint64(0)))
-
-    @inline_kernel
-    def lane_hit(scratch, k, i):
-        """Lane ``i``'s first hit after :func:`intersect_packet`: (geomID, primID, u, v); -1, -1, 0, 0 on a miss."""
-        ray = scratch.view(np.float32)
-        if scratch[k + PACKET_GEOM_ID + i] == INVALID_ID:
-            return np.int32(-1), np.int32(-1), np.float32(0.0), np.float32(0.0)
-        return (np.int32(scratch[k + PACKET_GEOM_ID + i]), np.int32(scratch[k + PACKET_PRIM_ID + i]),
-                ray[k + PACKET_U + i], ray[k + PACKET_V + i])
