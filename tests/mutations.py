@@ -695,7 +695,7 @@ def _schlick_mitsuba""",
     dict(name='run-rows-first-row-only', file='threads.py',
          old='    run_chunks(lambda lo, hi: kernel(lo, hi, *args), n,',
          new='    run_chunks(lambda lo, hi: kernel(lo, lo + 1, *args), n,',
-         killer='tests/test_raster.py::test_02_edges_through_sample_positions_follow_the_top_left_rule',
+         killer='tests/test_agreement.py::test_03_a_scene_far_from_the_origin_renders_as_at_the_origin',
          why='each chunk of a parallel loop must run all its rows'),
 ]
 
