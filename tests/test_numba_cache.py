@@ -28,7 +28,8 @@ from castline.raster import _kernels as raster
 from castline.shading import _kernels as shading
 from castline.raycast import _direct_kernels as direct
 
-assert cli.main(["render", sys.argv[1], "--width", "48", "--height", "36", "-o", sys.argv[2], "--no-progress"]) in (0, None)
+status = cli.main(["render", sys.argv[1], "--width", "48", "--height", "36", "-o", sys.argv[2], "--no-progress"])
+assert status in (0, None), status
 stats = {}
 for name, dispatcher in (("raster_tiles", raster.raster_tiles), ("shade_samples", shading.shade_samples),
                          ("trace_pattern", direct.trace_pattern)):

@@ -26,8 +26,8 @@ def _homogeneous(m, p):
 
 
 @kernel
-def _bary_derivatives(lo, hi, object_id, face_offset, prim_id, faces, positions, m, width, height, offsets, jitter_first,
-                      jitter_count, seed, out):
+def _bary_derivatives(lo, hi, object_id, face_offset, prim_id, faces, positions, m, width, height, offsets,
+                      jitter_first, jitter_count, seed, out):
     """:func:`screen_bary_derivatives` of samples ``lo..hi - 1``."""
     for n in range(lo, hi):
         obj = object_id[n]
@@ -72,7 +72,7 @@ def screen_bary_derivatives(samples, world, camera, pattern):
     pattern : SamplePattern
     """
     out = np.empty((samples.count, 4))
-    run_rows(_bary_derivatives, samples.count, samples.object_id, world.face_offset, samples.prim_id, world.faces, world.positions,
-                      camera.screen_from_world.matrix, camera.width, camera.height,
-                      *pattern.kernel_arguments(camera.pixel_center), out)
+    run_rows(_bary_derivatives, samples.count, samples.object_id, world.face_offset, samples.prim_id, world.faces,
+             world.positions, camera.screen_from_world.matrix, camera.width, camera.height,
+             *pattern.kernel_arguments(camera.pixel_center), out)
     return out

@@ -293,9 +293,9 @@ def _plain_sample(s, obj, f, mode, m, bary, world_position, faces, normals, face
 
 
 @loop_kernel
-def shade_samples(object_id, prim_id, bary, world_position, eye_points, scratch_objects, object_mode, face_offset, faces, normals, face_normals,
-                  frames, w_vertex, screen, face_slot, corner_colors, background, model, params, constant_eye,
-                  objects, space_from_world, normal_matrix, light_dirs, light_colors, ambient, out):
+def shade_samples(object_id, prim_id, bary, world_position, eye_points, scratch_objects, object_mode, face_offset,
+                  faces, normals, face_normals, frames, w_vertex, screen, face_slot, corner_colors, background, model,
+                  params, constant_eye, objects, space_from_world, normal_matrix, light_dirs, light_colors, ambient, out):
     """Colour of every sample of an untextured scene in one pass: background, flat, Gouraud or Phong.
 
     Phong (mode 2) interpolates the normal and shades the sample; flat (0)
@@ -372,7 +372,8 @@ def shade_textured_samples(object_id, prim_id, bary, world_position, eye_points,
             nx, ny, nz = textured_sample(tex, m, f, obj, u, v, dudx, dvdx, dudy, dvdy, px, py, pz, nx, ny, nz,
                                          frames, scratch)
             row = scratch
-        # one call site of the (inlined) dispatch per kernel
+        # One call site of the inlined dispatch in this kernel: inlining the overload twice into one function
+        # mis-scopes its variables (numba's NumbaIRAssumptionWarning), so plain samples come through here too.
         out[s, 0], out[s, 1], out[s, 2] = shade_point(px, py, pz, nx, ny, nz, tx, ty, tz, obj, model, m, row,
                                                       constant_eye, objs, space_from_world, normal_matrix,
                                                       light_dirs, light_colors, ambient)

@@ -60,7 +60,8 @@ def _face_uv_derivatives(lo, hi, positions, uvs, faces, face_object, has_uvs, ou
 def face_uv_derivatives(world):
     """(F, 6) float64 world dp/du and dp/dv of every face (zeros where the object has no uvs or they are degenerate)."""
     out = np.empty((len(world.faces), 6))
-    run_rows(_face_uv_derivatives, len(world.faces), world.positions, world.uvs, world.faces, world.face_object, world.has_uvs, out)
+    run_rows(_face_uv_derivatives, len(world.faces), world.positions, world.uvs, world.faces, world.face_object,
+             world.has_uvs, out)
     return out
 
 

@@ -61,9 +61,10 @@ class ShadingTables:
 
     The material table is built once per scene: ``model`` (M,) int32 (ids of
     :mod:`castline.shading.models`; None when every material is classic, so
-    the kernels compile without the physically based models), ``params`` (M, ROW_WIDTH) float64 (each
-    model's column layout) and ``constant_eye`` (M,) float64.  ``textures``
-    reuses a :class:`TextureTable` of the same scene (else one is built).
+    the kernels compile without the physically based models), ``params``
+    (M, ROW_WIDTH) float64 (each model's column layout) and ``constant_eye``
+    (M,) float64.  ``textures`` reuses a :class:`TextureTable` of the same
+    scene (else one is built).
     """
 
     def __init__(self, scene, textures=None):
