@@ -3,7 +3,6 @@ on Spot, cross-pipeline agreement on Spot and the Utah teapot."""
 
 from pathlib import Path
 
-import numpy as np
 import pytest
 
 from castline.compare import compare_pipelines

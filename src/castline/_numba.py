@@ -11,12 +11,13 @@ from inside a kernel; the callers guard every division whose inf would
 matter), ``nogil`` so kernels run on Python threads beside each other and
 beside Embree (:mod:`castline.threads`).
 
-Every kernel is a plain ``njit`` function: no ``inline="always"`` (numba
-would type and lower an inlined helper again in every caller; LLVM inlines
-the small ones anyway when it links the callee) and no ``parallel=True``
-(each such kernel costs 1-2.5 s of first-use compile for its parfor pass).
-A ``None`` argument specialises the function that receives it: a branch on
-``x is None`` is pruned at compile time there, and only there.
+Small per-sample helpers are inlined by numba (``inline_kernel``): the
+model dispatch as a real call per sample made the ray-cast frame 10 %
+slower.  No kernel is ``parallel=True`` (each such kernel cost 1-2.5 s of
+first-use compile for its parfor pass); parallel loops run serial kernels
+over row ranges on Python threads.  A
+``None`` argument specialises the function that receives it: a branch on
+``x is None`` is pruned at compile time there (not in an inlined callee).
 """
 
 import numba
@@ -40,7 +41,7 @@ def loop_kernel(function):
     Every array view and every array argument of an inlined helper otherwise
     costs two atomic reference-count updates; at the ~17 arrays a shading
     helper takes, that was 80 % of a classic Phong sample (243 ns a sample on
-    one core, 54 ns without).  Such a kernel cannot allocate: its callers pass
+    one core, 50 ns without).  Such a kernel cannot allocate: its callers pass
     the scratch arrays it needs, and its arrays are borrowed from them.
     """
     return numba.njit(_nrt=False, **KERNEL)(function)

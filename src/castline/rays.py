@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from castline._numba import inline_kernel, kernel
+from castline._numba import inline_kernel
 from castline.camera import MAXINT
 
 # Rays aim from their near-plane point (z_ndc = 0) at their point at z_ndc = 1/2.

@@ -11,6 +11,9 @@ from concurrent.futures import ThreadPoolExecutor
 import numba
 
 
+CHUNKS_PER_THREAD = 4  # run_rows' split: enough chunks for threads that free up early to take more
+
+
 def thread_count(threads=0):
     """The number of threads a request of ``threads`` gets: itself, or (0) numba's ``NUMBA_NUM_THREADS``.
 
@@ -45,10 +48,11 @@ def run_chunks(task, n, *, threads=0, chunk=1 << 16, progress=None):
 
 
 def run_rows(kernel, n, *args, threads=0):
-    """Call the serial kernel ``kernel(lo, hi, *args)`` over rows ``[0, n)``, four chunks per thread.
+    """Call the serial kernel ``kernel(lo, hi, *args)`` over rows ``[0, n)`` (``CHUNKS_PER_THREAD`` a thread).
 
     The kernel writes only rows ``lo..hi - 1`` of its outputs, so the result
     does not depend on the thread count.
     """
     threads = thread_count(threads)
-    run_chunks(lambda lo, hi: kernel(lo, hi, *args), n, threads=threads, chunk=max(1, -(-n // (4 * threads))))
+    chunk = max(1, -(-n // (CHUNKS_PER_THREAD * threads)))
+    run_chunks(lambda lo, hi: kernel(lo, hi, *args), n, threads=threads, chunk=chunk)

@@ -7,7 +7,7 @@ from castline.raster.clip import vertex_stage
 from castline.raster.derivatives import screen_bary_derivatives
 from castline.sampling import POSITION_STEPS
 from castline.surface import SurfaceSamples
-from castline.threads import run_rows, thread_count
+from castline.threads import CHUNKS_PER_THREAD, run_rows, thread_count
 
 TILE = 64
 
@@ -50,10 +50,10 @@ def traverse(tris, camera, pattern, *, algorithm="lee", count=False, fill_rule="
     bin_start = np.concatenate([[0], np.cumsum(counts)])
     items = np.empty(bin_start[-1], np.int64)
     _kernels.bin_triangles(tris.xy, *reach, width, height, TILE, tiles_x, bin_start[:-1].copy(), items, True)
-    # Chunks of tiles go to the threads as they free up; each chunk takes every c-th of the tiles sorted
-    # busiest first, so the chunks cost about the same.
+    # run_rows' chunks of tiles go to the threads as they free up; each chunk takes every c-th of the tiles
+    # sorted busiest first, so the chunks cost about the same.
     busiest_first = np.argsort(-counts, kind="stable")
-    chunks = 4 * thread_count()
+    chunks = CHUNKS_PER_THREAD * thread_count()
     tile_order = np.concatenate([busiest_first[c::chunks] for c in range(chunks)])
     int_depth = camera.depth == "int"
     zbuf_i = np.empty((k, height, width) if int_depth else (1, 1, 1), np.int32)  # cleared per tile

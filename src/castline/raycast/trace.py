@@ -100,8 +100,8 @@ def trace_primary(world, camera, samples, shape, *, closed=None, threads=0, prog
             trace_pattern(lo, camera.width, camera.height, *pattern_arguments, world_from_screen, AIM_DEPTH,
                           embree.origin, embree.direct.handle, world.face_offset, world.faces, world.positions,
                           screen_from_world, MAXINT, int_depth, *work_arrays(hi - lo), object_id[lo:hi],
-                          prim_id[lo:hi], bary[lo:hi], world_position[lo:hi], z_float[lo:hi] if not int_depth else z_float,
-                          z_int[lo:hi] if int_depth else z_int)
+                          prim_id[lo:hi], bary[lo:hi], world_position[lo:hi],
+                          z_float[lo:hi] if not int_depth else z_float, z_int[lo:hi] if int_depth else z_int)
         else:
             _trace_chunk(lo, hi)
         np.greater_equal(object_id[lo:hi], 0, out=result.hit[lo:hi])

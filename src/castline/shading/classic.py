@@ -6,7 +6,7 @@ Not a BRDF: no 1/pi, no cosine on the specular term, colours clamped to
 
 import numpy as np
 
-from castline._numba import inline_kernel, kernel
+from castline._numba import inline_kernel
 from castline.shading.context import surface_in_lighting_space
 from castline.shading.parameters import ROW_WIDTH
 

@@ -7,7 +7,7 @@ shading between them is a difference in those fields.
 
 import numpy as np
 
-from castline._numba import inline_kernel, kernel
+from castline._numba import inline_kernel
 
 # Columns of the per-object table: material index, eye point (3), constant eye vector (3),
 # 1 when the lighting space is the world itself (no transform needed).

@@ -6,8 +6,6 @@ r^2), clamped to at least 1e-4 as Mitsuba does; G1 Smith's masking.  The lobe's
 white-furnace albedo is at most 1 (F = 1: eta = 0, k = 1).  Diffuse albedo: 0.
 """
 
-import numpy as np
-
 from castline._numba import kernel
 from castline.shading.microfacet import ALPHA_MIN, fresnel_conductor, ggx_d, half_vector, smith_g1
 from castline.shading.parameters import Parameter, columns

@@ -5,7 +5,7 @@ Directions are in the local shading frame (N = +z, X = +x, Y = +y), unit length.
 
 import numpy as np
 
-from castline._numba import inline_kernel, kernel
+from castline._numba import inline_kernel
 
 INV_PI = 1.0 / np.pi
 ALPHA_MIN = 1e-4  # smallest GGX alpha (Mitsuba's clamp); the Disney mapping clamps at 0.001 first

@@ -7,7 +7,7 @@ texture is loaded once, with a mip pyramid only for the filters that read one
 
 import numpy as np
 
-from castline._numba import inline_kernel, kernel
+from castline._numba import inline_kernel
 from castline.shading import classic, models, procedural
 from castline.shading.parameters import columns
 from castline.shading.texture_slots import COLOR_PARAMETER, FILTERS, PYRAMID_FILTERS, ImageTexture
