@@ -295,7 +295,8 @@ def _plain_sample(s, obj, f, mode, m, bary, world_position, faces, normals, face
 @loop_kernel
 def shade_samples(object_id, prim_id, bary, world_position, eye_points, scratch_objects, object_mode, face_offset,
                   faces, normals, face_normals, frames, w_vertex, screen, face_slot, corner_colors, background, model,
-                  params, constant_eye, objects, space_from_world, normal_matrix, light_dirs, light_colors, ambient, out):
+                  params, constant_eye, objects, space_from_world, normal_matrix, light_dirs, light_colors, ambient,
+                  out):
     """Colour of every sample of an untextured scene in one pass: background, flat, Gouraud or Phong.
 
     Phong (mode 2) interpolates the normal and shades the sample; flat (0)
