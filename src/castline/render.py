@@ -100,7 +100,8 @@ class Prepared:
 
 
 def visibility(scene, prepared, pipeline, *, progress=None, on_chunk=None, derivatives=False):
-    """SurfaceSamples of ``scene`` from one pipeline ("raycast" or "scanline").
+    """SurfaceSamples of ``scene`` from one pipeline ("raycast", "scanline", or "float64": the stress suite's
+    brute-force float64 ray caster, :mod:`castline.raycast.exact`).
 
     The object-order pipeline traverses with ``scene.render.raster`` ("scanline" or "lee").
     ``on_chunk(samples, lo, hi)`` (ray caster only) sees each finished range of samples.
@@ -120,6 +121,10 @@ def visibility(scene, prepared, pipeline, *, progress=None, on_chunk=None, deriv
 
         return rasterize(prepared.world, camera, pattern, prepared.closed, algorithm=scene.render.raster,
                          triangles=prepared.triangles, fill_rule=scene.render.fill_rule, derivatives=derivatives)
+    if pipeline == "float64":
+        from castline.raycast.exact import trace_float64
+
+        return trace_float64(prepared.world, camera, pattern, prepared.closed, derivatives=derivatives)
     raise CastlineError(f"pipeline {pipeline!r} is not available")
 
 
@@ -140,7 +145,8 @@ def render(scene, *, pipeline=None, progress=None, prepared=None):
     ----------
     scene : Scene
     pipeline : str, optional
-        Overrides ``scene.render.pipeline`` ("raycast" or "scanline").
+        Overrides ``scene.render.pipeline`` ("raycast" or "scanline"; "float64" for the stress suite's
+        reference).
     progress : callable(int) or None
         Receives the number of samples finished, for progress bars.
     prepared : Prepared, optional
@@ -154,7 +160,8 @@ def render(scene, *, pipeline=None, progress=None, prepared=None):
     pipeline = pipeline or scene.render.pipeline
     if pipeline == "both":
         raise CastlineError("render() draws one pipeline; use compare_pipelines() for 'both'")
-    plan = build_plan(scene.with_overrides(pipeline=pipeline))
+    # the float64 reference shades like the rasterizer: after visibility, not streamed
+    plan = build_plan(scene.with_overrides(pipeline="scanline" if pipeline == "float64" else pipeline))
     timings = {}
     start = time.perf_counter()
     if prepared is None:

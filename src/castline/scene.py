@@ -13,7 +13,8 @@ message states its cap):
   (``meshes.MAX_SIZE``: trimesh's vertex merging overflows beyond 9.2e10);
 * pinhole ``far / near <= 1e6``: one step of the 31-bit int z-buffer at the far
   plane is ``far * (far / near) / MAXINT``, at most ``far / 2000``;
-* ``fov`` in [0.01, 179] degrees: ``1 / tan(fov / 2)`` stays within [0.009, 11459];
+* ``fov`` in [0.001, 179.9] degrees: ``1 / tan(fov / 2)`` stays within [0.00087, 114592]
+  (``castline stress`` renders both ends: cases fov-1e-3 and fov-179.9);
 * image sides <= 32768 pixels, ``spp <= 4096`` (a 64 x 64 grid) and
   ``width * height * spp <= 2**26`` samples (about 160 bytes per sample with
   pipeline ``"both"``: 11 GB at the cap), checked before anything is allocated;
@@ -54,7 +55,7 @@ MAX_THREADS = 1024
 MAX_COLOR = 1e12
 MIN_NEAR = 1e-12
 MAX_FAR_OVER_NEAR = 1e6
-FOV_RANGE = (0.01, 179.0)
+FOV_RANGE = (0.001, 179.9)
 MAX_TRACE_DEPTH = 64
 
 
@@ -412,7 +413,7 @@ def _read_camera(t):
         _check(_vector_problem(s[key]), t.source, t.where(key))
     low, high = FOV_RANGE
     if not low <= s["fov"] <= high:
-        t.fail("fov", f"must be in [{low}, {high}] degrees (1/tan(fov/2) stays within [0.009, 11459]), got {s['fov']}")
+        t.fail("fov", f"must be in [{low}, {high}] degrees (1/tan(fov/2) stays within [0.00087, 114592]), got {s['fov']}")
     for key in ("width", "height"):
         _check(_size_problem(s[key]), t.source, t.where(key))
     if s["projection"] == "pinhole":

@@ -95,12 +95,12 @@ def trace_primary(world, camera, samples, shape, *, closed=None, threads=0, prog
 
     def task(lo, hi):
         if embree.direct is not None and positions is None:  # generate, intersect and rebuild in one kernel
-            from castline.raycast._direct_kernels import trace_pattern, work_arrays
+            from castline.raycast._direct_kernels import ray_arrays, trace_pattern, work_arrays
 
             trace_pattern(lo, camera.width, camera.height, *pattern_arguments, world_from_screen, AIM_DEPTH,
                           embree.origin, embree.direct.handle, world.face_offset, world.faces, world.positions,
-                          screen_from_world, MAXINT, int_depth, *work_arrays(hi - lo), object_id[lo:hi],
-                          prim_id[lo:hi], bary[lo:hi], world_position[lo:hi],
+                          screen_from_world, MAXINT, int_depth, *work_arrays(hi - lo), *ray_arrays(hi - lo),
+                          object_id[lo:hi], prim_id[lo:hi], bary[lo:hi], world_position[lo:hi],
                           z_float[lo:hi] if not int_depth else z_float, z_int[lo:hi] if int_depth else z_int)
         else:
             _trace_chunk(lo, hi)
@@ -113,19 +113,19 @@ def trace_primary(world, camera, samples, shape, *, closed=None, threads=0, prog
             on_chunk(result, lo, hi)
 
     def _trace_chunk(lo, hi):
-        """Rays generated into arrays, intersected by ``embree.intersect``, hits rebuilt."""
-        origins = np.empty((hi - lo, 3), np.float32)
-        directions = np.empty((hi - lo, 3), np.float32)
+        """Rays generated into float64 arrays, intersected in float32 by ``embree.intersect``, hits rebuilt."""
+        origins = np.empty((hi - lo, 3))
+        directions = np.empty((hi - lo, 3))
         if positions is None:
             _kernels.generate_pattern_rays(lo, camera.width, camera.height, *pattern_arguments, world_from_screen,
                                            AIM_DEPTH, embree.origin, origins, directions)
         else:
             _kernels.generate_rays(positions[lo:hi], world_from_screen, AIM_DEPTH, embree.origin, origins,
                                    directions)
-        geom, prim, u, v = embree.intersect(origins, directions)
-        _kernels.rebuild_hits(geom, prim, u, v, world.face_offset, world.faces, world.positions,
-                              screen_from_world, MAXINT, int_depth, object_id[lo:hi], prim_id[lo:hi],
-                              bary[lo:hi], world_position[lo:hi],
+        geom, prim, u, v = embree.intersect(origins.astype(np.float32), directions.astype(np.float32))
+        _kernels.rebuild_hits(geom, prim, u, v, origins, directions, embree.origin, world.face_offset, world.faces,
+                              world.positions, screen_from_world, MAXINT, int_depth, object_id[lo:hi],
+                              prim_id[lo:hi], bary[lo:hi], world_position[lo:hi],
                               z_float[lo:hi] if not int_depth else z_float,
                               z_int[lo:hi] if int_depth else z_int)
 
