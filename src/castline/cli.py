@@ -57,7 +57,39 @@ def _parser():
     v.add_argument("-o", "--output", metavar="DIR", help="folder for the difference heatmap (default out/)")
     v.add_argument("--pipeline", choices=("scanline", "raycast"), default="scanline",
                    help="castline's render to compare with (default: the rasterizer)")
+    t = sub.add_parser("stress", help="stiff and extreme cases, each against float64 and the other pipeline")
+    t.add_argument("--case", action="append", metavar="NAME", help="run only this case (repeatable)")
+    t.add_argument("-o", "--output", metavar="DIR", help="folder for stress.md and stress.json (default out/stress)")
+    t.add_argument("--list", action="store_true", help="list the cases and their bounds, run nothing")
+    t.add_argument("--no-progress", action="store_true", help="hide the progress bar")
     return parser
+
+
+def _stress(args):
+    from castline.stress import run_cases, select
+
+    cases = select(args.case)
+    if args.list:
+        for case in cases:
+            print(f"{case.name:24s} {case.group:9s} {case.bound}")
+        return 0
+    from tqdm import tqdm
+
+    bar = tqdm(total=len(cases), unit="case", leave=False, disable=args.no_progress or None)
+
+    def progress(case):
+        bar.set_postfix_str(case.name)
+        bar.update(1)
+    results = run_cases(cases, progress=progress)
+    bar.close()
+    from castline.stress.report import write_report
+
+    md_path, json_path = write_report(results, args.output or "out/stress")
+    failed = [(c, o) for c, o in results if not o.passed]
+    for case, outcome in failed:
+        print(f"FAIL {case.name}: {'; '.join(outcome.failed)}")
+    print(f"{len(results) - len(failed)} of {len(results)} cases within their bounds; report: {md_path}, {json_path}")
+    return 1 if failed else 0
 
 
 def _load(args):
@@ -274,8 +306,8 @@ def main(argv=None):
     argv = sys.argv[1:] if argv is None else list(argv)
     args = _parser().parse_args(argv or ["render"])  # bare `castline` renders the default comparison
     try:
-        {"render": _render, "plan": _plan, "compare": _compare, "sweep": _sweep,
-         "validate": _validate}[args.command](args)
+        status = {"render": _render, "plan": _plan, "compare": _compare, "sweep": _sweep,
+                  "validate": _validate, "stress": _stress}[args.command](args)
     except CastlineError as error:
         print(f"castline: error: {_one_line(error)}", file=sys.stderr)
         return 2
@@ -292,7 +324,7 @@ def main(argv=None):
     except KeyboardInterrupt:
         print("castline: interrupted", file=sys.stderr)
         return 130
-    return 0
+    return status or 0
 
 
 if __name__ == "__main__":

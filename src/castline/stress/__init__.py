@@ -1,0 +1,47 @@
+"""``castline stress``: stiff and extreme cases for every stage, each against a float64 path and the other pipeline.
+
+The catalogue (:data:`CATALOGUE`) is grouped by stage; each :class:`~castline.stress.case.Case` states
+its bound in one line, and :func:`run_cases` returns what each measured.  The float64 path is
+:mod:`castline.raycast.exact`; the numbers a scene case measures are those of
+:mod:`castline.stress.measure`.
+"""
+
+import tempfile
+from pathlib import Path
+
+from castline.errors import CastlineError
+
+GROUPS = ("geometry", "depth", "shading", "brdf", "texture", "raycast")
+
+
+def catalogue():
+    """Every case, in group order."""
+    from castline.stress import brdf, geometry, raycast, shading, texture
+
+    return geometry.CASES + shading.CASES + brdf.CASES + texture.CASES + raycast.CASES
+
+
+def select(names=None):
+    """The cases named (all when None); an unknown name is a :class:`CastlineError` listing the known ones."""
+    cases = catalogue()
+    if not names:
+        return cases
+    known = {c.name: c for c in cases}
+    unknown = [n for n in names if n not in known]
+    if unknown:
+        raise CastlineError(f"--case {unknown[0]!r} is not in the catalogue; known cases: {', '.join(known)}")
+    return [known[n] for n in names]
+
+
+def run_cases(cases, *, progress=None):
+    """Run ``cases`` each in its own temporary folder: a list of (case, Outcome).
+
+    ``progress(case)`` is called after each.
+    """
+    results = []
+    for case in cases:
+        with tempfile.TemporaryDirectory(prefix=f"castline-stress-{case.name}-") as folder:
+            results.append((case, case.run(Path(folder))))
+        if progress is not None:
+            progress(case)
+    return results

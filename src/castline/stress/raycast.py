@@ -1,0 +1,89 @@
+"""Ray-casting cases: no holes in closed meshes at edges and vertices, no self-hits of secondary rays."""
+
+import numpy as np
+
+from castline import load_scene
+from castline.raycast.embree import EmbreeWorld
+from castline.raycast.secondary import OFFSET
+from castline.render import Prepared, render
+from castline.stress.case import Case, Outcome
+from castline.stress.scenes import OBLIQUE, Camera, primitive_object, scene_text
+
+SCALES = (1e-3, 1.0, 1e5)
+RAYS = 20000
+
+
+def _sphere_scene(folder, scale):
+    cam = Camera(**OBLIQUE, scale=scale)
+    path = folder / f"sphere-{scale:g}.toml"
+    path.write_text(scene_text(cam, primitive_object("sphere", radius=2.0, subdivisions=4,
+                                                     transform=[("scale", scale)])))
+    return load_scene(path)
+
+
+def _holes(folder):
+    """Rays from the eye aimed exactly at vertices and edge points of faces turned to the eye: all must hit."""
+    rng = np.random.default_rng(6)
+    metrics, failed = {}, []
+    for scale in SCALES:
+        scene = _sphere_scene(folder, scale)
+        prepared = Prepared(scene)
+        world, eye = prepared.world, scene.camera.eye_world
+        centres = world.positions[world.faces].mean(axis=1)
+        towards = -np.einsum("ij,ij->i", world.face_normals, centres - eye) / np.linalg.norm(centres - eye, axis=1)
+        front = np.flatnonzero(towards > 0.3)                   # well inside the silhouette: every ray must hit
+        faces = world.faces[front[rng.integers(0, len(front), RAYS)]]
+        corner = rng.integers(0, 3, RAYS)
+        a = world.positions[faces[np.arange(RAYS), corner]]
+        b = world.positions[faces[np.arange(RAYS), (corner + 1) % 3]]
+        t = rng.random(RAYS)[:, None]
+        t[: RAYS // 10] = 0.0                                     # a tenth exactly at vertices
+        targets = a + t * (b - a)
+        embree = prepared.embree
+        d = targets - eye
+        d /= np.linalg.norm(d, axis=1, keepdims=True)
+        origins = np.broadcast_to(eye - embree.origin, d.shape).astype(np.float32)
+        geom, _, _, _ = embree.intersect(origins, d.astype(np.float32))
+        metrics[f"holes_{scale:g}"] = int((geom < 0).sum())
+        if metrics[f"holes_{scale:g}"]:
+            failed.append(f"{metrics[f'holes_{scale:g}']} of {RAYS} rays slipped through at scale {scale:g}")
+    return Outcome(metrics, failed)
+
+
+def _self_hits(folder):
+    """Mirror rays leaving a convex sphere from its visible hits, offset as traced rays are: none may hit it."""
+    metrics, failed = {}, []
+    for scale in SCALES:
+        scene = _sphere_scene(folder, scale)
+        prepared = Prepared(scene)
+        samples = render(scene, pipeline="raycast", prepared=prepared).samples
+        world = prepared.world
+        hit = np.flatnonzero(samples.hit)
+        face = world.global_face(samples.object_id[hit], samples.prim_id[hit])
+        points = samples.world_position[hit]
+        normal = world.face_normals[face]
+        eye = scene.camera.eye_world
+        incoming = points - eye
+        distance = np.linalg.norm(incoming, axis=1, keepdims=True)
+        incoming /= distance
+        reflected = incoming - 2 * np.einsum("ij,ij->i", incoming, normal)[:, None] * normal
+        # the offset rule of castline.raycast.secondary: OFFSET x the distance from the camera, on the side left
+        side = np.sign(np.einsum("ij,ij->i", reflected, normal))[:, None]
+        origins = points + side * normal * OFFSET * distance
+        embree = EmbreeWorld(world, scene.camera, np.zeros(len(scene.objects), bool))
+        geom, _, _, _ = embree.intersect((origins - embree.origin).astype(np.float32), reflected.astype(np.float32))
+        metrics[f"self_hits_{scale:g}"] = int((geom >= 0).sum())
+        metrics[f"rays_{scale:g}"] = len(hit)
+        if metrics[f"self_hits_{scale:g}"]:
+            failed.append(f"{metrics[f'self_hits_{scale:g}']} of {len(hit)} mirror rays re-hit the sphere at "
+                          f"scale {scale:g}")
+    return Outcome(metrics, failed)
+
+
+CASES = [
+    Case("closed-mesh-holes", "raycast",
+         "rays through edges and vertices of a closed sphere, scales 1e-3 to 1e5: 0 misses (Embree's robust mode)",
+         _holes),
+    Case("secondary-self-hits", "raycast",
+         "mirror rays off a convex sphere, offset by the traced-ray rule, scales 1e-3 to 1e5: 0 hits", _self_hits),
+]
