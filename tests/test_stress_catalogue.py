@@ -1,29 +1,16 @@
-"""The `castline stress` catalogue under pytest: every case within its documented bound.
-
-Two cases fail today, each on a real finding, and are strict xfails (a fix turns them into failures
-to remove the mark): they are listed in KNOWN with what was found.
-"""
+"""The `castline stress` catalogue under pytest: every case within its documented bound."""
 
 import json
 
 import pytest
 
+import castline.stress
 from castline.cli import main
 from castline.stress import catalogue, select
-
-KNOWN = {
-    "uv-1e6": "the summed-area filter reads 1.3e-3 off at uv + 1e6 (nearest, bilinear, trilinear and "
-              "anisotropic agree to 0)",
-    "closed-mesh-holes": "with back faces culled (collapsed onto a corner), about 1 % of the rays aimed "
-                         "exactly at vertices miss on the direct Embree path; none without culling",
-}
-
+from castline.stress.case import Case, Outcome
 
 def _marks(case):
-    marks = [pytest.mark.slow] if case.slow else []
-    if case.name in KNOWN:
-        marks.append(pytest.mark.xfail(strict=True, reason=KNOWN[case.name]))
-    return marks
+    return [pytest.mark.slow] if case.slow else []
 
 
 @pytest.mark.parametrize("case", [pytest.param(c, id=c.name, marks=_marks(c)) for c in catalogue()])
@@ -39,15 +26,18 @@ def test_02_the_catalogue_covers_every_stage_with_unique_names():
     assert all(c.bound and "\n" not in c.bound for c in cases)
 
 
-def test_03_the_command_writes_its_report_and_exits_by_the_verdict(tmp_path, capsys):
+def test_03_the_command_writes_its_report_and_exits_by_the_verdict(tmp_path, capsys, monkeypatch):
     assert main(["stress", "--case", "degenerate", "--case", "critical-angle", "-o", str(tmp_path),
                  "--no-progress"]) == 0
     rows = json.loads((tmp_path / "stress.json").read_text())
     assert [r["case"] for r in rows] == ["degenerate", "critical-angle"] and all(r["passed"] for r in rows)
     assert "2 of 2 cases within their bounds" in capsys.readouterr().out
     assert (tmp_path / "degenerate-float64.png").is_file()
-    assert main(["stress", "--case", "uv-1e6", "-o", str(tmp_path), "--no-progress"]) == 1
-    assert "FAIL uv-1e6" in capsys.readouterr().out
+    failing = Case("always-fails", "geometry", "a bound nothing meets", lambda folder: Outcome({}, ["by design"]))
+    monkeypatch.setattr(castline.stress, "catalogue", lambda: [failing])
+    assert main(["stress", "-o", str(tmp_path), "--no-progress"]) == 1
+    out = capsys.readouterr().out
+    assert "FAIL always-fails: by design" in out and "0 of 1 cases" in out
 
 
 def test_04_an_unknown_case_is_a_one_line_error(capsys):

@@ -166,6 +166,27 @@ def anisotropic(texels, levels, first, count, u, v, dudx, dvdx, dudy, dvdy, wrap
 
 
 @inline_kernel
+def box_near_texture(lo, hi, n, wrap):
+    """The box [lo, hi] (edge coordinates of one axis) moved to where its integral is the same and small.
+
+    The four-corner sum of :func:`box_filter` subtracts integrals from 0 that grow with the product of
+    the two coordinates: at uv = 1e6 they reach 1e12 and cancel to 1e-3 (``castline stress`` case
+    uv-1e6).  Repeat and mirror are periodic (n and 2n), so the box moves by whole periods to start in
+    the first one; under clamp a box wholly beyond an edge sees only the edge texel, so it moves to
+    touch that edge.  Shifts by whole periods are exact in float64 (integers below 2^53).
+    """
+    if wrap == CLAMP:
+        if lo > n:
+            return float(n), float(n) + (hi - lo)
+        if hi < 0.0:
+            return lo - hi, 0.0
+        return lo, hi
+    period = 2.0 * n if wrap == MIRROR else float(n)
+    shift = period * np.floor(lo / period)
+    return lo - shift, hi - shift
+
+
+@inline_kernel
 def _axis_terms(x, n, wrap):
     """The integral of one wrapped axis from 0 to edge coordinate x as c1 S(a1) + c2 S(a2).
 
@@ -234,7 +255,8 @@ def box_filter(texels, base, table, u, v, dudx, dvdx, dudy, dvdy, wrap, gl):
     hv = 0.5 * max(abs(dvdx * ht) + abs(dvdy * ht), 1.0)
     if not (hs < np.inf and hv < np.inf):
         return bilinear(texels, base, u, v, wrap, gl)
-    x0, x1, y0, y1 = s - hs + 0.5, s + hs + 0.5, t - hv + 0.5, t + hv + 0.5
+    x0, x1 = box_near_texture(s - hs + 0.5, s + hs + 0.5, width, wrap)
+    y0, y1 = box_near_texture(t - hv + 0.5, t + hv + 0.5, height, wrap)
     area = (x1 - x0) * (y1 - y0)
     r = (_area_integral(texels, table, x1, y1, wrap, 0) - _area_integral(texels, table, x0, y1, wrap, 0)
          - _area_integral(texels, table, x1, y0, wrap, 0) + _area_integral(texels, table, x0, y0, wrap, 0))

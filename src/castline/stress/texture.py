@@ -38,19 +38,26 @@ def _one_texel(folder):
 
 
 def _far_uv(folder):
-    """uv at 1e6: a repeat-wrapped 4 x 4 texture reads the texel that uv mod 1 reads, under each filter."""
+    """uv at 1e6: a 4 x 4 texture reads there what it reads at uv, under each filter and wrap.
+
+    1e6 shifts the texel coordinates by 3e6 (gz addressing, s = u (w - 1)), whole periods of the repeat
+    (4) and the mirror (8) wraps; under clamp both read the edge texels, uv and uv - 1e6 alike.
+    """
     rng = np.random.default_rng(2)
     texels = rng.uniform(0, 1, (4, 4, 3))
     base = rng.uniform(0.05, 0.95, (64, 2))
     far = base + 1e6  # exactly representable shift: uv mod 1 is base up to 2^-33
     metrics, failed = {}, []
+    # near 1e6 uv has a spacing of 2^-33, so texel coordinates move by at most 4 x 2^-33 texels
+    bound = 1e-8
     for name in FILTERS:
-        a, b = lookup(texels, base, filter=name), lookup(texels, far, filter=name)
-        # near 1e6 uv has a spacing of 2^-33, so texel coordinates move by at most 4 x 2^-33 texels
-        bound = 1e-8
-        metrics[f"{name}_error"] = float(np.abs(a - b).max())
-        if metrics[f"{name}_error"] > bound:
-            failed.append(f"{name}: uv + 1e6 reads {metrics[f'{name}_error']:.3g} off uv (bound {bound:g})")
+        for wrap in ("repeat", "mirror", "clamp"):
+            a = lookup(texels, base + (1.0 if wrap == "clamp" else 0.0), filter=name, wrap=wrap)
+            b = lookup(texels, far if wrap != "clamp" else base + 1e6, filter=name, wrap=wrap)
+            key = f"{name}_{wrap}_error"
+            metrics[key] = float(np.abs(a - b).max())
+            if metrics[key] > bound:
+                failed.append(f"{name}/{wrap}: uv + 1e6 reads {metrics[key]:.3g} off uv (bound {bound:g})")
     return Outcome(metrics, failed)
 
 
