@@ -4,9 +4,11 @@
 
 Rays from the camera aimed at points exactly on the edges and at the
 vertices of a closed mesh (an icosphere of 82k triangles; edges of faces
-well turned towards the camera, so none is a silhouette) must all hit: each miss is a hole, a ray slipping between two
-triangles that share the edge.  Counted for the direct Embree path with and
-without ``RTC_SCENE_FLAG_ROBUST``; timed on the primary rays of a 1024^2 frame.
+well turned towards the camera, so none is a silhouette) must all hit a face
+turned to the camera: each miss, and each hit on the far side (a back face,
+seen only because the ray slipped through the front), is a hole.  Counted for
+the direct Embree path with and without ``RTC_SCENE_FLAG_ROBUST``, edge
+points and vertices apart; timed on the primary rays of a 1024^2 frame.
 """
 
 import argparse
@@ -43,11 +45,11 @@ def edge_targets(world, eye, count, rng):
     b = world.positions[faces[np.arange(count), (corner + 1) % 3]]
     t = rng.random(count)[:, None]
     t[: count // 10] = 0.0  # a tenth exactly at vertices
-    return a + t * (b - a)
+    return a + t * (b - a), np.arange(count) < count // 10
 
 
 def holes(scene, world, targets, robust):
-    """Misses of camera rays aimed at ``targets`` (points on the surface the camera sees or not)."""
+    """Per target, whether its camera ray misses or lands on a back face (it slipped through the front)."""
     origin = scene.camera.eye_world
     meshes = [(np.ascontiguousarray(world.object_positions(k) - origin, np.float32),
                np.asarray(world.object_faces(k), np.int32)) for k in range(len(world.face_offset) - 1)]
@@ -57,7 +59,9 @@ def holes(scene, world, targets, robust):
     n = len(d)
     out = np.empty(n, np.int32), np.empty(n, np.int32), np.empty(n, np.float32), np.empty(n, np.float32)
     intersect_rows(direct.handle, np.zeros((n, 3), np.float32), d.astype(np.float32), *out)
-    return int((out[0] < 0).sum()), direct
+    face = world.face_offset[np.maximum(out[0], 0)] + out[1]
+    back = np.einsum("ij,ij->i", world.face_normals[face], d) > 0
+    return (out[0] < 0) | back, direct
 
 
 def main():
@@ -76,12 +80,13 @@ def main():
     cases = [("icosphere(6)", sphere)]
     for label, scene in cases:
         world = build_world(scene)
-        targets = edge_targets(world, scene.camera.eye_world, args.rays, rng)
+        targets, at_vertex = edge_targets(world, scene.camera.eye_world, args.rays, rng)
         counts, scenes = {}, {}
         for robust in (True, False):
-            counts[robust], scenes[robust] = holes(scene, world, targets, robust)
-        print(f"{label}: {len(world.faces):,} triangles, {args.rays:,} rays at edges and vertices: "
-              f"holes robust {counts[True]}, not robust {counts[False]}")
+            leaked, scenes[robust] = holes(scene, world, targets, robust)
+            counts[robust] = f"{int(leaked[~at_vertex].sum())} at edges, {int(leaked[at_vertex].sum())} at vertices"
+        print(f"{label}: {len(world.faces):,} triangles, {int((~at_vertex).sum()):,} rays at edge points and "
+              f"{int(at_vertex.sum()):,} at vertices: holes robust {counts[True]}; not robust {counts[False]}")
         prepared = Prepared(scene)
         from castline.raycast.trace import camera_rays
         from castline.sampling import sample_positions

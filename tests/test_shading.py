@@ -185,7 +185,7 @@ def test_09_huge_exponent_and_zero_exponent_stay_finite(scene_from):
 
 
 def test_10_power_by_squaring_matches_pow():
-    from castline.shading.classic import power
+    from castline.numerics import guarded_pow as power
 
     x = np.linspace(1e-3, 1.0, 257)
     for n in (0.0, 1.0, 2.0, 7.0, 32.0, 48.0, 1000.0, 1e6, 2.5, 31.7):

@@ -12,6 +12,7 @@ from numba import types
 from numba.extending import overload
 
 from castline._numba import inline_kernel, kernel, loop_kernel
+from castline.numerics import safe_normalize
 from castline.shading import classic, models
 from castline.shading.context import (EYE_POINT, IN_WORLD, MATERIAL, affine, surface_in_lighting_space,
                                       tangent_in_lighting_space)
@@ -44,9 +45,9 @@ def shading_normal(f, w0, w1, w2, faces, normals, face_normals):
     nx = w0 * normals[v0, 0] + w1 * normals[v1, 0] + w2 * normals[v2, 0]
     ny = w0 * normals[v0, 1] + w1 * normals[v1, 1] + w2 * normals[v2, 1]
     nz = w0 * normals[v0, 2] + w1 * normals[v1, 2] + w2 * normals[v2, 2]
-    length = np.sqrt(nx * nx + ny * ny + nz * nz)
-    if length > NORMAL_FALLBACK:
-        return nx / length, ny / length, nz / length
+    ux, uy, uz, ok = safe_normalize(nx, ny, nz, NORMAL_FALLBACK)
+    if ok:
+        return ux, uy, uz
     return face_normals[f, 0], face_normals[f, 1], face_normals[f, 2]
 
 

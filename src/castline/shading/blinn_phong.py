@@ -11,7 +11,7 @@ import numpy as np
 from castline._numba import inline_kernel, kernel
 from castline.shading.microfacet import INV_PI, half_vector
 from castline.shading.parameters import Parameter, columns
-from castline.shading.phong import power
+from castline.numerics import guarded_pow
 
 NAME = "blinn_phong"
 NORMALIZATIONS = ("exact", "approx")
@@ -46,6 +46,6 @@ def evaluate(p, lx, ly, lz, vx, vy, vz):
     hx, hy, hz, exists = half_vector(lx, ly, lz, vx, vy, vz)
     lobe = 0.0
     if exists:
-        lobe = normalization(p[EXPONENT], p[NORMALIZATION] != 0.0) * power(max(hz, 0.0), p[EXPONENT])
+        lobe = normalization(p[EXPONENT], p[NORMALIZATION] != 0.0) * guarded_pow(hz, p[EXPONENT])
     return (p[KD] * INV_PI + p[KS] * lobe, p[KD + 1] * INV_PI + p[KS + 1] * lobe,
             p[KD + 2] * INV_PI + p[KS + 2] * lobe)

@@ -7,6 +7,7 @@ Not a BRDF: no 1/pi, no cosine on the specular term, colours clamped to
 import numpy as np
 
 from castline._numba import inline_kernel
+from castline.numerics import guarded_pow
 from castline.shading.context import surface_in_lighting_space
 from castline.shading.parameters import ROW_WIDTH
 
@@ -27,26 +28,6 @@ def lobes(material, has_ambient):
              ("no ambient light" if not has_ambient else "ka = 0")),
             ("diffuse", None if (material.kd > 0).any() else "kd = 0"),
             ("specular", None if (material.ks > 0).any() else "ks = 0"))
-
-
-# Integer exponents up to this are raised by repeated squaring; each squaring doubles the relative
-# rounding error, so the result is within about n eps (<= 1.5e-11 here) of pow's.
-MAX_SQUARING_EXPONENT = 2.0**16
-
-
-@inline_kernel
-def power(x, n):
-    """x ** n for 0 < x <= 1: repeated squaring for integer n (a few multiplies), else pow."""
-    if n != np.floor(n) or n > MAX_SQUARING_EXPONENT:
-        return x ** n
-    k = int(n)
-    result = 1.0
-    while k > 0:
-        if k & 1:
-            result *= x
-        x *= x
-        k >>= 1
-    return result
 
 
 @inline_kernel
@@ -76,7 +57,7 @@ def shade(px, py, pz, nx, ny, nz, obj, mat, constant_eye, objects, space_from_wo
             continue
         # R = 2 (N.L) N - L with the (possibly flipped) N, so R.E = 2 (N.L)(N.E) - L.E
         re = min(2.0 * nl * (sign * ne) - (lx * ex + ly * ey + lz * ez), 1.0)
-        p = power(re, mat[SPEC]) if re > 0.0 else 0.0
+        p = guarded_pow(re, mat[SPEC]) if re > 0.0 else 0.0
         s_r += light_colors[k, 0] * p
         s_g += light_colors[k, 1] * p
         s_b += light_colors[k, 2] * p

@@ -5,9 +5,8 @@ point, interpolated or geometric normal, face tangent), so a difference in
 shading between them is a difference in those fields.
 """
 
-import numpy as np
-
 from castline._numba import inline_kernel
+from castline.numerics import safe_normalize
 
 # Columns of the per-object table: material index, eye point (3), constant eye vector (3),
 # 1 when the lighting space is the world itself (no transform needed).
@@ -43,19 +42,14 @@ def surface_in_lighting_space(px, py, pz, nx, ny, nz, obj, constant_eye, objects
     else:
         x, y, z = affine(space_from_world, obj, px, py, pz, 1.0)
         ax, ay, az = affine(normal_matrix, obj, nx, ny, nz, 0.0)
-    length = np.sqrt(ax * ax + ay * ay + az * az)
-    if length > 0.0:  # a degenerate face has no normal: it gets the ambient term only
-        length = 1.0 / length
-    nx, ny, nz = ax * length, ay * length, az * length
+    nx, ny, nz, _ = safe_normalize(ax, ay, az, 0.0)  # a degenerate face has none: the ambient term only
     if constant_eye[int(objects[obj, MATERIAL])] != 0.0:
         ex, ey, ez = objects[obj, EYE_DIRECTION], objects[obj, EYE_DIRECTION + 1], objects[obj, EYE_DIRECTION + 2]
     else:
         ex = objects[obj, EYE_POINT] - x
         ey = objects[obj, EYE_POINT + 1] - y
         ez = objects[obj, EYE_POINT + 2] - z
-        length = np.sqrt(ex * ex + ey * ey + ez * ez)
-        if length > 0.0:
-            ex, ey, ez = ex / length, ey / length, ez / length
+        ex, ey, ez, _ = safe_normalize(ex, ey, ez, 0.0)  # the eye on the surface sees no direction
     return nx, ny, nz, ex, ey, ez
 
 

@@ -25,6 +25,7 @@ subsurface ``1 / (N.L + N.V)`` is only formed with both positive.
 import numpy as np
 
 from castline._numba import inline_kernel, kernel
+from castline.numerics import safe_sqrt
 from castline.shading.microfacet import (INV_PI, fresnel_dielectric, ggx_d, gtr1, half_vector, schlick_weight,
                                          smith_g1)
 from castline.shading.parameters import Parameter, columns
@@ -180,7 +181,7 @@ def _schlick_mitsuba(r0, cos_i, eta):
     """Mitsuba's calc_schlick (outside): R0 + (1 - R0) weight, the weight taken on the transmitted side when eta < 1."""
     if eta > 1.0:
         return mix(schlick_weight(abs(cos_i)), 1.0, r0)
-    cos_t = np.sqrt(max(1.0 - (1.0 - cos_i * cos_i) / (eta * eta), 0.0))
+    cos_t = safe_sqrt(1.0 - (1.0 - cos_i * cos_i) / (eta * eta))
     return mix(schlick_weight(cos_t), 1.0, r0)
 
 

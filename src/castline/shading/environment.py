@@ -32,6 +32,7 @@ Directions are world-space and need not be unit length unless stated.
 import numpy as np
 
 from castline._numba import inline_kernel, kernel
+from castline.numerics import safe_acos
 
 FACES = ("px", "nx", "py", "ny", "pz", "nz")
 
@@ -45,7 +46,7 @@ def latlong_uv(dx, dy, dz):
         u += 1.0
     if u >= 1.0:  # a tiny negative u + 1 rounds to 1
         u = 0.0
-    v = np.arccos(min(max(dy / length, -1.0), 1.0)) / np.pi if length > 0.0 else 0.0
+    v = safe_acos(dy / length) / np.pi if length > 0.0 else 0.0
     return u, v
 
 

@@ -6,6 +6,7 @@ Directions are in the local shading frame (N = +z, X = +x, Y = +y), unit length.
 import numpy as np
 
 from castline._numba import inline_kernel
+from castline.numerics import safe_sqrt
 
 INV_PI = 1.0 / np.pi
 ALPHA_MIN = 1e-4  # smallest GGX alpha (Mitsuba's clamp); the Disney mapping clamps at 0.001 first
@@ -91,8 +92,8 @@ def fresnel_conductor(cos_i, eta, k):
     c2 = cos_i * cos_i
     s2 = 1.0 - c2
     t = eta * eta - k * k - s2
-    ab = np.sqrt(max(t * t + 4.0 * eta * eta * k * k, 0.0))   # a^2 + b^2
-    a = np.sqrt(max(0.5 * (ab + t), 0.0))
+    ab = safe_sqrt(t * t + 4.0 * eta * eta * k * k)   # a^2 + b^2
+    a = safe_sqrt(0.5 * (ab + t))
     num_s, cross_s = ab + c2, 2.0 * cos_i * a
     r_s = (num_s - cross_s) / (num_s + cross_s) if num_s + cross_s > 0.0 else 1.0
     num_p, cross_p = ab * c2 + s2 * s2, cross_s * s2

@@ -7,7 +7,8 @@ power of a base in [0, 1] underflows to 0, never to NaN, and 0^0 is 1.
 
 import numpy as np
 
-from castline._numba import inline_kernel, kernel
+from castline._numba import kernel
+from castline.numerics import guarded_pow
 from castline.shading.microfacet import INV_PI
 from castline.shading.parameters import Parameter, columns
 
@@ -23,16 +24,6 @@ def lobes(values):
             ("specular", None if np.any(values["ks"] > 0) else "ks = 0"))
 
 
-@inline_kernel
-def power(base, n):
-    """base^n for base in [0, 1]: 1 for n = 0 (also at base 0), else exp(n log base) (0 at base 0)."""
-    if n == 0.0:
-        return 1.0
-    if base <= 0.0:
-        return 0.0
-    return np.exp(n * np.log(min(base, 1.0)))
-
-
 @kernel
 def diffuse_albedo(p):
     return p[KD], p[KD + 1], p[KD + 2]
@@ -42,6 +33,6 @@ def diffuse_albedo(p):
 def evaluate(p, lx, ly, lz, vx, vy, vz):
     """f(L, V) in the local frame (both above the surface); cosine not included."""
     r_dot_v = 2.0 * lz * vz - (lx * vx + ly * vy + lz * vz)
-    lobe = (p[EXPONENT] + 2.0) * 0.5 * INV_PI * power(max(r_dot_v, 0.0), p[EXPONENT])
+    lobe = (p[EXPONENT] + 2.0) * 0.5 * INV_PI * guarded_pow(r_dot_v, p[EXPONENT])
     return (p[KD] * INV_PI + p[KS] * lobe, p[KD + 1] * INV_PI + p[KS + 1] * lobe,
             p[KD + 2] * INV_PI + p[KS + 2] * lobe)

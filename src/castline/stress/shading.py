@@ -3,7 +3,7 @@
 import numpy as np
 
 from castline.metrics import HALF_STEP
-from castline.shading.classic import MAX_SQUARING_EXPONENT, power
+from castline.numerics import MAX_SQUARING_EXPONENT, guarded_pow
 from castline.stress.case import Case, scene_outcome
 from castline.stress.geometry import SCENE_BOUND
 from castline.stress.scenes import OBLIQUE, Camera, asc_text, mesh_object, primitive_object, scene_text, toml_vector
@@ -80,11 +80,11 @@ def _exponent(spec):
         def pow_agrees(scene, metrics, results):
             # x^n on (0, 1]: relative rounding of about n eps (squaring) is the documented bound
             x = np.linspace(1.0 - 50.0 / spec, 1.0, 2001)
-            ours = np.array([power(v, float(spec)) for v in x])
+            ours = np.array([guarded_pow(v, float(spec)) for v in x])
             relative = np.abs(ours - x**float(spec)) / np.maximum(x**float(spec), 1e-300)
             metrics["power_relative_error"] = float(relative.max())
             bound = 4 * min(spec, MAX_SQUARING_EXPONENT) * np.finfo(float).eps
-            return [] if relative.max() <= bound else [f"power() off pow by {relative.max():.3g} (bound {bound:.3g})"]
+            return [] if relative.max() <= bound else [f"guarded_pow() off pow by {relative.max():.3g} (bound {bound:.3g})"]
         return scene_outcome(folder, scene_text(cam, sphere, materials=materials, lights=lights), extra=pow_agrees)
     return run
 
