@@ -21,7 +21,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _common import icosphere_scene, interleaved_medians, machine_line  # noqa: E402
 
 from castline.raycast import embree_direct  # noqa: E402
-from castline.raycast._direct_kernels import intersect_rows  # noqa: E402
+from castline.raycast._direct_kernels import intersect_rows, work_arrays  # noqa: E402
 from castline.render import Prepared  # noqa: E402
 from castline.world import build_world  # noqa: E402
 
@@ -57,7 +57,7 @@ def holes(scene, world, targets, robust):
     d = targets - origin
     d /= np.linalg.norm(d, axis=1, keepdims=True)
     n = len(d)
-    out = np.empty(n, np.int32), np.empty(n, np.int32), np.empty(n, np.float32), np.empty(n, np.float32)
+    out = work_arrays(n)
     intersect_rows(direct.handle, np.zeros((n, 3), np.float32), d.astype(np.float32), *out)
     face = world.face_offset[np.maximum(out[0], 0)] + out[1]
     back = np.einsum("ij,ij->i", world.face_normals[face], d) > 0
@@ -96,7 +96,7 @@ def main():
         origins, directions = camera_rays(camera, positions.reshape(-1, 2), frame=scenes[True].origin)
         origins, directions = origins.astype(np.float32), directions.astype(np.float32)
         n = len(origins)
-        out = np.empty(n, np.int32), np.empty(n, np.int32), np.empty(n, np.float32), np.empty(n, np.float32)
+        out = work_arrays(n)
         medians = interleaved_medians({f"robust {r}": (lambda r=r: intersect_rows(scenes[r].handle, origins,
                                                                                    directions, *out))
                                        for r in (True, False)}, args.repeats)

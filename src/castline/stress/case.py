@@ -36,7 +36,7 @@ class Case:
 class Outcome:
     """What a case measured: numbers, the failed conditions (empty: passed), images worth a look.
 
-    ``worst`` orders the report's thumbnails: the largest error against float64 (or a case's own measure).
+    ``worst`` orders the report's thumbnails: the RMS error against float64, relative above 1.
     """
 
     metrics: dict
@@ -74,5 +74,5 @@ def scene_outcome(folder, text, files=None, *, agreeing_bound=HALF_STEP, extra=N
     failed = scene_verdict(metrics, agreeing_bound)
     if extra is not None:
         failed += extra(scene, metrics, results)
-    worst = max(metrics["raycast_max_error"], metrics["scanline_max_error"])
+    worst = max(metrics["raycast_relative_rms_error"], metrics["scanline_relative_rms_error"])
     return Outcome(metrics, failed, images, worst)

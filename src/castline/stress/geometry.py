@@ -18,13 +18,15 @@ SCENE_BOUND = ("no NaN/Inf/negative; every sample whose surface differs between 
 def _scaled(scale=1.0, offset=(0.0, 0.0, 0.0), **camera):
     def run(folder):
         cam = Camera(**{**OBLIQUE, **camera}, scale=scale, offset=offset)
-        return scene_outcome(folder, scene_text(cam, torus_and_ball(scale, offset)), extra=_some_hits)
+        return scene_outcome(folder, scene_text(cam, torus_and_ball(scale, offset)), extra=_some_hits())
     return run
 
 
-def _some_hits(scene, metrics, results):
-    """A case that draws nothing proves nothing: at least a tenth of the samples must hit."""
-    return [] if metrics["hit_share"] > 0.1 else [f"only {metrics['hit_share']:.1%} of the samples hit"]
+def _some_hits(share=0.1):
+    """A case that draws nothing proves nothing: more than ``share`` of the samples must hit."""
+    def check(scene, metrics, results):
+        return [] if metrics["hit_share"] > share else [f"only {metrics['hit_share']:.2%} of the samples hit"]
+    return check
 
 
 def _fov(fov):
@@ -35,7 +37,7 @@ def _fov(fov):
         near = min(0.5, 0.05 * distance)
         cam = Camera(position=direction * distance, look_at=(0, 0, 0), up=(0.1, 1, 0), fov=fov, near=near,
                      far=min(near * 1e6, 10 * distance + 20))
-        return scene_outcome(folder, scene_text(cam, torus_and_ball()), extra=_some_hits)
+        return scene_outcome(folder, scene_text(cam, torus_and_ball()), extra=_some_hits())
     return run
 
 
@@ -45,7 +47,7 @@ def _behind_eye(projection):
                      projection=projection, near=0.1, far=500.0)
         floor = primitive_object("plane", "n", closed=False, size=[200.0, 200.0], segments=4,
                                  transform=[("rotate_y", 20.0), ("translate", [0.0, 0.0, -30.0])])
-        return scene_outcome(folder, scene_text(cam, floor + torus_and_ball(0.5)), extra=_some_hits)
+        return scene_outcome(folder, scene_text(cam, floor + torus_and_ball(0.5)), extra=_some_hits())
     return run
 
 
@@ -63,13 +65,7 @@ def _on_near_plane(folder):
         np.vstack([d([[5, 5]], 0.0), d([[40, 8]], 0.7), d([[20, 30]], 0.3)]),
     ])
     return scene_outcome(folder, scene_text(cam, mesh_object("near.asc", "m")), {"near.asc": asc_text(tris)},
-                         extra=_some_hits_share(0.02))
-
-
-def _some_hits_share(share):
-    def check(scene, metrics, results):
-        return [] if metrics["hit_share"] > share else [f"only {metrics['hit_share']:.2%} of the samples hit"]
-    return check
+                         extra=_some_hits(0.02))
 
 
 def _degenerate(folder):

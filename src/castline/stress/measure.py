@@ -72,6 +72,7 @@ def measure_scene(scene):
         metrics[f"{name}_max_error"] = float(error.max())
         metrics[f"{name}_rms_error"] = float(np.sqrt(np.mean(error**2)))
         metrics[f"{name}_agreeing_error"] = float(relative[agree].max()) if agree.any() else 0.0
+        metrics[f"{name}_relative_rms_error"] = float(np.sqrt(np.mean(relative**2)))
     return metrics, images, results
 
 

@@ -5,7 +5,8 @@ from pathlib import Path
 
 import numpy as np
 
-THUMBNAILS = 4  # cases shown with their images: the largest errors against float64
+ZOOM = 4  # thumbnails show each pixel as ZOOM x ZOOM
+THUMBNAILS = 4  # cases shown with their images: the largest RMS errors against float64
 
 
 def write_report(results, folder):
@@ -19,14 +20,23 @@ def write_report(results, folder):
     json_path = folder / "stress.json"
     json_path.write_text(json.dumps(rows, indent=1) + "\n")
     lines = ["# castline stress", "", f"{sum(o.passed for _, o in results)} of {len(results)} cases passed.", "",
-             "| case | group | verdict | max error raycast / scanline vs float64 | bound |",
-             "|---|---|---|---|---|"]
+             "Scene cases: NaN/Inf and negative values over the three images; max and RMS error of each "
+             "pipeline's image against the float64 path's; samples whose surface differs between the "
+             "pipelines (of them unexplained). Direct calls: their own measures are in stress.json.", "",
+             "| case | group | verdict | NaN/Inf, negative | raycast max / RMS | scanline max / RMS "
+             "| pipelines differ (unexplained) |",
+             "|---|---|---|---|---|---|---|"]
     for case, outcome in results:
         m = outcome.metrics
-        errors = (f"{m['raycast_max_error']:.3g} / {m['scanline_max_error']:.3g}" if "raycast_max_error" in m
-                  else "(direct call)")
         verdict = "pass" if outcome.passed else "**FAIL**: " + "; ".join(outcome.failed)
-        lines.append(f"| {case.name} | {case.group} | {verdict} | {errors} | {case.bound} |")
+        if "raycast_max_error" in m:
+            numbers = (f"{m['nonfinite']}, {m['negative']} | {m['raycast_max_error']:.3g} / {m['raycast_rms_error']:.2g} "
+                       f"| {m['scanline_max_error']:.3g} / {m['scanline_rms_error']:.2g} "
+                       f"| {m['pipelines_differing']} ({m['pipelines_unexplained']})")
+        else:
+            numbers = "direct call | | | "
+        lines.append(f"| {case.name} | {case.group} | {verdict} | {numbers} |")
+    lines += ["", "## Bounds", "", "| case | bound |", "|---|---|"] + [f"| {c.name} | {c.bound} |" for c, _ in results]
     shown = sorted((r for r in results if r[1].images), key=lambda r: -r[1].worst)[:THUMBNAILS]
     if shown:
         lines += ["", "## The worst cases", "", "raycast, scanline, float64 (left to right)", ""]
@@ -34,9 +44,10 @@ def write_report(results, folder):
         names = []
         for label, image in outcome.images.items():
             path = folder / f"{case.name}-{label}.png"
-            write_image(path, np.clip(image, 0.0, 1.0))
+            big = np.repeat(np.repeat(np.clip(image, 0.0, 1.0), ZOOM, axis=0), ZOOM, axis=1)  # pixels stay square
+            write_image(path, big)
             names.append(f"![{label}]({path.name})")
-        lines += [f"**{case.name}** (max error {outcome.worst:.3g})", "", " ".join(names), ""]
+        lines += [f"**{case.name}** (RMS error {outcome.worst:.3g})", "", " ".join(names), ""]
     md_path = folder / "stress.md"
     md_path.write_text("\n".join(lines) + "\n")
     return md_path, json_path
