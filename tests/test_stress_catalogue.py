@@ -40,10 +40,13 @@ def test_03_the_command_writes_its_report_and_exits_by_the_verdict(tmp_path, cap
     assert "FAIL always-fails: by design" in out and "0 of 1 cases" in out
 
 
-def test_04_an_unknown_case_is_a_one_line_error(capsys):
+def test_04_an_unknown_case_is_a_one_line_error_and_list_names_every_case(capsys):
     assert main(["stress", "--case", "no-such-case"]) == 2
     err = capsys.readouterr().err
     assert "no-such-case" in err and "degenerate" in err and "Traceback" not in err
+    assert main(["stress", "--list"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert [line.split()[0] for line in lines] == [c.name for c in catalogue()]
 
 
 def test_05_a_broken_guard_is_caught(monkeypatch, tmp_path):

@@ -16,9 +16,9 @@ GROUPS = ("geometry", "depth", "shading", "brdf", "texture", "raycast")
 
 def catalogue():
     """Every case, in group order."""
-    from castline.stress import brdf, geometry, raycast, shading, texture
+    from castline.stress import brdf, geometry, raycast, reference, shading, texture
 
-    return geometry.CASES + shading.CASES + brdf.CASES + texture.CASES + raycast.CASES
+    return geometry.CASES + reference.CASES + shading.CASES + brdf.CASES + texture.CASES + raycast.CASES
 
 
 def select(names=None):

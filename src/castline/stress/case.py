@@ -36,7 +36,8 @@ class Case:
 class Outcome:
     """What a case measured: numbers, the failed conditions (empty: passed), images worth a look.
 
-    ``worst`` orders the report's thumbnails: the RMS error against float64, relative above 1.
+    ``worst`` orders the report's thumbnails: for scene cases the RMS error against float64, relative
+    above 1; a case with its own images gives its own measure.
     """
 
     metrics: dict

@@ -6,7 +6,7 @@ from pathlib import Path
 import numpy as np
 
 ZOOM = 4  # thumbnails show each pixel as ZOOM x ZOOM
-THUMBNAILS = 4  # cases shown with their images: the largest RMS errors against float64
+THUMBNAILS = 4  # cases shown with their images: the largest errors against float64 (Outcome.worst)
 
 
 def write_report(results, folder):
@@ -39,7 +39,7 @@ def write_report(results, folder):
     lines += ["", "## Bounds", "", "| case | bound |", "|---|---|"] + [f"| {c.name} | {c.bound} |" for c, _ in results]
     shown = sorted((r for r in results if r[1].images), key=lambda r: -r[1].worst)[:THUMBNAILS]
     if shown:
-        lines += ["", "## The worst cases", "", "raycast, scanline, float64 (left to right)", ""]
+        lines += ["", "## The worst cases", ""]
     for case, outcome in shown:
         names = []
         for label, image in outcome.images.items():
@@ -47,7 +47,8 @@ def write_report(results, folder):
             big = np.repeat(np.repeat(np.clip(image, 0.0, 1.0), ZOOM, axis=0), ZOOM, axis=1)  # pixels stay square
             write_image(path, big)
             names.append(f"![{label}]({path.name})")
-        lines += [f"**{case.name}** (RMS error {outcome.worst:.3g})", "", " ".join(names), ""]
+        lines += [f"**{case.name}** ({', '.join(outcome.images)}, left to right; error {outcome.worst:.3g})", "",
+                  " ".join(names), ""]
     md_path = folder / "stress.md"
     md_path.write_text("\n".join(lines) + "\n")
     return md_path, json_path
