@@ -716,6 +716,10 @@ def _schlick_mitsuba""",
          old='    k = int(n)\n', new='    k = int(n) - 1\n',
          killer='tests/test_shading.py::test_10_power_by_squaring_matches_pow',
          why='x^n by repeated squaring must multiply in every bit of n'),
+    dict(name='secondary-rays-not-offset', file='raycast/secondary.py',
+         old='OFFSET = 1e-5\n', new='OFFSET = 0.0\n',
+         killer='tests/test_stress_catalogue.py::test_01_each_case_is_within_its_bound[secondary-self-hits]',
+         why='a traced ray starting on its own face re-hits it: it must start off the surface'),
 ]
 
 REPO = Path(__file__).resolve().parents[1]

@@ -150,7 +150,7 @@ class TracedEnvironment:
         positions = np.stack([col, row], axis=1) + offsets_at(scene.render.pattern, camera.pixel_center, sample, col,
                                                               row, camera.width)
         _, directions = camera_rays(camera, positions)
-        rays = self._spawn(samples.object_id[hits], samples.prim_id[hits], samples.bary[hits],
+        rays = self.spawn(samples.object_id[hits], samples.prim_id[hits], samples.bary[hits],
                            samples.world_position[hits], directions, np.ones((len(hits), 3)), hits)
         total = np.zeros((len(colors), 3))
         for _ in range(scene.render.trace_depth):
@@ -199,10 +199,10 @@ class TracedEnvironment:
                                local)
         seen[hit] = local
         going = self.responses[self.material[obj]][:, REFLECT:REFRACT + 3].any(axis=1)
-        return seen, self._spawn(obj[going], prim[going], bary[going], points[going], directions[hit][going],
+        return seen, self.spawn(obj[going], prim[going], bary[going], points[going], directions[hit][going],
                                  throughput[hit][going], owner[hit][going])
 
-    def _spawn(self, obj, prim, bary, points, directions, throughput, owner):
+    def spawn(self, obj, prim, bary, points, directions, throughput, owner):
         """The next rays of (m,) hits (objects, primitives, barycentrics, points, arriving directions)."""
         world, shader = self.world, self.shader
         m = len(points)

@@ -4,7 +4,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from castline import load_scene
-from castline.metrics import HALF_STEP
 from castline.stress.measure import measure_scene, scene_verdict
 
 
@@ -50,7 +49,7 @@ class Outcome:
         return not self.failed
 
 
-def scene_outcome(folder, text, files=None, *, agreeing_bound=HALF_STEP, extra=None):
+def scene_outcome(folder, text, files=None, *, extra=None):
     """Write a scene (and its mesh files), measure it, apply the scene bounds and ``extra``.
 
     Parameters
@@ -60,8 +59,6 @@ def scene_outcome(folder, text, files=None, *, agreeing_bound=HALF_STEP, extra=N
         The scene file.
     files : dict of str -> str, optional
         Mesh files beside it.
-    agreeing_bound : float
-        Largest error against float64 (relative above 1) where every sample sees float64's surface.
     extra : callable(scene, metrics, results) -> list of str, optional
         A case's own conditions; it may add metrics.
     """
@@ -72,7 +69,7 @@ def scene_outcome(folder, text, files=None, *, agreeing_bound=HALF_STEP, extra=N
     path.write_text(text)
     scene = load_scene(path)
     metrics, images, results = measure_scene(scene)
-    failed = scene_verdict(metrics, agreeing_bound)
+    failed = scene_verdict(metrics)
     if extra is not None:
         failed += extra(scene, metrics, results)
     worst = max(metrics["raycast_relative_rms_error"], metrics["scanline_relative_rms_error"])

@@ -112,11 +112,11 @@ def _huge(size):
         c, e = (a + b) / 2 + size * normal, (a + b) / 2 - size * normal
         tris = np.stack([cam.world_at([a, b, c], [0.3, 0.5, 0.4]), cam.world_at([b, a, e], [0.5, 0.3, 0.45])])
         return scene_outcome(folder, scene_text(cam, mesh_object("huge.asc")), {"huge.asc": asc_text(tris)},
-                             extra=_covered_once(everywhere=True))
+                             extra=_covered_once())
     return run
 
 
-def _covered_once(everywhere=False, region=None):
+def _covered_once(region=None):
     """The rasterizer covers each sample (of ``region``, or all) exactly once; no ray misses there."""
     def check(scene, metrics, results):
         prepared = Prepared(scene)

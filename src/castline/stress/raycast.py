@@ -3,13 +3,14 @@
 import numpy as np
 
 from castline import load_scene
-from castline.raycast.embree import EmbreeWorld
-from castline.raycast.secondary import OFFSET
+from castline.raycast.secondary import TracedEnvironment
 from castline.render import Prepared, render
+from castline.shading.shader import Shader
 from castline.stress.case import Case, Outcome
 from castline.stress.scenes import OBLIQUE, Camera, primitive_object, scene_text
 
 SCALES = (1e-3, 1.0, 1e5)
+MIRROR = '[materials.m]\nmodel = "classic"\nka = [0, 0, 0]\nkd = [0, 0, 0]\nks = [0, 0, 0]\nreflect = 1.0\n'
 RAYS = 20000
 
 
@@ -67,32 +68,36 @@ def _holes(folder):
 
 
 def _self_hits(folder):
-    """Mirror rays leaving a convex sphere from its visible hits, offset as traced rays are: none may hit it."""
+    """Mirror rays leaving a convex sphere from its visible hits, spawned by the traced-ray code: none may hit it.
+
+    The rays come from :meth:`TracedEnvironment.spawn` itself (its offset off the surface and its
+    side rule), and are intersected with the same Embree scene it traces them in.
+    """
     metrics, failed = {}, []
     for scale in SCALES:
-        scene = _sphere_scene(folder, scale)
+        cam = Camera(**OBLIQUE, scale=scale)
+        path = folder / f"mirror-{scale:g}.toml"
+        path.write_text(scene_text(cam, primitive_object("sphere", radius=2.0, subdivisions=4,
+                                                         transform=[("scale", scale)]),
+                                   materials=MIRROR, render='environment = "trace"\nlighting_space = "world"'))
+        scene = load_scene(path)
         prepared = Prepared(scene)
         samples = render(scene, pipeline="raycast", prepared=prepared).samples
-        world = prepared.world
+        shader = Shader(scene, prepared.world, prepared.textures(scene), prepared.environment(scene), traced=True)
+        tracer = TracedEnvironment(scene, prepared, shader)
         hit = np.flatnonzero(samples.hit)
-        face = world.global_face(samples.object_id[hit], samples.prim_id[hit])
         points = samples.world_position[hit]
-        normal = world.face_normals[face]
-        eye = scene.camera.eye_world
-        incoming = points - eye
-        distance = np.linalg.norm(incoming, axis=1, keepdims=True)
-        incoming /= distance
-        reflected = incoming - 2 * np.einsum("ij,ij->i", incoming, normal)[:, None] * normal
-        # the offset rule of castline.raycast.secondary: OFFSET x the distance from the camera, on the side left
-        side = np.sign(np.einsum("ij,ij->i", reflected, normal))[:, None]
-        origins = points + side * normal * OFFSET * distance
-        embree = EmbreeWorld(world, scene.camera, np.zeros(len(scene.objects), bool))
-        geom, _, _, _ = embree.intersect((origins - embree.origin).astype(np.float32), reflected.astype(np.float32))
-        metrics[f"self_hits_{scale:g}"] = int((geom >= 0).sum())
-        metrics[f"rays_{scale:g}"] = len(hit)
-        if metrics[f"self_hits_{scale:g}"]:
-            failed.append(f"{metrics[f'self_hits_{scale:g}']} of {len(hit)} mirror rays re-hit the sphere at "
-                          f"scale {scale:g}")
+        incoming = points - scene.camera.eye_world
+        incoming /= np.linalg.norm(incoming, axis=1, keepdims=True)
+        origins, directions, _, _, _ = tracer.spawn(samples.object_id[hit], samples.prim_id[hit], samples.bary[hit],
+                                                    points, incoming, np.ones((len(hit), 3)), hit.astype(np.int64))
+        geom, _, _, _ = tracer.embree.intersect((origins - tracer.embree.origin).astype(np.float32),
+                                                directions.astype(np.float32))
+        key = f"{scale:g}"
+        metrics[f"self_hits_{key}"], metrics[f"rays_{key}"] = int((geom >= 0).sum()), len(origins)
+        if metrics[f"self_hits_{key}"]:
+            failed.append(f"{metrics[f'self_hits_{key}']} of {len(origins)} mirror rays re-hit the sphere at "
+                          f"scale {key}")
     return Outcome(metrics, failed)
 
 
@@ -101,5 +106,5 @@ CASES = [
          "rays through edge points of a closed sphere, scales 1e-3 to 1e5: 0 misses; vertex rays: misses counted, "
          "each a hit 1e-4 of a face off the vertex (Embree's robust test is not exact at vertices)", _holes),
     Case("secondary-self-hits", "raycast",
-         "mirror rays off a convex sphere, offset by the traced-ray rule, scales 1e-3 to 1e5: 0 hits", _self_hits),
+         "mirror rays off a convex sphere, spawned by the traced-ray code, scales 1e-3 to 1e5: 0 hits", _self_hits),
 ]
