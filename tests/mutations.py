@@ -134,8 +134,8 @@ MUTATIONS = [
          killer="tests/test_camera.py::test_10_normal_matrix_keeps_normals_perpendicular_under_nonuniform_scale",
          why="normals use the inverse transpose Q = (M^-1)^T"),
     dict(name="embree-u-v-swapped", file="raycast/_kernels.py",
-         old="        return r1 / total, r2 / total\n    return r1, r2",
-         new="        return r2 / total, r1 / total\n    return r2, r1",
+         old="        return r1, r2\n    if total <= 1e300:\n        return r1 / total, r2 / total\n",
+         new="        return r2, r1\n    if total <= 1e300:\n        return r2 / total, r1 / total\n",
          killer="tests/test_camera.py::test_13_project_then_cast_hits_the_point_again",
          why="the ray caster's barycentrics: p = (1 - b1 - b2) v0 + b1 v1 + b2 v2"),
     # --- mistakes only the repaired tests catch --------------------------------------------------

@@ -9,47 +9,36 @@ both paths give the same ids.
 import numpy as np
 
 from castline._numba import loop_kernel
-from castline.raycast._kernels import rebuild_hits
+from castline.raycast._kernels import rebuild_hit
 from castline.raycast.embree_direct import SCRATCH_WORDS, intersect_one
 from castline.rays import screen_ray
 from castline.sampling import sample_position
 
 
 def work_arrays(n):
-    """Scratch arrays for n rays: geomID, primID (int32), u, v (float32), the ray-hit record (uint32).
-
-    :func:`trace_pattern` also takes :func:`ray_arrays`.
-    """
+    """Scratch arrays for n rays: geomID, primID (int32), u, v (float32), and the ray-hit record (uint32)."""
     return (np.empty(n, np.int32), np.empty(n, np.int32), np.empty(n, np.float32), np.empty(n, np.float32),
             np.empty(SCRATCH_WORDS, np.uint32))
 
 
-def ray_arrays(n):
-    """(n, 3) float64 origins and directions: the rays before their rounding to float32."""
-    return np.empty((n, 3)), np.empty((n, 3))
-
-
 @loop_kernel
 def trace_pattern(lo, width, height, offsets, jitter_first, jitter_count, seed, world_from_screen, z_far, frame,
-                  scene, face_offset, faces, vertices, screen_from_world, maxint, int_depth, geom_id, prim_id, u, v,
-                  scratch, origins, directions, object_id, prim_out, bary, world_position, z_float, z_int):
+                  scene, face_offset, faces, vertices, screen_from_world, maxint, int_depth, scratch, object_id,
+                  prim_out, bary, world_position, z_float, z_int):
     """Samples ``lo, lo + 1, ...`` (ordered (k, row, col)) traced through Embree scene ``scene``: the outputs' rows.
 
-    Origins are relative to ``frame`` (the scene's origin), as its vertices.  Each ray is generated and
-    intersected in turn, then all hits rebuilt by :func:`rebuild_hits` (one tight loop).  ``geom_id`` ..
-    ``scratch`` are :func:`work_arrays`, ``origins`` and ``directions`` :func:`ray_arrays`.
+    Origins are relative to ``frame`` (the scene's origin), as its vertices.  Each ray is generated,
+    intersected and its hit rebuilt (:func:`rebuild_hit`) in turn, the float64 ray still at hand;
+    ``scratch`` is the (SCRATCH_WORDS,) uint32 ray-hit record.
     """
     for r in range(object_id.shape[0]):
         x, y = sample_position(lo + r, width, height, offsets, jitter_first, jitter_count, seed)
         ox, oy, oz, dx, dy, dz = screen_ray(x, y, world_from_screen, z_far)
         ox, oy, oz = ox - frame[0], oy - frame[1], oz - frame[2]
-        origins[r, 0], origins[r, 1], origins[r, 2] = ox, oy, oz
-        directions[r, 0], directions[r, 1], directions[r, 2] = dx, dy, dz
-        geom_id[r], prim_id[r], u[r], v[r] = intersect_one(scene, scratch, np.float32(ox), np.float32(oy),
-                                                           np.float32(oz), np.float32(dx), np.float32(dy),
-                                                           np.float32(dz))
-    rebuild_hits(geom_id, prim_id, u, v, origins, directions, frame, face_offset, faces, vertices, screen_from_world,
-                 maxint, int_depth, object_id, prim_out, bary, world_position, z_float, z_int)
+        g, prim, u, v = intersect_one(scene, scratch, np.float32(ox), np.float32(oy), np.float32(oz),
+                                      np.float32(dx), np.float32(dy), np.float32(dz))
+        rebuild_hit(r, g, prim, u, v, ox, oy, oz, dx, dy, dz, frame, face_offset, faces, vertices, screen_from_world,
+                    maxint, int_depth, object_id, prim_out, bary, world_position, z_float, z_int)
 
 
 @loop_kernel

@@ -95,11 +95,12 @@ def trace_primary(world, camera, samples, shape, *, closed=None, threads=0, prog
 
     def task(lo, hi):
         if embree.direct is not None and positions is None:  # generate, intersect and rebuild in one kernel
-            from castline.raycast._direct_kernels import ray_arrays, trace_pattern, work_arrays
+            from castline.raycast._direct_kernels import trace_pattern
+            from castline.raycast.embree_direct import SCRATCH_WORDS
 
             trace_pattern(lo, camera.width, camera.height, *pattern_arguments, world_from_screen, AIM_DEPTH,
                           embree.origin, embree.direct.handle, world.face_offset, world.faces, world.positions,
-                          screen_from_world, MAXINT, int_depth, *work_arrays(hi - lo), *ray_arrays(hi - lo),
+                          screen_from_world, MAXINT, int_depth, np.empty(SCRATCH_WORDS, np.uint32),
                           object_id[lo:hi], prim_id[lo:hi], bary[lo:hi], world_position[lo:hi],
                           z_float[lo:hi] if not int_depth else z_float, z_int[lo:hi] if int_depth else z_int)
         else:
