@@ -40,11 +40,12 @@ def generate_pattern_rays(lo, width, height, offsets, jitter_first, jitter_count
 def refined_barycentrics(ox, oy, oz, dx, dy, dz, vertices, faces, f, frame, b1, b2):
     """The float64 ray's barycentrics on face ``f``, for Embree's float32 (b1, b2) of the same hit.
 
-    Embree's u, v are float32 and err by up to 2^-24 x the face's size; on a face 1e7 px across, or seen
-    from 3e5 units away through a 0.001-degree view, that moves the shaded point by a visible amount
-    (``castline stress`` cases huge-1e7px and fov-1e-3).  Moller-Trumbore in float64, clamped to the face (the ray may pass just outside it in float64); Embree's values
-    stand where the ray is parallel to the face.  Edges are differences of world corners (exact to their
-    own size), and only the corner-to-origin vector goes through ``frame``.
+    Embree sees float32 corners relative to the camera, rounded by 2^-24 x their distance, and returns
+    float32 u, v: 3e5 units away through a 0.001-degree view that is half a pixel, and on a face 1e7 px
+    across u, v alone move the shaded point visibly (``castline stress`` cases fov-1e-3, huge-1e7px).
+    Moller-Trumbore in float64 on the world corners, clamped to the face (the ray may pass just outside
+    it in float64); Embree's values stand where the ray is parallel to it.  Edges are differences of
+    world corners (exact to their own size); only the corner-to-origin vector goes through ``frame``.
     """
     i0, i1, i2 = faces[f, 0], faces[f, 1], faces[f, 2]
     ax, ay, az = vertices[i0, 0], vertices[i0, 1], vertices[i0, 2]

@@ -1,4 +1,4 @@
-"""The report of a stress run: ``stress.md`` (a table, the bounds, thumbnails of the worst cases) and ``stress.json``."""
+"""The report of a stress run: ``stress.md`` (tables, bounds, thumbnails of the worst cases) and ``stress.json``."""
 
 import json
 from pathlib import Path
@@ -30,7 +30,8 @@ def write_report(results, folder):
         m = outcome.metrics
         verdict = "pass" if outcome.passed else "**FAIL**: " + "; ".join(outcome.failed)
         if "raycast_max_error" in m:
-            numbers = (f"{m['nonfinite']}, {m['negative']} | {m['raycast_max_error']:.3g} / {m['raycast_rms_error']:.2g} "
+            numbers = (f"{m['nonfinite']}, {m['negative']} "
+                       f"| {m['raycast_max_error']:.3g} / {m['raycast_rms_error']:.2g} "
                        f"| {m['scanline_max_error']:.3g} / {m['scanline_rms_error']:.2g} "
                        f"| {m['pipelines_differing']} ({m['pipelines_unexplained']})")
         else:

@@ -59,7 +59,8 @@ class Camera:
 
     def toml(self):
         lines = ["[camera]", f"position = {toml_vector(self.position)}", f"look_at = {toml_vector(self.look_at)}",
-                 f"up = {toml_vector(self.up)}", f"fov = {self.fov!r}", f"width = {self.width}", f"height = {self.height}",
+                 f"up = {toml_vector(self.up)}", f"fov = {self.fov!r}", f"width = {self.width}",
+                 f"height = {self.height}",
                  f'projection = "{self.projection}"', f'pixel_center = "{self.pixel_center}"',
                  f'depth = "{self.depth}"']
         if self.projection == "pinhole":

@@ -84,7 +84,9 @@ def _exponent(spec):
             relative = np.abs(ours - x**float(spec)) / np.maximum(x**float(spec), 1e-300)
             metrics["power_relative_error"] = float(relative.max())
             bound = 4 * min(spec, MAX_SQUARING_EXPONENT) * np.finfo(float).eps
-            return [] if relative.max() <= bound else [f"guarded_pow() off pow by {relative.max():.3g} (bound {bound:.3g})"]
+            if relative.max() <= bound:
+                return []
+            return [f"guarded_pow() off pow by {relative.max():.3g} (bound {bound:.3g})"]
         return scene_outcome(folder, scene_text(cam, sphere, materials=materials, lights=lights), extra=pow_agrees)
     return run
 
