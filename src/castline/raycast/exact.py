@@ -6,12 +6,11 @@ relative to the eye) is tested against every face that the pipelines draw
 float64; the nearest hit with ``t >= 0`` and a screen depth below MAXINT wins
 (ties: the lower face index).  Edges are inclusive, and widened by
 :data:`EDGE_SLACK`, so a sample exactly on a shared edge sees one of its
-faces, never neither.  The barycentrics, hit
-points and screen depths are those of the float64 ray, and the barycentrics'
-screen derivatives are central differences of the same ray test on the
-hit face's plane.  Faces are prefiltered per tile of samples by their projected
-bounding boxes; it is still slow, meant for the small scenes of the stress
-catalogue.
+faces, never neither.  The barycentrics, hit points and screen depths are
+those of the float64 ray; the barycentrics' screen derivatives are central
+differences of the same ray test on the hit face's plane.  Faces are
+prefiltered per tile of samples by their projected bounding boxes; it is
+still slow, meant for the small scenes of the stress catalogue.
 """
 
 import numpy as np
@@ -131,11 +130,12 @@ def trace_float64(world, camera, pattern, closed, *, derivatives=False):
     prim_id = np.where(hit, face - world.face_offset[np.maximum(object_id, 0)], -1).astype(np.int32)
     bary = np.where(hit[:, None], np.stack([1.0 - b1 - b2, b1, b2], axis=1), 0.0)
     world_position = np.where(hit[:, None], np.einsum("ni,nij->nj", bary, world.positions[world.faces[face]]), 0.0)
-    z = camera.screen_from_world.apply_points(world_position)[:, 2] if len(world_position) else np.zeros(0)
+    z = np.full(len(hit), float(MAXINT))
+    z[hit] = camera.screen_from_world.apply_points(world_position[hit])[:, 2]   # misses have no point to project
     if camera.depth == "int":
         screen_z = np.where(hit, np.floor(np.minimum(z, MAXINT - 1)), MAXINT).astype(np.int32)
     else:
-        screen_z = np.where(hit, z, MAXINT).astype(np.float32)
+        screen_z = z.astype(np.float32)
     samples = SurfaceSamples(shape=shape, hit=hit, object_id=object_id, prim_id=prim_id, bary=bary,
                              screen_z=screen_z, world_position=world_position)
     if derivatives:
