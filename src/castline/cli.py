@@ -75,6 +75,9 @@ def _stress(args):
         return 0
     from tqdm import tqdm
 
+    plural = "s" if len(cases) != 1 else ""
+    print(f"running {len(cases)} stress case{plural} (the first run also compiles numba's kernels, minutes on two "
+          "cores; later runs load them from the cache and take seconds)", flush=True)
     bar = tqdm(total=len(cases), unit="case", leave=False, disable=args.no_progress or None)
 
     def progress(case):
