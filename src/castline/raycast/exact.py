@@ -15,7 +15,7 @@ still slow, meant for the small scenes of the stress catalogue.
 
 import numpy as np
 
-from castline.camera import MAXINT
+from castline.camera import MAXINT, translation
 from castline.raycast.trace import camera_rays
 from castline.sampling import sample_positions
 from castline.surface import SurfaceSamples
@@ -31,7 +31,7 @@ TILE_MARGIN = 1.0  # pixels added around a face's projected bounding box
 DERIVATIVE_STEP = 1e-3  # pixels: the central-difference step of the barycentric derivatives
 
 
-def _plane_hits(origins, directions, v0, e1, e2):
+def plane_hits(origins, directions, v0, e1, e2):
     """Moller-Trumbore on broadcast arrays (..., 3): ray parameter t and barycentrics b1, b2 on each plane.
 
     ``v0`` is a face's first corner and ``e1, e2`` its edges from it; rays parallel to the plane give
@@ -74,7 +74,7 @@ def nearest_faces(origins, directions, corners, screen_from_eye, depth):
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         for lo in range(0, n, step):
             o, d = origins[lo:lo + step, None, :], directions[lo:lo + step, None, :]
-            t, b1, b2 = _plane_hits(o, d, corners[None, :, 0], e1[None], e2[None])    # (c, F) each
+            t, b1, b2 = plane_hits(o, d, corners[None, :, 0], e1[None], e2[None])    # (c, F) each
             hit = (b1 >= -EDGE_SLACK) & (b2 >= -EDGE_SLACK) & (b1 + b2 <= 1 + EDGE_SLACK) & (t >= 0)
             # the hit's screen z, in the z-buffer's own format, must be below MAXINT
             point = o + t[..., None] * d
@@ -115,7 +115,7 @@ def trace_float64(world, camera, pattern, closed, *, derivatives=False):
     origins, directions = camera_rays(camera, positions, frame=eye)
     candidates = np.flatnonzero(~dropped_faces(world, camera, closed))
     corners = world.positions[world.faces[candidates]] - eye                # (F, 3, 3) camera-relative
-    screen_from_eye = camera.screen_from_world.matrix @ _translation(eye)
+    screen_from_eye = camera.screen_from_world.matrix @ translation(eye).matrix
     local = np.full(len(positions), -1, np.int64)
     b1, b2 = np.zeros(len(positions)), np.zeros(len(positions))
     for rows, faces in _tiles(camera, positions, corners + eye):
@@ -179,14 +179,8 @@ def _bary_derivatives(camera, positions, eye, corners, hit):
             o, d = camera_rays(camera, shifted, frame=eye)
             c = corners[rows]
             with np.errstate(divide="ignore", invalid="ignore"):
-                b.append(np.stack(_plane_hits(o, d, c[:, 0], c[:, 1] - c[:, 0], c[:, 2] - c[:, 0])[1:], axis=1))
+                b.append(np.stack(plane_hits(o, d, c[:, 0], c[:, 1] - c[:, 0], c[:, 2] - c[:, 0])[1:], axis=1))
         out[rows, 2 * axis:2 * axis + 2] = (b[0] - b[1]) / (2 * DERIVATIVE_STEP)
     out[~np.isfinite(out)] = 0.0
     return out
 
-
-def _translation(offset):
-    """(4, 4) the matrix that adds ``offset``: world from camera-relative coordinates."""
-    m = np.eye(4)
-    m[:3, 3] = offset
-    return m

@@ -18,6 +18,7 @@ import numpy as np
 
 from castline.compare import EMBREE_ROUNDOFFS, FLOAT32_ROUNDOFF, CAUSES, classify_disagreements, compare_pipelines
 from castline.metrics import HALF_STEP
+from castline.raycast.exact import plane_hits
 from castline.raycast.trace import camera_rays
 from castline.render import Prepared, render
 from castline.sampling import sample_positions
@@ -65,8 +66,9 @@ def measure_scene(scene):
                                                        reference_face[index])).sum())
         agree = (face == reference_face).reshape(k, h, w).all(axis=0)
         reference = images["float64"].astype(np.float64)
-        error = np.abs(images[name] - reference).max(axis=2)
-        relative = (np.abs(images[name] - reference) / np.maximum(1.0, np.abs(reference))).max(axis=2)
+        difference = np.abs(images[name] - reference)
+        error = difference.max(axis=2)
+        relative = (difference / np.maximum(1.0, np.abs(reference))).max(axis=2)
         metrics[f"{name}_mismatch"] = len(index)
         metrics[f"{name}_unexplained"] = unexplained
         metrics[f"{name}_max_error"] = float(error.max())
@@ -95,9 +97,8 @@ def ray_mismatch_explained(prepared, camera, pattern, index, ray_face, reference
     if len(index) == 0:
         return np.zeros(0, bool)
     world, embree = prepared.world, prepared.embree
-    positions = sample_positions(pattern, camera.width, camera.height, camera.pixel_center).reshape(-1, 2)[index]
     eye = camera.eye_world
-    origins, directions = camera_rays(camera, positions, frame=eye)
+    origins, directions = _sample_rays(camera, pattern, index)
     reach = np.linalg.norm(world.positions - embree.origin, axis=1).max()
     reach = max(reach, np.linalg.norm(eye - embree.origin))
     bound = EMBREE_ROUNDOFFS * FLOAT32_ROUNDOFF * reach
@@ -113,11 +114,17 @@ def ray_mismatch_explained(prepared, camera, pattern, index, ray_face, reference
 
 
 def _plane_t(origins, directions, corners):
-    """(m,) ray parameter on each face's plane (inf where parallel)."""
-    n = np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
+    """(m,) ray parameter on each face's plane (:func:`~castline.raycast.exact.plane_hits`; inf where parallel)."""
     with np.errstate(divide="ignore", invalid="ignore"):
-        t = np.einsum("ij,ij->i", corners[:, 0] - origins, n) / np.einsum("ij,ij->i", directions, n)
+        t = plane_hits(origins, directions, corners[:, 0], corners[:, 1] - corners[:, 0],
+                       corners[:, 2] - corners[:, 0])[0]
     return np.where(np.isfinite(t), t, np.inf)
+
+
+def _sample_rays(camera, pattern, index):
+    """The float64 rays (relative to the eye) of flat sample indices ``index``: origins, directions (m, 3)."""
+    positions = sample_positions(pattern, camera.width, camera.height, camera.pixel_center).reshape(-1, 2)[index]
+    return camera_rays(camera, positions, frame=camera.eye_world)
 
 
 def _edge_gap(origins, directions, corners):
@@ -163,9 +170,8 @@ def scene_verdict(metrics, agreeing_bound=HALF_STEP):
 
 def screen_depths(camera, pattern, world, index, face):
     """(m,) float64 screen z of each face's plane under samples ``index`` (the float64 ray); inf for -1."""
-    positions = sample_positions(pattern, camera.width, camera.height, camera.pixel_center).reshape(-1, 2)[index]
     eye = camera.eye_world
-    origins, directions = camera_rays(camera, positions, frame=eye)
+    origins, directions = _sample_rays(camera, pattern, index)
     t = _plane_t(origins, directions, world.positions[world.faces[np.maximum(face, 0)]] - eye)
     points = eye + origins + np.where(np.isfinite(t), t, 0.0)[:, None] * directions
     z = camera.screen_from_world.apply_points(points)[:, 2] if len(points) else np.zeros(0)
