@@ -21,6 +21,8 @@ def _parser():
     r.add_argument("--pipeline", choices=("raycast", "scanline", "both"))
     r.add_argument("--raster", choices=("scanline", "lee"),
                    help="the object-order traversal: scan-line spans or LEE edge equations (default scanline)")
+    r.add_argument("--visibility", choices=("zbuffer", "painter", "warnock", "bsp"),
+                   help="the object-order pipeline's hidden-surface algorithm (default: the scene's, zbuffer)")
     r.add_argument("-o", "--output", help="output image (.png, .ppm, .exr); default out/<scene>-<pipeline>.png")
     r.add_argument("--width", type=int)
     r.add_argument("--height", type=int)
@@ -32,11 +34,15 @@ def _parser():
     r.add_argument("--no-progress", action="store_true", help="hide the progress bar")
     p = sub.add_parser("plan", help="print the stages a render of the scene runs and leaves out")
     p.add_argument("scene", nargs="?")
+    p.add_argument("--visibility", choices=("zbuffer", "painter", "warnock", "bsp"),
+                   help="the object-order pipeline's hidden-surface algorithm (default: the scene's, zbuffer)")
     p.add_argument("--environment", choices=("lookup", "trace"),
                    help="reflection and refraction: single map lookups, or rays traced by the ray caster")
     c = sub.add_parser("compare", help="ray caster, rasterizer and a Mitsuba reference, every pair measured")
     c.add_argument("scene", nargs="?", help="scene TOML file (default: the bundled default scene)")
     c.add_argument("-o", "--output", metavar="DIR", help="folder for the sheet, JSON and CSV (default out/)")
+    c.add_argument("--visibility", choices=("zbuffer", "painter", "warnock", "bsp"),
+                   help="the object-order pipeline's hidden-surface algorithm (default: the scene's, zbuffer)")
     c.add_argument("--integrator", choices=("local", "direct", "path"), default="local",
                    help="Mitsuba reference: castline's exact local integrator (default) or Mitsuba's own")
     c.add_argument("--no-cache", action="store_true", help="render the reference anew, ignoring the disk cache")
@@ -108,7 +114,8 @@ def _load(args):
                                 spp=getattr(args, "spp", None), pipeline=getattr(args, "pipeline", None),
                                 raster=getattr(args, "raster", None),
                                 wireframe=getattr(args, "wireframe", None),
-                                environment=getattr(args, "environment", None))
+                                environment=getattr(args, "environment", None),
+                                visibility=getattr(args, "visibility", None))
 
 
 def _progress_bar(total, enabled):
@@ -174,6 +181,8 @@ def _render(args):
           f"{scene.render.pattern.count} spp, {hits} of {total} samples hit; "
           + ", ".join(f"{k} {v * 1e3:.1f} ms" for k, v in t.items())
           + f" (numba kernels compiled or loaded beforehand in {warm:.2f} s, not included)")
+    for line in statistics_lines(result.statistics, scene.render.visibility):
+        print(line)
 
 
 def _render_both(scene, paths, args):
@@ -204,9 +213,40 @@ def _plan(args):
     from castline.plan import build_plan
 
     scene = _load(args)
-    print(f"scene: {scene.source}  pipeline: {scene.render.pipeline}  "
+    print(f"scene: {scene.source}  pipeline: {scene.render.pipeline}  visibility: {scene.render.visibility}  "
           f"camera: {scene.camera.projection}, pixel centre {scene.camera.pixel_center}, depth {scene.camera.depth}")
-    print(build_plan(scene).format())
+    plan = build_plan(scene)
+    print(plan.format())
+    if plan.runs("rasterize"):
+        from castline.render import Prepared
+
+        prepared = Prepared(scene)
+        print(culling_line(prepared.drawn.culled, len(prepared.world.faces)))
+        if scene.cells:
+            print(f"  portal culling: {prepared.portal_view}")
+
+
+def culling_line(culled, faces):
+    """One line: how many of the scene's ``faces`` triangles each culling test of the object-order pipeline removed."""
+    removed = ", ".join(f"{name} {count:,}" for name, count in culled.items())
+    return f"culling (object-order pipeline, of {faces:,} triangles): {removed or 'none'}"
+
+
+def statistics_lines(statistics, method):
+    """The render's culling, hidden-surface and transparency counts, one line each."""
+    lines = []
+    if "culling" in statistics:
+        lines.append(culling_line(statistics["culling"], statistics["faces"]))
+    if "painter" in statistics:
+        wrong = statistics["visibility"]["samples unlike the z-buffer"]
+        lines.append(f"{statistics['painter'].summary()}; {wrong:,} samples unlike the z-buffer")
+    elif statistics.get("visibility"):
+        lines.append(f"{method}: " + ", ".join(f"{k} {v:,}" for k, v in statistics["visibility"].items()))
+    if "layers" in statistics:
+        layers = statistics["layers"]
+        lines.append(f"transparency: {layers['layers']} layer(s) blended"
+                     + ("" if layers["complete"] else " (rays with more surfaces were cut off)"))
+    return lines
 
 
 def _one_line(error):

@@ -95,7 +95,10 @@ def build_plan(scene):
     wanted = PIPELINE_STAGES[render.pipeline]
     raster_kind = "scan-line" if render.raster == "scanline" else "LEE"
     shading = render.wireframe != "only"
-    streamed = "raycast" in wanted and modes == {"phong"} and shading
+    transparent = sorted(name for name in used if scene.materials[name].opacity < 1.0)
+    streamed = "raycast" in wanted and modes == {"phong"} and shading and not transparent
+    rasterizes = "rasterize" in wanted
+    method = render.visibility
     resolves = pattern.count > 1 or render.reconstruction.name != "box"
     stages = [
         Stage("raycast", "raycast" in wanted,
@@ -105,6 +108,7 @@ def build_plan(scene):
               f"{raster_kind} traversal, fixed-point edges, "
               f"{'top-left rule' if render.fill_rule == 'top-left' else 'no fill rule (every edge inclusive)'}, z-buffer" if "rasterize" in wanted
               else f"pipeline is {render.pipeline!r}"),
+        *visibility_stages(scene, rasterizes, method, transparent),
         Stage("back-face culling", bool(closed),
               f"closed objects: {', '.join(closed)} (faces with the eye behind their plane, in every pipeline)"
               if closed else "no object is declared closed"),
@@ -115,7 +119,7 @@ def build_plan(scene):
               else "wireframe 'only': lines over the background"),
         Stage("streamed shading", streamed,
               "phong-only scene: each ray chunk is shaded on its worker thread beside Embree" if streamed
-              else _why_not_streamed(wanted, modes, shading)),
+              else _why_not_streamed(wanted, modes, shading, transparent)),
         Stage("flat shading (per face)", shading and "flat" in modes, _who(scene, "flat")),
         Stage("gouraud shading (per corner)", shading and "gouraud" in modes, _who(scene, "gouraud")),
         Stage("phong shading (per sample)", shading and "phong" in modes, _who(scene, "phong")),
@@ -145,6 +149,46 @@ def build_plan(scene):
     return Plan(tuple(stages), scene.camera.width, scene.camera.height, pattern.count, materials)
 
 
+VISIBILITY_STAGES = {"zbuffer": "z-buffer", "painter": "painter's algorithm", "warnock": "Warnock subdivision",
+                     "bsp": "BSP tree"}
+
+
+def visibility_stages(scene, rasterizes, method, transparent):
+    """The object-order pipeline's hidden-surface algorithm, its culling tests and transparency, as stages."""
+    blended = ", ".join(f"{name} ({scene.materials[name].opacity:g})" for name in transparent)
+    chosen = method if not transparent else "bsp"
+    why = {
+        "zbuffer": "the note's depth test per sample, ties to the first drawn",
+        "painter": "triangles sorted by farthest depth, drawn back to front; ambiguous pairs and cycles reported",
+        "warnock": "quad-tree regions until empty, covered by one front-most triangle, one triangle, or one pixel",
+        "bsp": ("transparency: fragments peeled front to back in BSP order" if transparent
+                else "view-independent tree of split triangles, drawn back to front for the eye"),
+    }
+    stages = []
+    for name, label in VISIBILITY_STAGES.items():
+        if not rasterizes:
+            reason = "the object-order pipeline does not run"
+        elif name == chosen:
+            reason = why[name] + (f" (render.visibility = {method!r} is replaced: blending needs a depth order)"
+                                  if transparent and method != "bsp" else "")
+        else:
+            reason = f"render.visibility = {method!r}" + (" and a material is transparent" if transparent else "")
+        stages.append(Stage(label, rasterizes and name == chosen, reason))
+    cells, portals = scene.cells, scene.portals
+    stages += [
+        Stage("view-frustum culling", rasterizes, "triangles with every corner beyond one frustum plane"
+              if rasterizes else "the object-order pipeline does not run"),
+        Stage("portal culling", rasterizes and bool(cells),
+              f"{len(cells)} cell(s), {len(portals)} portal(s): cells seen only through their portals' screen boxes"
+              if cells and rasterizes else ("the scene declares no cells" if rasterizes
+                                            else "the object-order pipeline does not run")),
+        Stage("transparency", bool(transparent),
+              f"opacity below 1: {blended}; layers blended back to front" if transparent
+              else "every material is opaque"),
+    ]
+    return stages
+
+
 def embree_path():
     """Which Embree path the ray caster takes, and why (importing the binding loads the library once)."""
     from castline.raycast.embree_direct import describe
@@ -168,11 +212,13 @@ def _material_lobes(name, material, scene, used):
                          tuple((lobe, why) for lobe, why in lobes if why is not None), used)
 
 
-def _why_not_streamed(wanted, modes, shading):
+def _why_not_streamed(wanted, modes, shading, transparent):
     if "raycast" not in wanted:
         return "only the ray caster streams its samples"
     if not shading:
         return "nothing is shaded"
+    if transparent:
+        return "transparent surfaces are shaded layer by layer, then blended"
     return "flat or gouraud faces need all visible faces first"
 
 

@@ -24,6 +24,10 @@ class RenderResult:
     plan : Plan
     timings : dict of str -> float
         Seconds per stage.
+    statistics : dict
+        ``culling`` (triangles each test removed, object-order pipeline),
+        ``visibility`` (the hidden-surface algorithm's counts), ``painter``
+        (its :class:`PainterReport`), ``layers`` (transparency: surfaces blended).
     """
 
     image: np.ndarray
@@ -31,6 +35,7 @@ class RenderResult:
     pipeline: str
     plan: object
     timings: dict = field(default_factory=dict)
+    statistics: dict = field(default_factory=dict)
 
 
 class Prepared:
@@ -47,6 +52,9 @@ class Prepared:
         self._embree = None
         self._embree_all = None
         self._triangles = None
+        self._drawn = None
+        self._bsp_tree = None
+        self._bsp_frame = None
         self._textures = {}
         self._environments = {}
 
@@ -58,6 +66,41 @@ class Prepared:
 
             self._triangles = vertex_stage(self.world, self.scene.camera, self.closed)
         return self._triangles
+
+    @property
+    def drawn(self):
+        """The vertex stage's triangles less those portal culling removes (all of them without cells)."""
+        if self._drawn is None:
+            self._drawn = self._portal_culled(self.triangles)
+        return self._drawn
+
+    def _portal_culled(self, tris):
+        from castline.culling import kept_triangles, portal_culling
+
+        kept, self.portal_view = portal_culling(self.scene, self.world, tris)
+        return kept_triangles(tris, kept)
+
+    @property
+    def bsp_tree(self):
+        """The scene's BSP tree (view-independent: built once, for every camera)."""
+        if self._bsp_tree is None:
+            from castline.raster.bsp import build_bsp
+
+            self._bsp_tree = build_bsp(self.world.positions, self.world.faces, skip=self.world.degenerate)
+        return self._bsp_tree
+
+    @property
+    def bsp_frame(self):
+        """The BSP tree's fragments projected for the scene's camera, portal culled, in both orders."""
+        if self._bsp_frame is None:
+            from dataclasses import replace
+
+            from castline.raster.visibility import bsp_frame
+
+            frame = bsp_frame(self.bsp_tree, self.world, self.scene.camera, self.closed)
+            self._bsp_frame = replace(frame, back_to_front=self._portal_culled(frame.back_to_front),
+                                      front_to_back=self._portal_culled(frame.front_to_back))
+        return self._bsp_frame
 
     def textures(self, scene):
         """The :class:`TextureTable` of ``scene`` (this scene or a variant of its materials), loaded once."""
@@ -99,11 +142,13 @@ class Prepared:
         return self._embree
 
 
-def visibility(scene, prepared, pipeline, *, progress=None, on_chunk=None, derivatives=False):
+def visibility(scene, prepared, pipeline, *, progress=None, on_chunk=None, derivatives=False, statistics=None):
     """SurfaceSamples of ``scene`` from one pipeline ("raycast", "scanline", or "float64": the stress suite's
     brute-force float64 ray caster, :mod:`castline.raycast.exact`).
 
-    The object-order pipeline traverses with ``scene.render.raster`` ("scanline" or "lee").
+    The object-order pipeline resolves visibility with ``scene.render.visibility`` (z-buffer, painter,
+    Warnock or BSP), traverses with ``scene.render.raster`` ("scanline" or "lee"), and records its culling
+    counts and the algorithm's statistics in ``statistics`` (a dict) where given.
     ``on_chunk(samples, lo, hi)`` (ray caster only) sees each finished range of samples.
     ``derivatives``: also the barycentrics' screen derivatives (texture footprints).
     """
@@ -119,8 +164,18 @@ def visibility(scene, prepared, pipeline, *, progress=None, on_chunk=None, deriv
     if pipeline == "scanline":
         from castline.raster import rasterize
 
-        return rasterize(prepared.world, camera, pattern, prepared.closed, algorithm=scene.render.raster,
-                         triangles=prepared.triangles, fill_rule=scene.render.fill_rule, derivatives=derivatives)
+        method = scene.render.visibility
+        tris = prepared.drawn
+        samples, visible = rasterize(prepared.world, camera, pattern, prepared.closed, algorithm=scene.render.raster,
+                                     triangles=tris, fill_rule=scene.render.fill_rule, derivatives=derivatives,
+                                     visibility=method, bsp=prepared.bsp_frame if method == "bsp" else None)
+        if statistics is not None:
+            statistics["faces"] = len(prepared.world.faces)
+            statistics["culling"] = dict(visible.triangles.culled if method == "bsp" else tris.culled)
+            statistics["visibility"] = visible.stats
+            if visible.report is not None:
+                statistics["painter"] = visible.report
+        return samples
     if pipeline == "float64":
         from castline.raycast.exact import trace_float64
 
@@ -170,6 +225,8 @@ def render(scene, *, pipeline=None, progress=None, prepared=None):
             prepared.embree  # noqa: B018 -- build the BVH inside the setup timing
         if plan.runs("traced reflection and refraction"):
             prepared.embree_all  # noqa: B018
+        if plan.runs("BSP tree"):
+            prepared.bsp_frame  # noqa: B018 -- build the tree inside the setup timing
         if plan.runs("textures"):
             prepared.textures(scene)  # load the texture files inside the setup timing
         if plan.runs("environment"):
@@ -186,9 +243,28 @@ def render(scene, *, pipeline=None, progress=None, prepared=None):
     if plan.runs("streamed shading"):  # shade each ray chunk on its worker thread, beside Embree
         def on_chunk(samples, lo, hi):
             shader.shade_range(samples, colors, lo, hi)
+    statistics = {}
+    if plan.runs("transparency"):
+        if pipeline == "float64":
+            raise CastlineError("the float64 reference draws opaque scenes only (a material has opacity < 1)")
+        samples = _blend_layers(scene, prepared, pipeline, plan, shader, colors, timings, statistics, progress)
+    else:
+        samples = _opaque(scene, prepared, pipeline, plan, shader, colors, on_chunk, timings, statistics, progress)
+    start = time.perf_counter()
+    image = resolve(colors, pattern, samples.shape, scene.render.reconstruction)
+    timings["resolve"] = time.perf_counter() - start
+    if plan.runs("wireframe"):
+        start = time.perf_counter()
+        overlay_wireframe(scene, prepared, samples, image)
+        timings["wireframe"] = time.perf_counter() - start
+    return RenderResult(image, samples, pipeline, plan, timings, statistics)
+
+
+def _opaque(scene, prepared, pipeline, plan, shader, colors, on_chunk, timings, statistics, progress):
+    """Visibility, shading and traced rays of one pipeline into ``colors``; returns its SurfaceSamples."""
     start = time.perf_counter()
     samples = visibility(scene, prepared, pipeline, progress=progress, on_chunk=on_chunk,
-                         derivatives=plan.runs("uv derivatives"))
+                         derivatives=plan.runs("uv derivatives"), statistics=statistics)
     timings["visibility+shading" if on_chunk else "visibility"] = time.perf_counter() - start
     start = time.perf_counter()
     if shader is None:
@@ -203,14 +279,41 @@ def render(scene, *, pipeline=None, progress=None, prepared=None):
         start = time.perf_counter()
         TracedEnvironment(scene, prepared, shader).add(samples, colors)
         timings["traced rays"] = time.perf_counter() - start
+    return samples
+
+
+def _blend_layers(scene, prepared, pipeline, plan, shader, colors, timings, statistics, progress):
+    """Transparency: every layer found, shaded (and traced), blended into ``colors``; returns the nearest layer."""
+    from castline import transparency
+
     start = time.perf_counter()
-    image = resolve(colors, pattern, samples.shape, scene.render.reconstruction)
-    timings["resolve"] = time.perf_counter() - start
-    if plan.runs("wireframe"):
-        start = time.perf_counter()
-        overlay_wireframe(scene, prepared, samples, image)
-        timings["wireframe"] = time.perf_counter() - start
-    return RenderResult(image, samples, pipeline, plan, timings)
+    derivatives = plan.runs("uv derivatives")
+    if pipeline == "raycast":
+        first = visibility(scene, prepared, pipeline, progress=progress, derivatives=derivatives)
+        layers, reached, complete = transparency.ray_layers(scene, prepared, first)
+    else:
+        layers, reached, complete = transparency.raster_layers(scene, prepared, derivatives=derivatives)
+        statistics["faces"] = len(prepared.world.faces)
+        statistics["culling"] = dict(prepared.bsp_frame.front_to_back.culled)
+        progress and progress(layers[0].count)
+    timings["visibility (layers)"] = time.perf_counter() - start
+    start = time.perf_counter()
+    shaded = []
+    for layer in layers:
+        color = np.empty_like(colors)
+        if shader is None:
+            color[:] = scene.render.background
+        else:
+            shader.shade(layer, color)
+        if plan.runs("traced reflection and refraction"):
+            from castline.raycast.secondary import TracedEnvironment
+
+            TracedEnvironment(scene, prepared, shader).add(layer, color)
+        shaded.append(color)
+    colors[:] = transparency.blend(layers, reached, shaded, transparency.object_opacity(scene))
+    timings["shading and blending"] = time.perf_counter() - start
+    statistics["layers"] = {"layers": len(layers), "complete": complete}
+    return layers[0]
 
 
 def warm_up(scene, pipelines):

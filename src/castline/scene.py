@@ -37,6 +37,7 @@ from castline.meshes import (MAX_COORDINATE, MAX_SIZE, MIN_SIZE, PRIMITIVE_LIMIT
                              make_primitive, read_mesh_file, unit_rows)
 from castline.filters import FILTERS, ReconstructionFilter, make_filter
 from castline.sampling import SamplePattern, make_pattern
+from castline.scene_cells import read_cells
 from castline.scene_environment import read_environment, read_response
 from castline.shading.environment_response import NO_RESPONSE, EnvironmentResponse
 from castline.scene_textures import read_textures
@@ -46,6 +47,7 @@ from castline.shading.models import MODELS, NAMES as MODEL_NAMES
 
 PIPELINES = ("raycast", "scanline", "both")
 RASTERS = ("scanline", "lee")
+VISIBILITIES = ("zbuffer", "painter", "warnock", "bsp")  # castline.raster.visibility.VISIBILITY
 WIREFRAMES = ("off", "overlay", "only")
 ENVIRONMENT_MODES = ("lookup", "trace")
 MAX_IMAGE_SIZE = 32768
@@ -85,6 +87,7 @@ class ClassicMaterial:
     model: str = "classic"
     textures: MaterialTextures = NO_TEXTURES
     environment: EnvironmentResponse = NO_RESPONSE
+    opacity: float = 1.0
 
 
 @dataclass(frozen=True)
@@ -149,6 +152,7 @@ class RenderSettings:
     fill_rule: str = "top-left"
     environment: str = "lookup"
     trace_depth: int = 8
+    visibility: str = "zbuffer"
 
 
 @dataclass(frozen=True)
@@ -171,6 +175,10 @@ class Scene:
         One line per material whose parameters were clamped to their range.
     environment : Environment or None
         The ``[environment]`` table; None: the environment is ``render.background``.
+    cells : tuple of Cell
+        The ``[[cells]]`` of portal culling (:mod:`castline.scene_cells`); empty: no portal culling.
+    portals : tuple of Portal
+        The ``[[portals]]`` between them.
     """
 
     source: Path
@@ -183,10 +191,13 @@ class Scene:
     objects: list
     warnings: tuple = ()
     environment: object = None
+    cells: tuple = ()
+    portals: tuple = ()
 
     def with_overrides(self, *, width=None, height=None, spp=None, pipeline=None, raster=None, wireframe=None,
-                       environment=None):
-        """A copy with another resolution, sample count, pipeline, traversal, wireframe or environment mode (the CLI flags).
+                       environment=None, visibility=None):
+        """A copy with another resolution, sample count, pipeline, traversal, wireframe, environment mode or
+        hidden-surface algorithm (the CLI flags).
 
         Overrides are validated like the file's values, and errors name the
         flag (``--width``, ...).  ``spp`` keeps the scene's pattern where it
@@ -222,13 +233,14 @@ class Scene:
             render = replace(render, pattern=pattern)
         for flag, value, choices in (("pipeline", pipeline, PIPELINES), ("raster", raster, RASTERS),
                                      ("wireframe", wireframe, WIREFRAMES),
-                                     ("environment", environment, ENVIRONMENT_MODES)):
+                                     ("environment", environment, ENVIRONMENT_MODES),
+                                     ("visibility", visibility, VISIBILITIES)):
             if value is not None:
                 _check(_choice_problem(value, choices), self.source, f"--{flag}")
                 render = replace(render, **{flag: value})
         _check(_samples_problem(camera, render.pattern), self.source, "--width x --height x --spp")
         return Scene(self.source, camera, settings, render, self.lights, self.ambient,
-                     self.materials, self.objects, self.warnings, self.environment)
+                     self.materials, self.objects, self.warnings, self.environment, self.cells, self.portals)
 
 
 def _check(problem, source, field):
@@ -389,10 +401,11 @@ def load_scene(path):
     environment = root.table("environment", None)
     environment = read_environment(environment, _read_transform) if environment is not None else None
     _warn_sharp_blur(path, materials, environment, warnings)
+    cells, portals = read_cells(root, objects)
     root.finish()
     _check(_samples_problem(camera, render.pattern), path, "camera.width x camera.height x render.spp")
     return Scene(path, camera, camera_settings, render, lights, ambient, materials, objects, tuple(warnings),
-                 environment)
+                 environment, cells, portals)
 
 
 def _read_camera(t):
@@ -479,6 +492,7 @@ def _read_render(t):
         fill_rule=t.get("fill_rule", "str", "top-left", choices=("top-left", "none")),
         environment=t.get("environment", "str", "lookup", choices=ENVIRONMENT_MODES),
         trace_depth=t.get("trace_depth", "int", 8),
+        visibility=t.get("visibility", "str", "zbuffer", choices=VISIBILITIES),
     )
     if not 1 <= settings.trace_depth <= MAX_TRACE_DEPTH:
         t.fail("trace_depth", f"must be in 1..{MAX_TRACE_DEPTH} (bounces of traced reflection and refraction), "
@@ -538,7 +552,7 @@ def _read_materials(t, warnings):
         if textures.color is not None and model not in COLOR_PARAMETER:
             m.fail("texture", f"model {model!r} has no colour parameter to texture")
         if model != "classic":
-            materials[name] = _read_physical(m, model, warnings, textures)
+            materials[name] = replace(_read_physical(m, model, warnings, textures), opacity=_opacity(m))
             m.finish()
             _warn_per_sample_textures(materials[name], m, warnings)
             continue
@@ -552,6 +566,7 @@ def _read_materials(t, warnings):
             model=model,
             textures=textures,
             environment=read_response(m),
+            opacity=_opacity(m),
         )
         if material.spec < 0:
             m.fail("spec", f"must be >= 0, got {material.spec}")
@@ -559,6 +574,14 @@ def _read_materials(t, warnings):
         _warn_per_sample_textures(material, m, warnings)
         materials[name] = material
     return materials
+
+
+def _opacity(m):
+    """A material's ``opacity``: 1 (default) opaque, 0 invisible; blended back to front (castline.transparency)."""
+    opacity = m.get("opacity", "number", 1.0)
+    if not 0.0 <= opacity <= 1.0:
+        m.fail("opacity", f"must be in [0, 1] (1: opaque), got {opacity}")
+    return opacity
 
 
 def _warn_sharp_blur(path, materials, environment, warnings):

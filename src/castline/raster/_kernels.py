@@ -88,14 +88,36 @@ def _edge(xa, ya, xb, yb):
     return a, b, c, 0 if top_left else -1
 
 
-@inline_kernel
-def _depth_test(s, j, i, z, int_depth, zbuf_i, zbuf_f, tri_buf, t, count):
-    """The note's rule: write only if the new z is less (ties keep the first).
+# What the tile kernel does at a covered sample (``mode``): the z-buffer's depth test, count the covering
+# triangles, overwrite (painter's algorithm: the last drawn wins), or keep the ``layer``-th drawn (depth peeling
+# of triangles submitted in a depth order).
+DEPTH_TEST, COUNT, OVERWRITE, LAYER = 0, 1, 2, 3
 
-    With ``count`` the sample's coverage count is incremented instead.
+
+@inline_kernel
+def _write_depth(s, j, i, z, int_depth, zbuf_i, zbuf_f, tri_buf, t):
+    """Store triangle t and its depth z (in the camera's format) at the sample."""
+    if int_depth:
+        zbuf_i[s, j, i] = np.int32(np.floor(z)) if z < 2147483647.0 else np.int32(2147483647)
+    else:
+        zbuf_f[s, j, i] = np.float32(z)
+    tri_buf[s, j, i] = t
+
+
+@inline_kernel
+def _depth_test(s, j, i, z, int_depth, zbuf_i, zbuf_f, tri_buf, t, mode, layer, seen):
+    """The note's rule: write only if the new z is less (ties keep the first); or another ``mode``.
+
+    ``seen`` counts the triangles drawn at each sample so far (mode LAYER only).
     """
-    if count:
+    if mode == COUNT:
         tri_buf[s, j, i] += 1
+    elif mode == OVERWRITE:
+        _write_depth(s, j, i, z, int_depth, zbuf_i, zbuf_f, tri_buf, t)
+    elif mode == LAYER:
+        if seen[s, j, i] == layer:
+            _write_depth(s, j, i, z, int_depth, zbuf_i, zbuf_f, tri_buf, t)
+        seen[s, j, i] += 1
     elif int_depth:
         zi = np.int32(np.floor(z)) if z < 2147483647.0 else np.int32(2147483647)
         if zi < zbuf_i[s, j, i]:
@@ -127,7 +149,7 @@ def _snap_origin(offsets, jitter_first, s):
 
 @loop_kernel
 def raster_tile(b, xy, zcorner, offsets, jitter_first, jitter_count, seed, bin_start, bin_items, tiles_x, tile, width,
-                height, scanline, int_depth, count, inclusive, zbuf_i, zbuf_f, tri_buf):
+                height, scanline, int_depth, mode, layer, inclusive, zbuf_i, zbuf_f, seen, tri_buf):
     """Tile b of :func:`raster_tiles`."""
     jittered = jitter_first.shape[0] > 0
     tx0 = (b % tiles_x) * tile
@@ -137,7 +159,9 @@ def raster_tile(b, xy, zcorner, offsets, jitter_first, jitter_count, seed, bin_s
     for s in range(tri_buf.shape[0]):
         for j in range(ty0, ty1 + 1):
             for i in range(tx0, tx1 + 1):
-                tri_buf[s, j, i] = 0 if count else -1
+                tri_buf[s, j, i] = 0 if mode == COUNT else -1
+                if mode == LAYER:
+                    seen[s, j, i] = 0
                 if int_depth:
                     zbuf_i[s, j, i] = 2147483647  # MAXINT
                 else:
@@ -218,14 +242,14 @@ def raster_tile(b, xy, zcorner, offsets, jitter_first, jitter_count, seed, bin_s
                                 continue
                         z = (zcorner[t, 0] + gx * (i + cx + qx / SUBPIXEL - x0)
                              + gy * (j + cy + qy / SUBPIXEL - y0))
-                        _depth_test(s, j, i, z, int_depth, zbuf_i, zbuf_f, tri_buf, t, count)
+                        _depth_test(s, j, i, z, int_depth, zbuf_i, zbuf_f, tri_buf, t, mode, layer, seen)
                 elif jittered:  # each sample at its own step: the edge functions evaluated directly
                     for i in range(i0, i1 + 1):
                         qx, qy = jitter_steps(jitter_first, jitter_count, seed, s, i, j, width)
                         if _covers(a0, b0, c0, k0, a1, b1, c1, k1, a2, b2, c2, k2, SUBPIXEL * i + qx, py + qy):
                             z = (zcorner[t, 0] + gx * (i + cx + qx / SUBPIXEL - x0)
                                  + gy * (j + cy + qy / SUBPIXEL - y0))
-                            _depth_test(s, j, i, z, int_depth, zbuf_i, zbuf_f, tri_buf, t, count)
+                            _depth_test(s, j, i, z, int_depth, zbuf_i, zbuf_f, tri_buf, t, mode, layer, seen)
                 else:
                     e0 = a0 * SUBPIXEL * i0 + b0 * py + c0 + k0
                     e1 = a1 * SUBPIXEL * i0 + b1 * py + c1 + k1
@@ -233,7 +257,7 @@ def raster_tile(b, xy, zcorner, offsets, jitter_first, jitter_count, seed, bin_s
                     for i in range(i0, i1 + 1):
                         if e0 >= 0 and e1 >= 0 and e2 >= 0:
                             z = zcorner[t, 0] + gx * (i + cx - x0) + gy * (j + cy - y0)
-                            _depth_test(s, j, i, z, int_depth, zbuf_i, zbuf_f, tri_buf, t, count)
+                            _depth_test(s, j, i, z, int_depth, zbuf_i, zbuf_f, tri_buf, t, mode, layer, seen)
                         e0 += SUBPIXEL * a0
                         e1 += SUBPIXEL * a1
                         e2 += SUBPIXEL * a2
@@ -241,21 +265,24 @@ def raster_tile(b, xy, zcorner, offsets, jitter_first, jitter_count, seed, bin_s
 
 @loop_kernel
 def raster_tiles(lo, hi, tile_order, xy, zcorner, offsets, jitter_first, jitter_count, seed, bin_start, bin_items,
-                 tiles_x, tile, width, height, scanline, int_depth, count, inclusive, zbuf_i, zbuf_f, tri_buf):
+                 tiles_x, tile, width, height, scanline, int_depth, mode, layer, inclusive, zbuf_i, zbuf_f, seen,
+                 tri_buf):
     """Traverse the triangles of tiles ``tile_order[lo:hi]`` in submission order; ranges run in parallel.
 
     Each tile owns its pixels, so the z-buffer has no races and the result is
     independent of the thread count.  Each tile first clears its own part of
     the buffers (z to MAXINT; ``tri_buf`` to -1, or 0 with ``count``), then
-    ``tri_buf`` receives the winning triangle per sample, or (``count``) the
-    number of triangles covering it.  ``inclusive`` drops the top-left rule
+    ``tri_buf`` receives the winning triangle per sample, or (``mode`` COUNT) the
+    number of triangles covering it; OVERWRITE keeps the last drawn, LAYER the
+    ``layer``-th drawn (from 0; ``seen`` counts them, ``tri_buf`` is -1 where fewer cover it).  ``inclusive`` drops the top-left rule
     (render.fill_rule = "none"): a sample exactly on an edge is inside both
     triangles that share it, and the depth test keeps the first drawn.
     The pattern arguments are :meth:`SamplePattern.kernel_arguments`.
     """
     for q in range(lo, hi):
         raster_tile(tile_order[q], xy, zcorner, offsets, jitter_first, jitter_count, seed, bin_start, bin_items,
-                    tiles_x, tile, width, height, scanline, int_depth, count, inclusive, zbuf_i, zbuf_f, tri_buf)
+                    tiles_x, tile, width, height, scanline, int_depth, mode, layer, inclusive, zbuf_i, zbuf_f, seen,
+                    tri_buf)
 
 
 @loop_kernel

@@ -9,7 +9,7 @@ far inside int64 range; the guard band lies far outside the viewport and
 never changes coverage.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -42,6 +42,9 @@ class ScreenTriangles:
         Global source face.  Culled back faces and faces without area are
         never here (``world.dropped_faces``); the others are drawn whichever
         way they wind on screen.
+    culled : dict of str -> int
+        Faces the vertex stage removed, by test: ``no area``, ``back-face``
+        (closed objects), ``view frustum`` (all corners beyond one plane).
     """
 
     xy: np.ndarray
@@ -50,6 +53,7 @@ class ScreenTriangles:
     clip_slot: np.ndarray
     clip_bary: np.ndarray
     face: np.ndarray
+    culled: dict = field(default_factory=dict, compare=False)
 
 
 def clip_planes(guard_x, guard_y):
@@ -120,8 +124,11 @@ def vertex_stage(world, camera, closed):
     run_rows(_kernels.project_vertices, n_vertices, world.positions, camera.ndc_from_world.matrix, screen, side_x,
              side_y, guard_x, guard_y, camera.projection == "pinhole", clip, vertex_xy, vertex_z, outcode)
     status = np.empty(len(world.faces), np.int8)
-    run_rows(_kernels.classify_faces, len(world.faces), world.faces, outcode, dropped_faces(world, camera, closed),
-             status)
+    dropped = dropped_faces(world, camera, closed)
+    run_rows(_kernels.classify_faces, len(world.faces), world.faces, outcode, dropped, status)
+    no_area = int(world.degenerate.sum())
+    culled = {"no area": no_area, "back-face": int(dropped.sum()) - no_area,
+              "view frustum": int(((status == 0) & ~dropped).sum())}
     planes = clip_planes(guard_x, guard_y)
     pieces = {}
     for f in np.flatnonzero(status < 0):  # few faces: a plain loop is clear and cheap
@@ -147,4 +154,4 @@ def vertex_stage(world, camera, closed):
             clip_slot[t] = len(clip_bary)
             clip_bary.append(bary)
     return ScreenTriangles(xy=xy, z=z, inv_w=inv_w, clip_slot=clip_slot,
-                           clip_bary=np.array(clip_bary, dtype=np.float64).reshape(-1, 3, 3), face=face)
+                           clip_bary=np.array(clip_bary, dtype=np.float64).reshape(-1, 3, 3), face=face, culled=culled)

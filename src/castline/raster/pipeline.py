@@ -1,5 +1,7 @@
 """The rasterizer front end: vertex stage -> tile bins -> fixed-point traversal -> samples."""
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from castline.raster import _kernels
@@ -12,7 +14,55 @@ from castline.threads import CHUNKS_PER_THREAD, run_rows, thread_count
 TILE = 64
 
 
-def traverse(tris, camera, pattern, *, algorithm="lee", count=False, fill_rule="top-left"):
+@dataclass(frozen=True)
+class TileBins:
+    """Triangles binned to the screen's ``TILE`` px tiles, in submission order within each tile.
+
+    Attributes
+    ----------
+    arguments : tuple
+        The pattern's :meth:`SamplePattern.kernel_arguments`.
+    start : (tiles + 1,) int64
+        Tile b holds ``items[start[b]:start[b + 1]]``.
+    items : (start[-1],) int64
+        Triangle indices.
+    tiles_x : int
+    order : (tiles,) int64
+        The order tiles are handed to the threads: busiest spread over the chunks.
+    """
+
+    arguments: tuple
+    start: np.ndarray
+    items: np.ndarray
+    tiles_x: int
+    order: np.ndarray
+
+
+def tile_bins(tris, camera, pattern):
+    """Bin ``tris`` (ScreenTriangles) to tiles, each triangle to every tile its widened box touches."""
+    arguments = pattern.kernel_arguments(camera.pixel_center)
+    offsets, first, steps = arguments[:3]
+    # the extreme offsets of the samples from their grid points
+    extremes = np.concatenate([first, first + steps - 1]) / POSITION_STEPS if pattern.jittered else offsets
+    height, width = camera.height, camera.width
+    tiles_x, tiles_y = -(-width // TILE), -(-height // TILE)
+    counts = np.zeros(tiles_x * tiles_y, np.int64)
+    lo, hi = extremes.min(axis=0), extremes.max(axis=0)
+    reach = (float(lo[0]), float(hi[0]), float(lo[1]), float(hi[1]))  # the offsets' range in x, then in y
+    _kernels.bin_triangles(tris.xy, *reach, width, height, TILE, tiles_x, counts, np.empty(0, np.int64), False)
+    start = np.concatenate([[0], np.cumsum(counts)])
+    items = np.empty(start[-1], np.int64)
+    _kernels.bin_triangles(tris.xy, *reach, width, height, TILE, tiles_x, start[:-1].copy(), items, True)
+    # run_rows' chunks of tiles go to the threads as they free up; each chunk takes every c-th of the tiles
+    # sorted busiest first, so the chunks cost about the same.
+    busiest_first = np.argsort(-counts, kind="stable")
+    chunks = CHUNKS_PER_THREAD * thread_count()
+    order = np.concatenate([busiest_first[c::chunks] for c in range(chunks)])
+    return TileBins(arguments, start, items, tiles_x, order)
+
+
+def traverse(tris, camera, pattern, *, algorithm="lee", count=False, fill_rule="top-left", overwrite=False,
+             layer=None):
     """Cover the samples with screen triangles: fixed point, tile bins, z-buffered traversal.
 
     Parameters
@@ -29,6 +79,11 @@ def traverse(tris, camera, pattern, *, algorithm="lee", count=False, fill_rule="
     fill_rule : {"top-left", "none"}
         ``"none"``: every edge is inclusive, so samples exactly on a shared
         edge belong to both triangles (the classic mistake; for validation).
+    overwrite : bool
+        No depth test: the last triangle drawn at a sample wins (painter's algorithm).
+    layer : int, optional
+        No depth test: the ``layer``-th triangle drawn at a sample (from 0) wins, -1 where fewer cover it
+        (depth peeling of triangles submitted front to back).
 
     Returns
     -------
@@ -37,36 +92,23 @@ def traverse(tris, camera, pattern, *, algorithm="lee", count=False, fill_rule="
     zbuf : (k, height, width) int32 or float32
         Depth buffer in the camera's format (MAXINT where nothing was drawn).
     """
-    arguments = pattern.kernel_arguments(camera.pixel_center)
-    offsets, first, steps = arguments[:3]
-    # the extreme offsets of the samples from their grid points
-    extremes = np.concatenate([first, first + steps - 1]) / POSITION_STEPS if pattern.jittered else offsets
+    bins = tile_bins(tris, camera, pattern)
     k, height, width = pattern.count, camera.height, camera.width
-    tiles_x, tiles_y = -(-width // TILE), -(-height // TILE)
-    counts = np.zeros(tiles_x * tiles_y, np.int64)
-    lo, hi = extremes.min(axis=0), extremes.max(axis=0)
-    reach = (float(lo[0]), float(hi[0]), float(lo[1]), float(hi[1]))  # the offsets' range in x, then in y
-    _kernels.bin_triangles(tris.xy, *reach, width, height, TILE, tiles_x, counts, np.empty(0, np.int64), False)
-    bin_start = np.concatenate([[0], np.cumsum(counts)])
-    items = np.empty(bin_start[-1], np.int64)
-    _kernels.bin_triangles(tris.xy, *reach, width, height, TILE, tiles_x, bin_start[:-1].copy(), items, True)
-    # run_rows' chunks of tiles go to the threads as they free up; each chunk takes every c-th of the tiles
-    # sorted busiest first, so the chunks cost about the same.
-    busiest_first = np.argsort(-counts, kind="stable")
-    chunks = CHUNKS_PER_THREAD * thread_count()
-    tile_order = np.concatenate([busiest_first[c::chunks] for c in range(chunks)])
     int_depth = camera.depth == "int"
     zbuf_i = np.empty((k, height, width) if int_depth else (1, 1, 1), np.int32)  # cleared per tile
     zbuf_f = np.empty((1, 1, 1) if int_depth else (k, height, width), np.float32)
     tri_buf = np.empty((k, height, width), np.int32)
-    run_rows(_kernels.raster_tiles, len(tile_order), tile_order, tris.xy, tris.z, *arguments, bin_start, items,
-             tiles_x, TILE, width, height, algorithm == "scanline", int_depth, count, fill_rule == "none", zbuf_i,
-             zbuf_f, tri_buf)
+    mode = (_kernels.COUNT if count else _kernels.OVERWRITE if overwrite
+            else _kernels.DEPTH_TEST if layer is None else _kernels.LAYER)
+    seen = np.empty((k, height, width) if mode == _kernels.LAYER else (1, 1, 1), np.int32)
+    run_rows(_kernels.raster_tiles, len(bins.order), bins.order, tris.xy, tris.z, *bins.arguments, bins.start,
+             bins.items, bins.tiles_x, TILE, width, height, algorithm == "scanline", int_depth, mode, -1 if layer is None else layer,
+             fill_rule == "none", zbuf_i, zbuf_f, seen, tri_buf)
     return tri_buf, (zbuf_i if int_depth else zbuf_f)
 
 
 def rasterize(world, camera, pattern, closed, *, algorithm="lee", triangles=None, fill_rule="top-left",
-              derivatives=False):
+              derivatives=False, visibility="zbuffer", bsp=None):
     """Visibility by rasterization: the :class:`SurfaceSamples` of every sample.
 
     Parameters
@@ -82,13 +124,43 @@ def rasterize(world, camera, pattern, closed, *, algorithm="lee", triangles=None
     fill_rule : {"top-left", "none"}
     derivatives : bool
         Also fill ``bary_derivatives``, analytic per triangle.
+    visibility : {"zbuffer", "painter", "warnock", "bsp"}
+        The hidden-surface algorithm (:mod:`castline.raster.visibility`).
+    bsp : BSPFrame, optional
+        The BSP tree's fragments for this camera (``visibility`` "bsp").
+
+    Returns
+    -------
+    samples : SurfaceSamples
+    visible : Visibility
+        The algorithm's statistics and (painter) report.
+    """
+    from castline.raster.visibility import resolve_visibility
+
+    tris = triangles if triangles is not None else vertex_stage(world, camera, closed)
+    visible = resolve_visibility(visibility, tris, camera, pattern, algorithm=algorithm, fill_rule=fill_rule, bsp=bsp)
+    return surface_samples(visible.tri_buf, visible.zbuf, visible.triangles, world, camera, pattern,
+                           derivatives=derivatives), visible
+
+
+def surface_samples(tri_buf, zbuf, tris, world, camera, pattern, *, derivatives=False):
+    """The :class:`SurfaceSamples` of a resolved id buffer: source face, barycentrics, world point per sample.
+
+    Parameters
+    ----------
+    tri_buf : (k, height, width) int32
+        Index into ``tris`` per sample (-1: none).
+    zbuf : (k, height, width) int32 or float32
+    tris : ScreenTriangles
+    world : WorldMesh
+    camera : CameraModel
+    pattern : SamplePattern
+    derivatives : bool
 
     Returns
     -------
     SurfaceSamples
     """
-    tris = triangles if triangles is not None else vertex_stage(world, camera, closed)
-    tri_buf, zbuf = traverse(tris, camera, pattern, algorithm=algorithm, fill_rule=fill_rule)
     k, height, width = tri_buf.shape
     n = k * height * width
     object_id = np.empty(n, np.int32)

@@ -24,6 +24,8 @@ class PhysicalMaterial:
     textures : MaterialTextures
     environment : EnvironmentResponse
         Its ``reflect``, ``refract``, ... keys.
+    opacity : float
+        In [0, 1]; below 1 the surface is blended over what lies behind it (:mod:`castline.transparency`).
     """
 
     model: str
@@ -32,6 +34,7 @@ class PhysicalMaterial:
     eye: str = "per_point"
     textures: MaterialTextures = NO_TEXTURES
     environment: EnvironmentResponse = NO_RESPONSE
+    opacity: float = 1.0
 
     @property
     def module(self):

@@ -1,0 +1,100 @@
+"""Portal culling of the object-order pipeline, and the count of triangles each culling test removed.
+
+Portal culling walks the scene's cells from the camera's: the camera's cell is
+seen over the whole screen, a neighbour only through the screen box of the
+portal between them (the portal clipped to the near plane, projected),
+narrowed by every portal on the way.  A triangle of a cell is kept when its
+screen box touches one of the boxes its cell is seen through; objects in no
+cell are always kept.  Screen boxes are widened by ``MARGIN`` pixels, so a
+sample the triangle can cover is never cut off: the test only removes
+triangles no sample could show.
+"""
+
+import numpy as np
+
+from castline.raster.clip import ScreenTriangles, clip_planes, clip_polygon
+from castline.scene_cells import camera_cell
+
+MARGIN = 2.0  # pixels: beyond any sample offset (< 1 px) and fixed-point snapping (1/512 px)
+
+
+def portal_culling(scene, world, tris):
+    """Which of the vertex stage's triangles portal culling keeps.
+
+    Parameters
+    ----------
+    scene : Scene
+        With ``cells`` and ``portals``.
+    world : WorldMesh
+    tris : ScreenTriangles
+
+    Returns
+    -------
+    kept : (T,) bool
+    why : str
+        The camera's cell and the cells seen, or why nothing was culled.
+    """
+    camera = scene.camera
+    if not scene.cells:
+        return np.ones(len(tris.face), bool), "the scene declares no cells"
+    # the camera's position (image space's origin): for the gz projection the centre of projection lies
+    # behind it, but nothing nearer than it is drawn (depth 0 there)
+    start = camera_cell(scene.cells, camera.image_from_world.inverse[:3, 3])
+    if start < 0:
+        return np.ones(len(tris.face), bool), "the camera is in no cell: every cell may be seen"
+    views = _cell_views(scene, camera, start)
+    cell_of_object = np.full(len(scene.objects), -1)
+    for k, cell in enumerate(scene.cells):
+        cell_of_object[list(cell.objects)] = k
+    cell = cell_of_object[world.face_object[tris.face]]
+    low, high = tris.xy.min(axis=1) - MARGIN, tris.xy.max(axis=1) + MARGIN
+    kept = cell < 0
+    for k, boxes in views.items():
+        mine = cell == k
+        for x0, y0, x1, y1 in boxes:
+            kept |= mine & (high[:, 0] >= x0) & (low[:, 0] <= x1) & (high[:, 1] >= y0) & (low[:, 1] <= y1)
+    seen = ", ".join(scene.cells[k].name for k in views)
+    return kept, f"camera in cell {scene.cells[start].name!r}; cells seen: {seen}"
+
+
+def _cell_views(scene, camera, start):
+    """Cell index -> list of screen boxes (x0, y0, x1, y1) it is seen through, walking portals from ``start``."""
+    views = {start: [(-MARGIN, -MARGIN, camera.width - 1 + MARGIN, camera.height - 1 + MARGIN)]}
+    pending = [(start, views[start][0], (start,))]
+    while pending:
+        here, box, path = pending.pop()
+        for portal in scene.portals:
+            if here not in portal.cells:
+                continue
+            there = portal.cells[1] if portal.cells[0] == here else portal.cells[0]
+            if there in path:  # a cell seen again through its own portals adds no view
+                continue
+            seen = _portal_box(portal, camera)
+            if seen is None:
+                continue
+            narrowed = (max(box[0], seen[0]), max(box[1], seen[1]), min(box[2], seen[2]), min(box[3], seen[3]))
+            if narrowed[0] > narrowed[2] or narrowed[1] > narrowed[3]:
+                continue
+            views.setdefault(there, []).append(narrowed)
+            pending.append((there, narrowed, path + (there,)))
+    return views
+
+
+def _portal_box(portal, camera):
+    """Screen box of a portal polygon clipped to the near plane (widened by MARGIN), or None if all behind."""
+    corners = np.hstack([portal.polygon, np.ones((len(portal.polygon), 1))]) @ camera.ndc_from_world.matrix.T
+    points, _ = clip_polygon(list(corners), list(np.zeros((len(corners), 3))), clip_planes(np.inf, np.inf)[:1])
+    if not points:
+        return None
+    clip = np.array(points)
+    screen = camera.screen_from_ndc.matrix
+    x = screen[0, 0] * clip[:, 0] / clip[:, 3] + screen[0, 3]
+    y = screen[1, 1] * clip[:, 1] / clip[:, 3] + screen[1, 3]
+    return x.min() - MARGIN, y.min() - MARGIN, x.max() + MARGIN, y.max() + MARGIN
+
+
+def kept_triangles(tris, kept):
+    """The :class:`ScreenTriangles` ``tris`` restricted to ``kept``, counting the rest as portal culled."""
+    culled = dict(tris.culled, portal=int((~kept).sum()))
+    return ScreenTriangles(tris.xy[kept], tris.z[kept], tris.inv_w[kept], tris.clip_slot[kept], tris.clip_bary,
+                           tris.face[kept], culled)

@@ -1,0 +1,161 @@
+"""The object-order pipeline's hidden-surface stage: z-buffer, painter's algorithm, Warnock or a BSP tree.
+
+Each algorithm resolves the same screen triangles (the vertex stage's) into a
+winning triangle per sample, so the same sample rebuild, shading and film
+follow; only the BSP tree draws other triangles: its fragments (source faces
+split by its planes), whose corners carry their barycentrics in the source
+face, so a sample's barycentrics are still those of the source face.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from castline.raster.clip import ScreenTriangles, vertex_stage
+from castline.world import WorldMesh, dropped_faces
+
+VISIBILITY = ("zbuffer", "painter", "warnock", "bsp")
+
+
+@dataclass
+class Visibility:
+    """What a hidden-surface algorithm produced.
+
+    Attributes
+    ----------
+    tri_buf : (k, height, width) int32
+        Index into ``triangles`` of the triangle each sample shows; -1: none.
+    zbuf : (k, height, width) int32 or float32
+        Depth of that triangle at the sample, in the camera's format.
+    triangles : ScreenTriangles
+    stats : dict
+        The algorithm's own counts (see :func:`resolve_visibility`).
+    report : PainterReport or None
+        The painter's ambiguities.
+    """
+
+    tri_buf: np.ndarray
+    zbuf: np.ndarray
+    triangles: ScreenTriangles
+    stats: dict
+    report: object = None
+
+
+def resolve_visibility(method, tris, camera, pattern, *, algorithm="scanline", fill_rule="top-left", bsp=None):
+    """The winning triangle of every sample by ``method``.
+
+    Parameters
+    ----------
+    method : {"zbuffer", "painter", "warnock", "bsp"}
+    tris : ScreenTriangles
+        The vertex stage's triangles (BSP: unused, its fragments are drawn).
+    camera : CameraModel
+    pattern : SamplePattern
+    algorithm : {"scanline", "lee"}
+        Traversal of z-buffer, painter and BSP drawing (Warnock tests its regions itself).
+    fill_rule : {"top-left", "none"}
+    bsp : BSPFrame, optional
+        The BSP tree's fragments as this camera sees them (``method`` "bsp").
+
+    Returns
+    -------
+    Visibility
+        ``stats``: painter ``ambiguous pairs``, ``misordered``, ``crossing``, ``cycles`` and the
+        ``samples unlike the z-buffer`` (a second, z-buffered traversal counts them);
+        Warnock ``regions``, ``deepest`` and its leaves; BSP ``fragments``, ``split faces``, ``tree depth``.
+    """
+    from castline.raster.pipeline import tile_bins, traverse
+
+    if method == "zbuffer":
+        tri_buf, zbuf = traverse(tris, camera, pattern, algorithm=algorithm, fill_rule=fill_rule)
+        return Visibility(tri_buf, zbuf, tris, {})
+    if method == "painter":
+        from castline.raster.painter import ambiguities, depth_order, reordered
+
+        order = depth_order(tris)
+        drawn = reordered(tris, order)
+        tri_buf, zbuf = traverse(drawn, camera, pattern, algorithm=algorithm, fill_rule=fill_rule, overwrite=True)
+        report = ambiguities(tris, tile_bins(tris, camera, pattern), camera, order)
+        # the samples it gets wrong: those whose face differs from the z-buffer's
+        depth_tested, _ = traverse(tris, camera, pattern, algorithm=algorithm, fill_rule=fill_rule)
+        painted = np.where(tri_buf >= 0, drawn.face[np.maximum(tri_buf, 0)], -1)
+        tested = np.where(depth_tested >= 0, tris.face[np.maximum(depth_tested, 0)], -1)
+        wrong = int((painted != tested).sum())
+        stats = {"ambiguous pairs": report.overlapping, "misordered": report.misordered,
+                 "crossing": report.crossing, "cycles": report.cycles, "samples unlike the z-buffer": wrong}
+        return Visibility(tri_buf, zbuf, drawn, stats, report)
+    if method == "warnock":
+        from castline.raster.warnock import warnock
+
+        tri_buf, zbuf, stats = warnock(tris, camera, pattern, fill_rule=fill_rule)
+        return Visibility(tri_buf, zbuf, tris, stats)
+    if method == "bsp":
+        tri_buf, zbuf = traverse(bsp.back_to_front, camera, pattern, algorithm=algorithm, fill_rule=fill_rule,
+                                 overwrite=True)
+        return Visibility(tri_buf, zbuf, bsp.back_to_front, bsp.stats)
+    raise ValueError(f"unknown visibility {method!r} (choose from {', '.join(VISIBILITY)})")
+
+
+@dataclass(frozen=True)
+class BSPFrame:
+    """A BSP tree's fragments projected for one camera, in both traversal orders.
+
+    Attributes
+    ----------
+    back_to_front, front_to_back : ScreenTriangles
+        The fragments the camera draws (culled and clipped like faces), with
+        ``face`` the source face and ``clip_bary`` each corner's barycentrics
+        in it.
+    stats : dict
+        ``fragments``, ``split faces``, ``tree depth``.
+    """
+
+    back_to_front: ScreenTriangles
+    front_to_back: ScreenTriangles
+    stats: dict
+
+
+def bsp_frame(tree, world, camera, closed):
+    """Project ``tree``'s fragments of ``world`` for ``camera``, dropping those of dropped faces.
+
+    Parameters
+    ----------
+    tree : BSPTree
+        Built over ``world``'s faces.
+    world : WorldMesh
+    camera : CameraModel
+    closed : (O,) bool
+
+    Returns
+    -------
+    BSPFrame
+    """
+    dropped = dropped_faces(world, camera, closed)
+    order = tree.order(camera.eye_world, back_to_front=True)
+    back_to_front = _project_fragments(tree, order, world, camera, dropped)
+    front_to_back = _project_fragments(tree, order[::-1], world, camera, dropped)
+    stats = {"fragments": int(len(tree.fragment_face)), "split faces": int(tree.split_faces),
+             "tree depth": int(tree.depth)}
+    return BSPFrame(back_to_front, front_to_back, stats)
+
+
+def _project_fragments(tree, order, world, camera, dropped):
+    """The vertex stage over fragments ``order`` as faces of their own; pieces mapped back to source faces."""
+    source = tree.fragment_face[order]
+    m = len(order)
+    fragments = WorldMesh(
+        positions=tree.fragment_positions[order].reshape(-1, 3), faces=np.arange(3 * m, dtype=np.int32).reshape(m, 3),
+        normals=np.zeros((3 * m, 3)), face_normals=world.face_normals[source],
+        face_object=np.zeros(m, np.int32), face_offset=np.array([0, m]), vertex_offset=np.array([0, 3 * m]),
+        has_normals=np.zeros(1, bool), degenerate=dropped[source], uvs=np.zeros((3 * m, 2)),
+        has_uvs=np.zeros(1, bool))
+    # a fragment of a dropped face is dropped itself; no other rule applies (closed is all False)
+    tris = vertex_stage(fragments, camera, np.zeros(1, bool))
+    fragment = tris.face  # the fragment's position in ``order``
+    pieces = np.repeat(np.eye(3)[None], len(fragment), axis=0)
+    clipped = tris.clip_slot >= 0
+    pieces[clipped] = tris.clip_bary[tris.clip_slot[clipped]]
+    # corner barycentrics in the source face: (piece corner in fragment) @ (fragment corner in source)
+    clip_bary = pieces @ tree.fragment_bary[order][fragment]
+    return ScreenTriangles(tris.xy, tris.z, tris.inv_w, np.arange(len(fragment), dtype=np.int64), clip_bary,
+                           source[fragment].astype(np.int64))
