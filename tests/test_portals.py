@@ -53,7 +53,7 @@ def test_01_the_cabinet_behind_the_wall_is_culled_and_the_image_is_unchanged(wri
 
 @pytest.mark.parametrize("position, look_at", [
     ("[-3.5, 1.1, 3.9]", "[2, 1.4, 9]"), ("[4.2, 2.5, -4.5]", "[-0.3, 0.5, 6]"), ("[0.1, 0.4, 4.8]", "[0.5, 1, 12]"),
-    ("[-2, 1.6, 0]", "[-1.5, 1.0, -4]")])
+    ("[-2, 1.6, 0]", "[-1.5, 1.0, -4]"), ("[0.3, 1.0, 4.9]", "[4, 1.2, 7]")])
 def test_02_portal_culling_never_removes_a_triangle_the_zbuffer_shows(write_scene, position, look_at):
     scene = rooms(write_scene, position=position, look_at=look_at)
     prepared = Prepared(scene)
@@ -61,6 +61,8 @@ def test_02_portal_culling_never_removes_a_triangle_the_zbuffer_shows(write_scen
     assert shown_faces(prepared) <= drawn
     if look_at.endswith("-4]"):  # looking away from the door: the study is not seen through it
         assert not drawn & (object_faces(prepared, "study-floor") | object_faces(prepared, "statue"))
+    if position.endswith("4.9]"):  # in the doorway: the portal crosses the near plane, the cabinet is in view
+        assert object_faces(prepared, "cabinet") & drawn
 
 
 def test_03_a_camera_in_no_cell_culls_nothing_and_says_so(write_scene, capsys):

@@ -141,6 +141,25 @@ def test_02_equal_colours_blend_to_their_closed_form_in_any_order(scene_from, pi
     assert (np.bincount(nearest, minlength=4) > 20).all()  # each region is there
 
 
+@pytest.mark.parametrize("pipeline", ["raycast", "scanline"])
+def test_06_different_colours_blend_in_depth_order_to_their_closed_form(scene_from, pipeline):
+    # the near quad (a, colour 0.9, opacity 0.6) over the far one (b, 0.2, opacity 0.5) over the background 0.1
+    text = CONSTANT.format(c=0.9, b=0.1, a1=0.6, a2=0.5).replace(
+        "[materials.b]\nka = [0.9, 0.9, 0.9]", "[materials.b]\nka = [0.2, 0.2, 0.2]")
+    scene = scene_from(camera_toml(position="[0.5, 0.7, -8]", width=80, height=60) + text)
+    result = render(scene, pipeline=pipeline)
+    ids = result.samples.object_id.reshape(60, 80)
+    second = np.full(60 * 80, -1)
+    prepared = Prepared(scene)
+    layers, reached, _ = (transparency.raster_layers(scene, prepared) if pipeline == "scanline"
+                          else transparency.ray_layers(scene, prepared, result.samples))
+    second[reached[1]] = layers[1].object_id[reached[1]]
+    both = (ids == 0) & (second.reshape(60, 80) == 1)  # the near quad a in front of b
+    assert both.sum() > 100
+    expected = 0.6 * 0.9 + 0.4 * (0.5 * 0.2 + 0.5 * 0.1)
+    np.testing.assert_allclose(result.image[..., 0][both], expected, atol=1e-6)
+
+
 def test_03_an_invisible_material_leaves_the_image_of_the_scene_without_it(scene_from):
     text = CONSTANT.format(c=0.8, b=0.1, a1=1.0, a2=0.0)
     scene = scene_from(camera_toml(width=64, height=48) + text)

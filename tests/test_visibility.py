@@ -92,10 +92,28 @@ def default_scene(**overrides):
     return load_scene(SCENES / "default.toml").with_overrides(width=160, height=120, **overrides)
 
 
-@pytest.mark.parametrize("case", ["default", "ties-int", "ties-float-jitter", "ties-no-fill-rule"])
+# Two equal quads facing the camera 1e-8 apart, the nearer drawn second: 0.36 steps of the int z-buffer
+# apart at 10 units, within one step, so every sample ties after the floor and keeps the farther quad
+# (drawn first), though the nearer one covers every region it is in, in float.
+INT_TIE = LIT + """
+[[objects]]
+primitive = "quad"
+size = [5, 4]
+material = "m"
+[[objects]]
+primitive = "quad"
+size = [5, 4]
+material = "m"
+transform = [{ translate = [0, 0, -1e-8] }]
+"""
+
+
+@pytest.mark.parametrize("case", ["default", "ties-int", "ties-float-jitter", "ties-no-fill-rule", "int-tie"])
 def test_01_warnock_gives_the_zbuffer_ids_and_depths_exactly(scene_from, case):
     if case == "default":
         scene = default_scene()
+    elif case == "int-tie":
+        scene = scene_from(camera_toml() + INT_TIE)
     else:
         depth = "float" if "float" in case else "int"
         render_table = '[render]\nspp = 4\npattern = "jitter"\n' if "jitter" in case else (
@@ -114,6 +132,9 @@ def test_01_warnock_gives_the_zbuffer_ids_and_depths_exactly(scene_from, case):
     assert stats["empty"] + stats["covered"] + stats["single"] + stats["pixel"] < stats["regions"]
     if case == "ties-int":  # the big quads leave whole regions to one front-most triangle
         assert stats["covered"] > 0
+    if case == "int-tie":  # the ties go to the first drawn
+        shown = tris.face[result.tri_buf[result.tri_buf >= 0]]
+        assert len(shown) > 500 and (shown < 2).all()
 
 
 def test_02_painter_equals_the_zbuffer_and_the_ray_caster_where_no_pair_is_misordered(scene_from):

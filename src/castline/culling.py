@@ -2,7 +2,7 @@
 
 Portal culling walks the scene's cells from the camera's: the camera's cell is
 seen over the whole screen, a neighbour only through the screen box of the
-portal between them (the portal clipped to the near plane, projected),
+portal between them (the portal clipped to the eye's plane, projected),
 narrowed by every portal on the way.  A triangle of a cell is kept when its
 screen box touches one of the boxes its cell is seen through; objects in no
 cell are always kept.  Screen boxes are widened by ``MARGIN`` pixels, so a
@@ -12,10 +12,11 @@ triangles no sample could show.
 
 import numpy as np
 
-from castline.raster.clip import ScreenTriangles, clip_planes, clip_polygon
+from castline.raster.clip import ScreenTriangles, clip_polygon
 from castline.scene_cells import camera_cell
 
 MARGIN = 2.0  # pixels: beyond any sample offset (< 1 px) and fixed-point snapping (1/512 px)
+EYE_PLANE = np.array([[0.0, 0.0, 0.0, 1.0]])  # clip w >= 0: in front of the centre of projection
 
 
 def portal_culling(scene, world, tris):
@@ -81,15 +82,24 @@ def _cell_views(scene, camera, start):
 
 
 def _portal_box(portal, camera):
-    """Screen box of a portal polygon clipped to the near plane (widened by MARGIN), or None if all behind."""
+    """Screen box of a portal polygon (widened by MARGIN), or None if it lies wholly behind the eye.
+
+    The portal is an aperture for rays from the centre of projection, so what lies before the near
+    plane counts too: it is clipped at the eye's plane (clip w = 0), not at the near plane.  A
+    corner left on (or within rounding of) the eye's plane projects to infinity: the box is then
+    the whole plane.
+    """
     corners = np.hstack([portal.polygon, np.ones((len(portal.polygon), 1))]) @ camera.ndc_from_world.matrix.T
-    points, _ = clip_polygon(list(corners), list(np.zeros((len(corners), 3))), clip_planes(np.inf, np.inf)[:1])
+    points, _ = clip_polygon(list(corners), list(np.zeros((len(corners), 3))), EYE_PLANE)
     if not points:
         return None
     clip = np.array(points)
+    w = clip[:, 3]
+    if not w.min() > 1e-12 * np.abs(clip).max():
+        return -np.inf, -np.inf, np.inf, np.inf
     screen = camera.screen_from_ndc.matrix
-    x = screen[0, 0] * clip[:, 0] / clip[:, 3] + screen[0, 3]
-    y = screen[1, 1] * clip[:, 1] / clip[:, 3] + screen[1, 3]
+    x = screen[0, 0] * clip[:, 0] / w + screen[0, 3]
+    y = screen[1, 1] * clip[:, 1] / w + screen[1, 3]
     return x.min() - MARGIN, y.min() - MARGIN, x.max() + MARGIN, y.max() + MARGIN
 
 

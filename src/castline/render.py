@@ -84,9 +84,9 @@ class Prepared:
     def bsp_tree(self):
         """The scene's BSP tree (view-independent: built once, for every camera)."""
         if self._bsp_tree is None:
-            from castline.raster.bsp import build_bsp
+            from castline.raster.visibility import bsp_tree
 
-            self._bsp_tree = build_bsp(self.world.positions, self.world.faces, skip=self.world.degenerate)
+            self._bsp_tree = bsp_tree(self.world)
         return self._bsp_tree
 
     @property
@@ -171,7 +171,7 @@ def visibility(scene, prepared, pipeline, *, progress=None, on_chunk=None, deriv
                                      visibility=method, bsp=prepared.bsp_frame if method == "bsp" else None)
         if statistics is not None:
             statistics["faces"] = len(prepared.world.faces)
-            statistics["culling"] = dict(visible.triangles.culled if method == "bsp" else tris.culled)
+            statistics["culling"] = dict(tris.culled)  # per source face, whichever algorithm draws them
             statistics["visibility"] = visible.stats
             if visible.report is not None:
                 statistics["painter"] = visible.report
@@ -294,7 +294,7 @@ def _blend_layers(scene, prepared, pipeline, plan, shader, colors, timings, stat
     else:
         layers, reached, complete = transparency.raster_layers(scene, prepared, derivatives=derivatives)
         statistics["faces"] = len(prepared.world.faces)
-        statistics["culling"] = dict(prepared.bsp_frame.front_to_back.culled)
+        statistics["culling"] = dict(prepared.drawn.culled)
         progress and progress(layers[0].count)
     timings["visibility (layers)"] = time.perf_counter() - start
     start = time.perf_counter()

@@ -28,7 +28,7 @@ def depth_order(tris):
 def reordered(tris, order):
     """``tris`` with its triangles in ``order`` (clipped pieces keep their slots in ``clip_bary``)."""
     return ScreenTriangles(tris.xy[order], tris.z[order], tris.inv_w[order], tris.clip_slot[order], tris.clip_bary,
-                           tris.face[order])
+                           tris.face[order], tris.culled)
 
 
 @dataclass(frozen=True)

@@ -7,6 +7,7 @@ split by its planes), whose corners carry their barycentrics in the source
 face, so a sample's barycentrics are still those of the source face.
 """
 
+import hashlib
 from dataclasses import dataclass
 
 import numpy as np
@@ -15,6 +16,8 @@ from castline.raster.clip import ScreenTriangles, vertex_stage
 from castline.world import WorldMesh, dropped_faces
 
 VISIBILITY = ("zbuffer", "painter", "warnock", "bsp")
+_TREES = {}  # the last BSP trees built, by a digest of their world geometry (a tree is view-independent)
+KEPT_TREES = 2
 
 
 @dataclass
@@ -96,6 +99,23 @@ def resolve_visibility(method, tris, camera, pattern, *, algorithm="scanline", f
     raise ValueError(f"unknown visibility {method!r} (choose from {', '.join(VISIBILITY)})")
 
 
+def bsp_tree(world):
+    """The BSP tree of ``world``'s faces (faces without area left out), built once per geometry.
+
+    The tree does not depend on the camera, so the warm-up frame, the comparison and the render of one
+    scene share it: the last ``KEPT_TREES`` trees are kept, keyed by a digest of the vertices and faces.
+    """
+    from castline.raster.bsp import build_bsp
+
+    key = hashlib.blake2b(world.positions.tobytes() + world.faces.tobytes() + world.degenerate.tobytes(),
+                          digest_size=16).digest()
+    if key not in _TREES:
+        while len(_TREES) >= KEPT_TREES:
+            _TREES.pop(next(iter(_TREES)))
+        _TREES[key] = build_bsp(world.positions, world.faces, skip=world.degenerate)
+    return _TREES[key]
+
+
 @dataclass(frozen=True)
 class BSPFrame:
     """A BSP tree's fragments projected for one camera, in both traversal orders.
@@ -130,10 +150,13 @@ def bsp_frame(tree, world, camera, closed):
     -------
     BSPFrame
     """
+    from castline.raster.painter import reordered
+
     dropped = dropped_faces(world, camera, closed)
     order = tree.order(camera.eye_world, back_to_front=True)
     back_to_front = _project_fragments(tree, order, world, camera, dropped)
-    front_to_back = _project_fragments(tree, order[::-1], world, camera, dropped)
+    # reversed; the clipped pieces of one fragment share its plane and do not overlap, so their order is free
+    front_to_back = reordered(back_to_front, np.arange(len(back_to_front.face))[::-1])
     stats = {"fragments": int(len(tree.fragment_face)), "split faces": int(tree.split_faces),
              "tree depth": int(tree.depth)}
     return BSPFrame(back_to_front, front_to_back, stats)

@@ -129,6 +129,10 @@ def translation_notes(scene, integrator="direct"):
                      "integrator shows black where nothing is hit")
     if scene.environment is not None:
         notes.extend(envmap_notes(scene.environment))
+    see_through = [name for name, material in scene.materials.items() if material.opacity < 1.0]
+    if see_through:
+        notes.append(f"opacity below 1 ({', '.join(f'materials.{name}' for name in see_through)}): the reference "
+                     "draws these surfaces opaque")
     notes.extend(_grouped([(name, note) for name, material in scene.materials.items()
                            for note in material_notes(name, material, scene, integrator)]))
     return notes
