@@ -14,7 +14,7 @@ ULP = np.finfo(np.float64).eps
 
 
 def soup(n=60, seed=0, spread=0.3):
-    """n random triangles of size ~3 spread around points in the unit cube: they cut through each other."""
+    """n random triangles (edges ~0.5) around random points of the unit cube: they cut through each other."""
     rng = np.random.default_rng(seed)
     corners = rng.uniform(0.0, 1.0, (n, 1, 3)) + rng.normal(0.0, spread, (n, 3, 3))
     return corners.reshape(-1, 3), np.arange(3 * n).reshape(n, 3)
@@ -95,14 +95,14 @@ def test_02_every_fragment_is_on_its_side_of_every_ancestor_plane(built):
     parent, front = ancestors(tree)
     node, checked = node_of, 0
     while (node >= 0).any():
-        live = parent[node] >= 0
+        live = (node >= 0) & (parent[np.maximum(node, 0)] >= 0)
         d = distances(tree, parent[node[live]], fragments[live])
         is_front = front[node[live]]
         assert (d[is_front] >= -eps - slack).all()
         assert (d[~is_front] <= eps + slack).all()
         checked += live.sum()
         node = np.where(live, parent[np.maximum(node, 0)], -1)
-    assert checked == (tree.depth > 1) * checked > 0 or tree.depth == 1
+    assert checked > 0
 
 
 def test_03_fragments_are_their_barycentrics_in_the_source_face_wound_the_same_way(built):
@@ -145,7 +145,10 @@ def test_04_back_to_front_is_a_depth_order_along_every_ray(seed):
         order = tree.order(eye)
         assert np.array_equal(np.sort(order), np.arange(len(tree.fragment_face)))
         assert np.array_equal(tree.order(eye, back_to_front=False), order[::-1])
-        directions = rng.normal(size=(400, 3))
+        # rays through random points of random fragments: each hits one, most several
+        weights = rng.dirichlet(np.ones(3), 400)
+        targets = np.einsum("rc,rck->rk", weights, tree.fragment_positions[rng.integers(0, len(order), 400)])
+        directions = targets - eye
         directions /= np.linalg.norm(directions, axis=1, keepdims=True)
         t = ray_hits(eye, directions, tree.fragment_positions)[:, order]  # columns in drawing order
         # a fragment may reach epsilon past its node's plane: along a ray at angle a to the plane that is
@@ -154,10 +157,10 @@ def test_04_back_to_front_is_a_depth_order_along_every_ray(seed):
         tol = 2 * tree.epsilon / sine + 1e-12 * diagonal(positions)
         for ray in range(len(directions)):
             hits = t[ray][np.isfinite(t[ray])]
-            layered += len(hits) > 2
+            layered += len(hits) >= 2
             # each fragment drawn is no farther than everything drawn before it
             assert (hits[1:] <= np.minimum.accumulate(hits)[:-1] + tol[ray]).all()
-    assert layered > 500  # most rays cross several fragments
+    assert layered > 2000  # most rays cross several fragments
 
 
 def test_05_the_tree_is_the_same_at_any_scale_and_offset():
@@ -165,10 +168,11 @@ def test_05_the_tree_is_the_same_at_any_scale_and_offset():
     tree = build_bsp(positions, faces)
     for scale, offset in ((1e-4, 0.0), (1e5, 0.0), (1.0, 1e6), (1e3, -1e6)):
         other = build_bsp(positions * scale + offset, faces)
-        assert other.epsilon == pytest.approx(tree.epsilon * scale, rel=1e-12)
+        assert other.epsilon == pytest.approx(tree.epsilon * scale, rel=1e-9, abs=0.0)  # the offset rounds the box
         assert other.split_faces == tree.split_faces > 30
         assert np.array_equal(other.fragment_face, tree.fragment_face)
         assert np.array_equal(other.node_front, tree.node_front) and np.array_equal(other.node_back, tree.node_back)
+        # the offset rounds coordinates by up to 6e-11 (of a scene ~2 wide), cuts at shallow angles magnify it
         assert np.allclose(other.fragment_bary, tree.fragment_bary, rtol=0, atol=1e-6)
 
 
@@ -211,20 +215,21 @@ def test_07_skipped_and_degenerate_faces_are_left_out():
 @pytest.mark.parametrize("seed", range(20))
 def test_08_faces_cut_along_their_shared_edge_get_the_same_point(seed):
     # two coplanar triangles sharing the diagonal p0-p2 of a quad (run p2 -> p0 in one, p0 -> p2 in the
-    # other), three triangles of a wall crossing it: splitting the wall by the quad's plane (3 cuts) costs more
-    # than splitting the quad by the wall's (2), so the wall's plane cuts both halves at the diagonal
+    # other), and beside the quad three triangles of a vertical wall whose plane crosses the diagonal: cutting
+    # the wall by the quad's plane (3 cuts) costs more than cutting the quad by the wall's (2), so the wall's
+    # plane is the root and cuts both halves at the diagonal
     rng = np.random.default_rng(seed)
     quad = np.column_stack([np.array([[0, 0], [1, 0], [1, 1], [0, 1]]) + rng.uniform(-0.2, 0.2, (4, 2)),
                             np.zeros(4)])
     through = quad[0] + rng.uniform(0.3, 0.7) * (quad[2] - quad[0])
-    along = np.array([np.cos(a := rng.uniform(0, np.pi)), np.sin(a), 0.0])
+    angle = rng.uniform(0.0, np.pi)
+    along = np.array([np.cos(angle), np.sin(angle), 0.0])
     wall = [through + s * along + z * np.array([0, 0, 1.0]) for s, z in
             ((2.0, -1), (2.5, 1), (3.0, -1), (3.5, 1), (4.0, -1))]
     positions = np.concatenate([quad, wall])
     faces = np.array([[0, 1, 2], [0, 2, 3], [4, 6, 5], [5, 6, 7], [6, 8, 7]])
     tree = build_bsp(positions, faces)
-    if tree.split_faces != 2:  # the wall's line missed the diagonal inside the quad
-        pytest.skip("the wall does not cross the diagonal")
+    assert tree.split_faces == 2 and len(tree.node_plane) == 3
     made = [{tuple(p) for p in tree.fragment_positions[tree.fragment_face == f].reshape(-1, 3).tolist()}
             - {tuple(p) for p in quad.tolist()} for f in (0, 1)]
     assert len(made[0] & made[1]) == 1  # the point on the diagonal, bit for bit

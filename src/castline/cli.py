@@ -205,6 +205,8 @@ def _render_both(scene, paths, args):
                            f"{scene.render.pattern.count} spp, raster traversal {raster}")
     print(", ".join(str(p) for p in paths.values()))
     print(comparison.summary())
+    for line in statistics_lines(comparison.raster.statistics, scene.render.visibility):
+        print(line)
     print(f"timings exclude numba's kernel compilation or cache load ({comparison.warm_up_seconds:.2f} s, "
           "done first on a tiny frame)")
 

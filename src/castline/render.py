@@ -75,10 +75,11 @@ class Prepared:
         return self._drawn
 
     def _portal_culled(self, tris):
+        """``tris`` less the triangles portal culling removes (``tris`` itself in a scene without cells)."""
         from castline.culling import kept_triangles, portal_culling
 
         kept, self.portal_view = portal_culling(self.scene, self.world, tris)
-        return kept_triangles(tris, kept)
+        return kept_triangles(tris, kept) if self.scene.cells else tris
 
     @property
     def bsp_tree(self):

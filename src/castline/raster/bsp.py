@@ -14,8 +14,11 @@ positions' bounding box, so the tree is the same at any scale or offset up
 to rounding.  A triangle is in the plane when all three corners are on it
 (a fragment of the face that defines the plane always is), in front when no
 corner is below ``-epsilon``, behind when none is above ``+epsilon``, and
-split otherwise.  ``epsilon`` must stay far above float64 rounding at the
-coordinates (``RESOLUTION``), or rounding rather than it would decide sides.
+split otherwise.  Distances are taken from the centre of the scene's box,
+so they round to ~1e-16 of the scene's size; ``epsilon`` must stay far above
+that rounding (``RESOLUTION`` of the scene's size) and above that of the cut
+points' world coordinates (``RESOLUTION_WORLD`` of the largest coordinate),
+or rounding rather than it would decide sides.
 
 Splitting is Sutherland-Hodgman against the plane: corners on the plane go to
 both sides, and an edge with one corner beyond each side is cut at the point
@@ -26,10 +29,16 @@ keeps the source winding; a piece with exactly zero area is left out, which
 loses no area.  The corners' barycentrics in the source face are interpolated
 by the same arithmetic as their positions.
 
-Plane choice: among ``candidates`` fragments of a node, evenly spaced in the
-node's fragment order from a per-node offset (the seed's first draw, then the
-golden ratio added per node), take the plane minimising
-``SPLIT_WEIGHT * splits + |front - back|``, the first on ties.
+Plane choice: each node takes, among ``candidates`` of its fragments, the
+plane minimising ``SPLIT_WEIGHT * splits + |front - back|`` (fragment counts;
+the last candidate on ties).  Candidates are evenly spaced in the node's
+fragment order from a per-node offset (the seed's first draw, then the golden
+ratio added per node).  A node whose plane took only its own fragments (one
+side empty, nothing cut) has a single child, which keeps the other candidates
+with their counts less the fragments taken (still exact) and draws the missing
+one at its parent's first rank, now the next fragment along the leaves: in a
+convex part's chain, where all candidates tie, the fresh one wins, and its
+boxes are still in cache for the split.
 
 Speed: a node's fragments are held as a bounding-box tree (leaves of
 ``LEAF_SIZE`` fragments, built once along a Morton curve).  A box wholly on
@@ -47,7 +56,8 @@ from castline._numba import inline_kernel, kernel
 from castline.world import DEGENERATE_AREA
 
 EPSILON_RELATIVE = 1e-9  # default on-plane tolerance, relative to the bounding-box diagonal
-RESOLUTION = 2.0**-44  # epsilon must be at least this times the largest coordinate (~100 float64 roundings)
+RESOLUTION = 2.0**-44  # epsilon must be at least this times the box diagonal (~50 roundings of a distance)
+RESOLUTION_WORLD = 2.0**-50  # and this times the largest coordinate (4 roundings of a cut point's coordinates)
 SPLIT_WEIGHT = 8  # a plane's score: SPLIT_WEIGHT * splits + |front - back|
 LEAF_SIZE = 8  # fragments in a leaf box of the initial box tree
 GOLDEN = 0.6180339887498949  # the step of the candidates' offset from node to node
@@ -163,9 +173,10 @@ def build_bsp(positions, faces, *, skip=None, epsilon=None, candidates=8, seed=0
     frag_corner = np.concatenate([corners[kept], np.broadcast_to(np.eye(3), (len(kept), 3, 3))], axis=2)
     links, bounds, items, root, box_depth = _initial_boxes(frag_corner, LEAF_SIZE)
     start = float(np.random.default_rng(seed).random())
-    frag_face, frag_corner, node_plane, node_links, listed, depth = _build(
-        links, bounds, items, root, box_depth, kept, frag_corner, face_plane, epsilon, candidates, start)
-    return _tree(frag_face, frag_corner, len(kept), node_plane, node_links, listed, epsilon, depth)
+    frag_face, frag_corner, node_face, node_links, listed, depth = _build(
+        links, bounds, items, root, box_depth, kept, frag_corner, _local_planes(face_plane, corners, kept), epsilon,
+        candidates, start)
+    return _tree(frag_face, frag_corner, len(kept), face_plane[node_face], node_links, listed, epsilon, depth)
 
 
 def _check_input(positions, faces, skip, candidates):
@@ -204,6 +215,22 @@ def _face_planes(corners):
     return np.column_stack([normal, -np.einsum("fi,fi->f", normal, corners[:, 0])]), degenerate
 
 
+def _local_planes(face_plane, corners, kept):
+    """(F, 7) planes about the centre o of the kept faces' box: unit normal n, offset d, o.
+
+    A point p's distance ``n . (p - o) + d`` rounds relative to the scene's size, not to its coordinates.
+
+    Parameters
+    ----------
+    face_plane : (F, 4) float64
+    corners : (F, 3, 3) float64
+    kept : (K,) int64
+    """
+    origin = 0.5 * (corners[kept].min(axis=(0, 1)) + corners[kept].max(axis=(0, 1))) if len(kept) else np.zeros(3)
+    offset = -np.einsum("fi,fi->f", face_plane[:, :3], corners[:, 0] - origin)
+    return np.column_stack([face_plane[:, :3], offset, np.broadcast_to(origin, (len(face_plane), 3))])
+
+
 def _epsilon(positions, used_corners, epsilon):
     """The on-plane tolerance: ``epsilon``, or the default; ValueError if float64 cannot resolve it.
 
@@ -214,14 +241,13 @@ def _epsilon(positions, used_corners, epsilon):
         Corners of the faces kept.
     epsilon : float or None
     """
-    if epsilon is None:
-        extent = np.ptp(positions, axis=0) if len(positions) else np.zeros(3)
-        epsilon = EPSILON_RELATIVE * float(np.linalg.norm(extent))
-    epsilon = float(epsilon)
+    extent = float(np.linalg.norm(np.ptp(positions, axis=0))) if len(positions) else 0.0
+    epsilon = EPSILON_RELATIVE * extent if epsilon is None else float(epsilon)
     largest = float(np.abs(used_corners).max(initial=0.0))
-    if not epsilon >= RESOLUTION * largest:
-        raise ValueError(f"epsilon {epsilon:g} is below what float64 resolves at coordinates up to {largest:g} "
-                         f"(at least {RESOLUTION * largest:g}): rounding would decide the sides of planes")
+    needed = max(RESOLUTION * extent, RESOLUTION_WORLD * largest) if len(used_corners) else 0.0
+    if not epsilon >= needed:
+        raise ValueError(f"epsilon {epsilon:g} is below what float64 resolves in a scene of size {extent:g} at "
+                         f"coordinates up to {largest:g} (at least {needed:g}): rounding would decide sides of planes")
     return epsilon
 
 
@@ -270,15 +296,16 @@ def _reserve(a, rows):
 
 @inline_kernel
 def _plane(face_plane, face):
-    """The plane of ``face`` as a tuple (nx, ny, nz, d)."""
-    return face_plane[face, 0], face_plane[face, 1], face_plane[face, 2], face_plane[face, 3]
+    """The plane of ``face`` as a tuple (nx, ny, nz, d, ox, oy, oz): ``n . (p - o) + d = 0``."""
+    return (face_plane[face, 0], face_plane[face, 1], face_plane[face, 2], face_plane[face, 3], face_plane[face, 4],
+            face_plane[face, 5], face_plane[face, 6])
 
 
 @inline_kernel
 def _distance(plane, frag_corner, f, c):
     """Signed distance of corner c of fragment f from the plane."""
-    return plane[0] * frag_corner[f, c, 0] + plane[1] * frag_corner[f, c, 1] + plane[2] * frag_corner[f, c, 2] \
-        + plane[3]
+    return plane[0] * (frag_corner[f, c, 0] - plane[4]) + plane[1] * (frag_corner[f, c, 1] - plane[5]) \
+        + plane[2] * (frag_corner[f, c, 2] - plane[6]) + plane[3]
 
 
 @inline_kernel
@@ -308,10 +335,9 @@ def _box_side(plane, epsilon, bounds, b):
     (a surface patch nearly tangent to the plane is far inside its box but clear of the plane by its
     cylinder).  The margin beyond each fragment's own test keeps their rounding from changing any side.
     """
-    centre, radius = plane[3], 0.0
-    along, across_x, across_y, across_z = 0.0, 0.0, 0.0, 0.0
+    centre, radius, along = plane[3], 0.0, 0.0
     for k in range(3):
-        centre += plane[k] * 0.5 * (bounds[b, LOW, k] + bounds[b, HIGH, k])
+        centre += plane[k] * (0.5 * (bounds[b, LOW, k] + bounds[b, HIGH, k]) - plane[4 + k])
         radius += abs(plane[k]) * 0.5 * (bounds[b, HIGH, k] - bounds[b, LOW, k])
         along += plane[k] * bounds[b, AXIS, k]
     # |n x axis|: the sine between the plane's normal and the cylinder's axis, without cancellation
@@ -786,7 +812,8 @@ def _build(links, bounds, items, root, box_depth, frag_face, frag_corner, face_p
     frag_face : (n,) int64
     frag_corner : (n, 3, 6) float64
         The fragments (initially the kept faces): positions, then barycentrics.
-    face_plane : (F, 4) float64
+    face_plane : (F, 7) float64
+        Planes about an origin (:func:`_local_planes`).
     epsilon : float
     candidates : int
     start : float
@@ -796,7 +823,8 @@ def _build(links, bounds, items, root, box_depth, frag_face, frag_corner, face_p
     -------
     frag_face, frag_corner
         Every fragment made (the ones cut included).
-    node_plane : (N, 4) float64
+    node_face : (N,) int64
+        The face whose plane each node's is.
     node_links : (N, 4) int64
         Front child, back child, first and count of the node's fragments in ``listed``.
     listed : (M,) int64
@@ -805,7 +833,7 @@ def _build(links, bounds, items, root, box_depth, frag_face, frag_corner, face_p
     n = frag_face.shape[0]
     used = np.array([links.shape[0], items.shape[0], n, 0, min(n, LEAF_SIZE)], np.int64)
     listed = np.empty(n, np.int64)
-    node_plane, node_links = np.empty((n, 4)), np.empty((n, 4), np.int64)
+    node_face, node_links = np.empty(n, np.int64), np.empty((n, 4), np.int64)
     work = np.empty((max(n, 1), 3), np.int64)  # node, box tree and level of the subtrees still to build
     stack, results = np.empty(4 * box_depth + 8, np.int64), np.empty((4 * box_depth + 8, 3), np.int64)
     front_scratch, back_scratch = np.empty(0, np.int64), np.empty(0, np.int64)
@@ -827,8 +855,8 @@ def _build(links, bounds, items, root, box_depth, frag_face, frag_corner, face_p
         splits = cache_count[pick, SPLIT]
         # one side empty, nothing cut (a convex part's chain): the one child is this node less the plane's fragments
         chain = splits == 0 and (cache_count[pick, FRONT] == 0 or cache_count[pick, BACK] == 0)
-        if chain:
-            opened, opened_items = 0, 0  # it makes no box, item or fragment
+        if chain:  # it makes no box, item or fragment (the counts are exact: boxes' tests agree with fragments')
+            opened, opened_items = 0, 0
         elif opened < 0:
             _, opened, opened_items = _score(box, plane, own, epsilon, NO_SCORE, links, bounds, items, frag_face,
                                              frag_corner, stack)
@@ -843,9 +871,11 @@ def _build(links, bounds, items, root, box_depth, frag_face, frag_corner, face_p
         first = used[LISTED]
         front, back = _partition(box, plane, own, epsilon, links, bounds, items, frag_face, frag_corner, listed,
                                  used, poly, stack, results, front_scratch, back_scratch)
-        node_plane, node_links = _reserve(node_plane, nodes + 2), _reserve(node_links, nodes + 2)
+        if used[LISTED] == first:  # the plane's own face was not found: the build would never end
+            raise RuntimeError("BSP build: a node's plane took none of its fragments (inconsistent plane tests)")
+        node_face, node_links = _reserve(node_face, nodes + 2), _reserve(node_links, nodes + 2)
         work = _reserve(work, top + 2)
-        node_plane[node, :] = face_plane[own]
+        node_face[node] = own
         node_links[node, 0], node_links[node, 1] = -1, -1
         node_links[node, 2], node_links[node, 3] = first, used[LISTED] - first
         for column, child in ((0, front), (1, back)):
@@ -860,7 +890,7 @@ def _build(links, bounds, items, root, box_depth, frag_face, frag_corner, face_p
             carried = _carry(pick, entries, cache_face, cache_count, face_plane, epsilon, frag_face, frag_corner,
                              listed[first:used[LISTED]])
             carried_node, carried_rank = nodes - 1, first_rank
-    return (frag_face[:used[FRAGMENTS]], frag_corner[:used[FRAGMENTS]], node_plane[:nodes], node_links[:nodes],
+    return (frag_face[:used[FRAGMENTS]], frag_corner[:used[FRAGMENTS]], node_face[:nodes], node_links[:nodes],
             listed[:used[LISTED]], depth)
 
 
