@@ -13,8 +13,10 @@ from an oblique camera, one sample per pixel.  Columns, timed round-robin
   frame": projecting them for the camera; the tree's build (view-
   independent, once) is timed once and printed apart.
 
-Correctness: samples whose face differs from the z-buffer's (BSP: and how
-many of those lie within 2/256 px of an edge, the splits' ties).
+Correctness: samples whose face differs from the z-buffer's.  For BSP also
+those farther than 2/256 px from both faces' edges, and of those the ones
+within 2/256 px of a split edge: a T-junction (a fragment split again on one
+side of a split line only), whose snapped corner opens a crack.
 
 Run: ``python comparisons/bench_visibility.py [--repeats 5] [--size 512] [--json FILE]``.
 """
@@ -75,6 +77,17 @@ def faces_of(tris, tri_buf):
     return np.where(tri_buf >= 0, tris.face[np.maximum(tri_buf, 0)], -1).ravel()
 
 
+def split_edge_gap(tris, faces, positions):
+    """(m,) distance in pixels from each position to the nearest edge of any piece of its face in ``tris``."""
+    gap = np.full(len(faces), np.inf)
+    for q, (face, point) in enumerate(zip(faces, positions)):
+        for corners in tris.xy[tris.face == face]:
+            for a, b in zip(corners, np.roll(corners, -1, axis=0)):
+                t = np.clip((point - a) @ (b - a) / max((b - a) @ (b - a), 1e-300), 0.0, 1.0)
+                gap[q] = min(gap[q], np.linalg.norm(point - a - t * (b - a)))
+    return gap
+
+
 def row(label, scene, repeats):
     prepared = Prepared(scene)
     tris, camera, pattern, world = prepared.triangles, scene.camera, scene.render.pattern, prepared.world
@@ -103,13 +116,16 @@ def row(label, scene, repeats):
     differ = np.flatnonzero(bsp_faces != expected)
     gap = np.minimum(edge_distance(world, camera, bsp_faces[differ], positions[differ]),
                      edge_distance(world, camera, expected[differ], positions[differ]))
+    cracks = split_edge_gap(frame.back_to_front, np.concatenate([bsp_faces[differ], expected[differ]]),
+                            np.concatenate([positions[differ]] * 2)).reshape(2, -1).min(axis=0)
     report = ambiguities(tris, tile_bins(tris, camera, pattern), camera, order)
     return {"mesh": label, "triangles": int(len(world.faces)), "seconds": medians, "bsp build": build,
             "fragments": int(len(tree.fragment_face)), "split faces": int(tree.split_faces),
             "tree depth": int(tree.depth),
             "wrong samples": {"painter": int((painter_faces != expected).sum()),
                               "Warnock": int((warnock_faces != expected).sum()),
-                              "BSP": int(len(differ)), "BSP, not edge ties": int((gap > 2.0 / 256).sum())},
+                              "BSP": int(len(differ)), "BSP, not edge ties": int((gap > 2.0 / 256).sum()),
+                              "BSP, at split edges": int(((gap > 2.0 / 256) & (cracks <= 2.0 / 256)).sum())},
             "painter": {"ambiguous pairs": report.overlapping, "misordered": report.misordered,
                         "crossing": report.crossing, "cycles": report.cycles}}
 
@@ -133,18 +149,20 @@ def main():
             r = rows[-1]
             times = "  ".join(f"{name} {seconds * 1e3:7.1f} ms" for name, seconds in r["seconds"].items())
             print(f"{label:12s} {r['triangles']:>8,} tris  {times}  BSP build {r['bsp build']:.2f} s")
-            print(f"{'':12s} wrong samples vs z-buffer: " + ", ".join(f"{k} {v:,}" for k, v in r["wrong samples"].items())
+            wrong = ", ".join(f"{k} {v:,}" for k, v in r["wrong samples"].items())
+            print(f"{'':12s} wrong samples vs z-buffer: {wrong}"
                   + f"; BSP {r['fragments']:,} fragments ({r['split faces']:,} faces split, depth {r['tree depth']}); "
                   + "painter " + ", ".join(f"{k} {v:,}" for k, v in r["painter"].items()), flush=True)
     print()
     print("| mesh | triangles | z-buffer | painter | Warnock | BSP draw | BSP build | wrong: painter | Warnock | BSP "
-          "(not edge ties) |")
+          "(not edge ties; at split edges) |")
     print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     for r in rows:
         s, w = r["seconds"], r["wrong samples"]
         print(f"| {r['mesh']} | {r['triangles']:,} | {s['z-buffer'] * 1e3:.1f} ms | {s['painter'] * 1e3:.1f} ms | "
               f"{s['Warnock'] * 1e3:.1f} ms | {s['BSP draw'] * 1e3:.1f} ms | {r['bsp build']:.2f} s | "
-              f"{w['painter']:,} | {w['Warnock']:,} | {w['BSP']:,} ({w['BSP, not edge ties']:,}) |")
+              f"{w['painter']:,} | {w['Warnock']:,} | {w['BSP']:,} ({w['BSP, not edge ties']:,}; "
+              f"{w['BSP, at split edges']:,}) |")
     if args.json:
         Path(args.json).write_text(json.dumps({"machine": machine_line(), "size": args.size, "rows": rows}, indent=1))
 

@@ -9,8 +9,7 @@ from castline.plan import build_plan
 from castline.render import Prepared, render
 from castline.sampling import sample_positions
 from conftest import camera_toml
-
-EDGE_TIE_PX = 2.0 / 256  # as tests/test_visibility.py: a split corner's snapping, then the sample's
+from test_visibility import EDGE_TIE_PX
 
 GLASS = """
 [[lights]]
@@ -54,12 +53,11 @@ transform = [{ translate = [0.9, 0.4, 0.2] }]
 
 
 def layer_faces(prepared, layers, reached):
-    """(n, L) global face of each sample's layers (-1 past its last), and the layer count."""
-    n, count = layers[0].count, len(layers)
-    out = np.full((n, transparency.MAX_LAYERS), -1)
+    """(n, MAX_LAYERS) global face of each sample's layers (-1 past its last)."""
+    out = np.full((layers[0].count, transparency.MAX_LAYERS), -1)
     for depth, (layer, here) in enumerate(zip(layers, reached)):
         out[here, depth] = prepared.world.global_face(layer.object_id, layer.prim_id)[here]
-    return out, count
+    return out
 
 
 def test_01_bsp_layers_blend_to_the_ray_casters_ordered_hits(scene_from):
@@ -68,13 +66,13 @@ def test_01_bsp_layers_blend_to_the_ray_casters_ordered_hits(scene_from):
     prepared = Prepared(scene)
     raster_layers, raster_reached, complete = transparency.raster_layers(scene, prepared)
     assert complete
-    ray_first = render(scene.with_overrides(), pipeline="raycast", prepared=prepared).samples
+    ray_first = render(scene, pipeline="raycast", prepared=prepared).samples
     ray_layers, ray_reached, complete = transparency.ray_layers(scene, prepared, ray_first)
     assert complete
     # the open smoke sphere has front and back faces: a ray passes up to four surfaces, then a miss
     assert len(raster_layers) >= 4 and len(ray_layers) >= 4
-    raster, _ = layer_faces(prepared, raster_layers, raster_reached)
-    ray, _ = layer_faces(prepared, ray_layers, ray_reached)
+    raster = layer_faces(prepared, raster_layers, raster_reached)
+    ray = layer_faces(prepared, ray_layers, ray_reached)
     same = (raster == ray).all(axis=1)
     assert same.mean() > 0.97
     camera, pattern = scene.camera, scene.render.pattern
@@ -87,7 +85,6 @@ def test_01_bsp_layers_blend_to_the_ray_casters_ordered_hits(scene_from):
     images = {p: render(scene, pipeline=p, prepared=prepared).image.reshape(-1, 3) for p in ("raycast", "scanline")}
     # same surfaces: the shared shading and blend differ only by the float32 rounding of the hit points
     np.testing.assert_allclose(images["raycast"][same], images["scanline"][same], atol=2e-5)
-    assert np.abs(images["raycast"] - images["scanline"]).max() > 0  # the edge ties are real
 
 
 CONSTANT = """

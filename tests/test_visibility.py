@@ -1,4 +1,4 @@
-"""Hidden-surface alternatives: painter's algorithm, Warnock and the BSP tree against the z-buffer and the ray caster."""
+"""Hidden-surface alternatives: painter's algorithm, Warnock and a BSP tree against the z-buffer and the ray caster."""
 
 from pathlib import Path
 
@@ -11,7 +11,7 @@ from castline.raster.pipeline import traverse
 from castline.raster.visibility import resolve_visibility
 from castline.render import Prepared, render
 from castline.sampling import sample_positions
-from castline.scene import load_scene
+from castline.scene import VISIBILITIES, load_scene
 from conftest import camera_toml
 
 SCENES = Path(__file__).resolve().parents[1] / "scenes"
@@ -128,7 +128,7 @@ def test_01_warnock_gives_the_zbuffer_ids_and_depths_exactly(scene_from, case):
     np.testing.assert_array_equal(result.tri_buf, expected_ids)
     np.testing.assert_array_equal(result.zbuf, expected_z)
     stats = result.stats
-    assert 1 <= stats["deepest"] <= 7  # a 64 px tile halves 6 times down to one pixel
+    assert 2 <= stats["deepest"] <= 7  # a 64 px tile halves 6 times down to one pixel; every scene subdivides
     assert stats["empty"] + stats["covered"] + stats["single"] + stats["pixel"] < stats["regions"]
     if case == "ties-int":  # the big quads leave whole regions to one front-most triangle
         assert stats["covered"] > 0
@@ -171,6 +171,7 @@ def test_03_painter_is_wrong_exactly_where_the_cycle_predicts_and_bsp_is_right()
     painted = resolve_visibility("painter", tris, camera, pattern)
     report = painted.report
     assert report.cycles == 1 and report.largest_cycle == 6  # three sticks of two triangles each
+    assert report.crossing == 0  # every suspect polygon is a misordered pair's overlap
     zbuffer = faces(scene, "zbuffer", prepared).ravel()
     wrong = faces(scene, "painter", prepared).ravel() != zbuffer
     positions = sample_positions(pattern, camera.width, camera.height, camera.pixel_center).reshape(-1, 2)
@@ -249,3 +250,27 @@ def test_07_a_bad_visibility_names_the_field(write_scene, capsys):
     assert cli.main(["plan", str(path)]) == 2
     err = capsys.readouterr().err
     assert "render.visibility" in err and "octree" in err and "painter" in err
+    assert cli.VISIBILITY_CHOICES == VISIBILITIES  # the flag offers what the scene key accepts
+
+
+def test_08_painter_and_bsp_draw_nothing_beyond_the_far_plane(scene_from):
+    # a pinhole with far = 12: the wall 15 away is beyond it, the sphere 10 away in front of it
+    scene = scene_from(camera_toml(projection="pinhole", extra="near = 1\nfar = 12") + LIT + """
+    [[objects]]
+    primitive = "sphere"
+    radius = 1.5
+    subdivisions = 2
+    material = "m"
+    closed = true
+    [[objects]]
+    primitive = "quad"
+    size = [30, 30]
+    material = "m"
+    transform = [{ translate = [0, 0, 5] }]
+    """)
+    prepared = Prepared(scene)
+    zbuffer = faces(scene, "zbuffer", prepared).ravel()
+    wall = prepared.world.face_offset[1]
+    assert (zbuffer >= 0).any() and not (zbuffer >= wall).any()
+    np.testing.assert_array_equal(faces(scene, "painter", prepared).ravel(), zbuffer)
+    assert_edge_ties_only(prepared, scene, faces(scene, "bsp", prepared).ravel(), zbuffer)

@@ -11,6 +11,8 @@ from pathlib import Path
 from castline.errors import CastlineError
 
 DEFAULT_SCENE = Path("scenes") / "default.toml"  # relative to the working directory (the repository root)
+VISIBILITY_CHOICES = ("zbuffer", "painter", "warnock", "bsp")  # scene.VISIBILITIES, spelled out for a quick --help
+VISIBILITY_HELP = "the object-order pipeline's hidden-surface algorithm (default: the scene's render.visibility)"
 
 
 def _parser():
@@ -21,8 +23,7 @@ def _parser():
     r.add_argument("--pipeline", choices=("raycast", "scanline", "both"))
     r.add_argument("--raster", choices=("scanline", "lee"),
                    help="the object-order traversal: scan-line spans or LEE edge equations (default scanline)")
-    r.add_argument("--visibility", choices=("zbuffer", "painter", "warnock", "bsp"),
-                   help="the object-order pipeline's hidden-surface algorithm (default: the scene's, zbuffer)")
+    r.add_argument("--visibility", choices=VISIBILITY_CHOICES, help=VISIBILITY_HELP)
     r.add_argument("-o", "--output", help="output image (.png, .ppm, .exr); default out/<scene>-<pipeline>.png")
     r.add_argument("--width", type=int)
     r.add_argument("--height", type=int)
@@ -34,15 +35,13 @@ def _parser():
     r.add_argument("--no-progress", action="store_true", help="hide the progress bar")
     p = sub.add_parser("plan", help="print the stages a render of the scene runs and leaves out")
     p.add_argument("scene", nargs="?")
-    p.add_argument("--visibility", choices=("zbuffer", "painter", "warnock", "bsp"),
-                   help="the object-order pipeline's hidden-surface algorithm (default: the scene's, zbuffer)")
+    p.add_argument("--visibility", choices=VISIBILITY_CHOICES, help=VISIBILITY_HELP)
     p.add_argument("--environment", choices=("lookup", "trace"),
                    help="reflection and refraction: single map lookups, or rays traced by the ray caster")
     c = sub.add_parser("compare", help="ray caster, rasterizer and a Mitsuba reference, every pair measured")
     c.add_argument("scene", nargs="?", help="scene TOML file (default: the bundled default scene)")
     c.add_argument("-o", "--output", metavar="DIR", help="folder for the sheet, JSON and CSV (default out/)")
-    c.add_argument("--visibility", choices=("zbuffer", "painter", "warnock", "bsp"),
-                   help="the object-order pipeline's hidden-surface algorithm (default: the scene's, zbuffer)")
+    c.add_argument("--visibility", choices=VISIBILITY_CHOICES, help=VISIBILITY_HELP)
     c.add_argument("--integrator", choices=("local", "direct", "path"), default="local",
                    help="Mitsuba reference: castline's exact local integrator (default) or Mitsuba's own")
     c.add_argument("--no-cache", action="store_true", help="render the reference anew, ignoring the disk cache")

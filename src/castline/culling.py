@@ -7,7 +7,10 @@ narrowed by every portal on the way.  A triangle of a cell is kept when its
 screen box touches one of the boxes its cell is seen through; objects in no
 cell are always kept.  Screen boxes are widened by ``MARGIN`` pixels, so a
 sample the triangle can cover is never cut off: the test only removes
-triangles no sample could show.
+triangles no sample could show.  Two cases turn it off or widen it: a cell
+the near plane cuts (its wall may be clipped open) is seen over the whole
+screen, and with a transparent material no cell is culled (walls are
+assumed opaque: a cell may be seen through one).
 """
 
 import numpy as np
@@ -38,12 +41,14 @@ def portal_culling(scene, world, tris):
     camera = scene.camera
     if not scene.cells:
         return np.ones(len(tris.face), bool), "the scene declares no cells"
+    if any(scene.materials[o.material].opacity < 1.0 for o in scene.objects):
+        return np.ones(len(tris.face), bool), "off: a transparent surface may show a cell that no portal shows"
     # the camera's position (image space's origin): for the gz projection the centre of projection lies
     # behind it, but nothing nearer than it is drawn (depth 0 there)
     start = camera_cell(scene.cells, camera.image_from_world.inverse[:3, 3])
     if start < 0:
         return np.ones(len(tris.face), bool), "the camera is in no cell: every cell may be seen"
-    views = _cell_views(scene, camera, start)
+    views = _cell_views(scene, camera, [start] + _cut_by_near_plane(scene.cells, camera))
     cell_of_object = np.full(len(scene.objects), -1)
     for k, cell in enumerate(scene.cells):
         cell_of_object[list(cell.objects)] = k
@@ -58,10 +63,23 @@ def portal_culling(scene, world, tris):
     return kept, f"camera in cell {scene.cells[start].name!r}; cells seen: {seen}"
 
 
-def _cell_views(scene, camera, start):
-    """Cell index -> list of screen boxes (x0, y0, x1, y1) it is seen through, walking portals from ``start``."""
-    views = {start: [(-MARGIN, -MARGIN, camera.width - 1 + MARGIN, camera.height - 1 + MARGIN)]}
-    pending = [(start, views[start][0], (start,))]
+def _cut_by_near_plane(cells, camera):
+    """Cells whose bounds meet the near plane's visible rectangle: clipping may open their walls to the eye."""
+    corners = np.array([[x, y, 0.0, 1.0] for x in (-1.0, 1.0) for y in (-1.0, 1.0)])  # NDC, depth 0
+    world = corners @ camera.ndc_from_world.inverse.T
+    world = world[:, :3] / world[:, 3:]
+    low, high = world.min(axis=0), world.max(axis=0)
+    return [k for k, c in enumerate(cells) if (c.low <= high).all() and (c.high >= low).all()]
+
+
+def _cell_views(scene, camera, starts):
+    """Cell index -> list of screen boxes (x0, y0, x1, y1) it is seen through, walking portals from ``starts``.
+
+    The cells of ``starts`` (the camera's, and those the near plane cuts) are seen over the whole screen.
+    """
+    screen = (-MARGIN, -MARGIN, camera.width - 1 + MARGIN, camera.height - 1 + MARGIN)
+    views = {k: [screen] for k in starts}
+    pending = [(k, screen, (k,)) for k in views]
     while pending:
         here, box, path = pending.pop()
         for portal in scene.portals:
@@ -104,7 +122,7 @@ def _portal_box(portal, camera):
 
 
 def kept_triangles(tris, kept):
-    """The :class:`ScreenTriangles` ``tris`` restricted to ``kept``, counting the rest as portal culled."""
-    culled = dict(tris.culled, portal=int((~kept).sum()))
+    """The :class:`ScreenTriangles` ``tris`` restricted to ``kept``; faces left with no piece count as portal culled."""
+    culled = dict(tris.culled, portal=len(np.setdiff1d(tris.face[~kept], tris.face[kept])))
     return ScreenTriangles(tris.xy[kept], tris.z[kept], tris.inv_w[kept], tris.clip_slot[kept], tris.clip_bary,
                            tris.face[kept], culled)

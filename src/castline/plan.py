@@ -106,7 +106,8 @@ def build_plan(scene):
               else f"pipeline is {render.pipeline!r}"),
         Stage("rasterize", "rasterize" in wanted,
               f"{raster_kind} traversal, fixed-point edges, "
-              f"{'top-left rule' if render.fill_rule == 'top-left' else 'no fill rule (every edge inclusive)'}, z-buffer" if "rasterize" in wanted
+              f"{'top-left rule' if render.fill_rule == 'top-left' else 'no fill rule (every edge inclusive)'}"
+              if "rasterize" in wanted
               else f"pipeline is {render.pipeline!r}"),
         *visibility_stages(scene, rasterizes, method, transparent),
         Stage("back-face culling", bool(closed),
@@ -172,21 +173,30 @@ def visibility_stages(scene, rasterizes, method, transparent):
             reason = why[name] + (f" (render.visibility = {method!r} is replaced: blending needs a depth order)"
                                   if transparent and method != "bsp" else "")
         else:
-            reason = f"render.visibility = {method!r}" + (" and a material is transparent" if transparent else "")
+            reason = ("a material is transparent: the BSP tree's layers are drawn instead" if transparent
+                      else f"render.visibility = {method!r}")
         stages.append(Stage(label, rasterizes and name == chosen, reason))
-    cells, portals = scene.cells, scene.portals
     stages += [
         Stage("view-frustum culling", rasterizes, "triangles with every corner beyond one frustum plane"
               if rasterizes else "the object-order pipeline does not run"),
-        Stage("portal culling", rasterizes and bool(cells),
-              f"{len(cells)} cell(s), {len(portals)} portal(s): cells seen only through their portals' screen boxes"
-              if cells and rasterizes else ("the scene declares no cells" if rasterizes
-                                            else "the object-order pipeline does not run")),
+        Stage("portal culling", rasterizes and bool(scene.cells) and not transparent,
+              _why_portals(scene, rasterizes, transparent)),
         Stage("transparency", bool(transparent),
               f"opacity below 1: {blended}; layers blended back to front" if transparent
               else "every material is opaque"),
     ]
     return stages
+
+
+def _why_portals(scene, rasterizes, transparent):
+    if not rasterizes:
+        return "the object-order pipeline does not run"
+    if not scene.cells:
+        return "the scene declares no cells"
+    if transparent:
+        return "a material is transparent: a cell may be seen through a wall, not only through its portals"
+    return (f"{len(scene.cells)} cell(s), {len(scene.portals)} portal(s): cells seen only through their portals' "
+            "screen boxes")
 
 
 def embree_path():

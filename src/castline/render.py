@@ -55,6 +55,7 @@ class Prepared:
         self._drawn = None
         self._bsp_tree = None
         self._bsp_frame = None
+        self.portal_view = "the scene declares no cells"  # what portal culling saw, once it ran
         self._textures = {}
         self._environments = {}
 

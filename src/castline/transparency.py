@@ -29,11 +29,6 @@ def object_opacity(scene):
     return np.array([scene.materials[o.material].opacity for o in scene.objects])
 
 
-def is_transparent(scene):
-    """Whether a material some object uses has opacity below 1."""
-    return bool((object_opacity(scene) < 1.0).any())
-
-
 def _carry_on(samples, opacity, needed):
     """Samples whose ray goes on past this layer: it was needed, and hit something not opaque."""
     hit = samples.object_id >= 0
@@ -43,7 +38,8 @@ def _carry_on(samples, opacity, needed):
 def _masked(samples, keep):
     """``samples`` with the samples outside ``keep`` turned into misses."""
     object_id = np.where(keep, samples.object_id, -1).astype(np.int32)
-    return SurfaceSamples(samples.shape, object_id >= 0, object_id, np.where(keep, samples.prim_id, -1).astype(np.int32),
+    prim_id = np.where(keep, samples.prim_id, -1).astype(np.int32)
+    return SurfaceSamples(samples.shape, object_id >= 0, object_id, prim_id,
                           np.where(keep[:, None], samples.bary, 0.0), samples.screen_z,
                           np.where(keep[:, None], samples.world_position, 0.0), samples.bary_derivatives)
 
@@ -104,7 +100,8 @@ def ray_layers(scene, prepared, first):
         last = layers[-1]
         # start just past the last hit, on the same ray
         travelled = np.linalg.norm(last.world_position[rows] - camera.eye_world, axis=1)
-        origins = (last.world_position[rows] - embree.origin) + (STEP_PAST * (1.0 + travelled))[:, None] * directions[rows]
+        step = (STEP_PAST * (1.0 + travelled))[:, None]
+        origins = (last.world_position[rows] - embree.origin) + step * directions[rows]
         geom, prim, u, v = embree.intersect(origins.astype(np.float32), directions[rows].astype(np.float32))
         m = len(rows)
         object_id, prim_id = np.empty(m, np.int32), np.empty(m, np.int32)

@@ -95,20 +95,36 @@ DEPTH_TEST, COUNT, OVERWRITE, LAYER = 0, 1, 2, 3
 
 
 @inline_kernel
+def _stored_int_depth(z):
+    """The int z-buffer's value of screen depth z: its floor, MAXINT at or beyond MAXINT."""
+    return np.int32(np.floor(z)) if z < 2147483647.0 else np.int32(2147483647)
+
+
+@inline_kernel
 def _write_depth(s, j, i, z, int_depth, zbuf_i, zbuf_f, tri_buf, t):
-    """Store triangle t and its depth z (in the camera's format) at the sample."""
+    """Store triangle t and its depth z (in the camera's format) at the sample, if it is below MAXINT.
+
+    Returns whether it was stored: at or beyond MAXINT (past a pinhole's far plane) nothing is visible.
+    """
     if int_depth:
-        zbuf_i[s, j, i] = np.int32(np.floor(z)) if z < 2147483647.0 else np.int32(2147483647)
+        zi = _stored_int_depth(z)
+        if zi == 2147483647:
+            return False
+        zbuf_i[s, j, i] = zi
     else:
-        zbuf_f[s, j, i] = np.float32(z)
+        zf = np.float32(z)
+        if not zf < np.float32(2147483647.0):
+            return False
+        zbuf_f[s, j, i] = zf
     tri_buf[s, j, i] = t
+    return True
 
 
 @inline_kernel
 def _depth_test(s, j, i, z, int_depth, zbuf_i, zbuf_f, tri_buf, t, mode, layer, seen):
     """The note's rule: write only if the new z is less (ties keep the first); or another ``mode``.
 
-    ``seen`` counts the triangles drawn at each sample so far (mode LAYER only).
+    ``seen`` counts the visible triangles drawn at each sample so far (mode LAYER only).
     """
     if mode == COUNT:
         tri_buf[s, j, i] += 1
@@ -116,10 +132,11 @@ def _depth_test(s, j, i, z, int_depth, zbuf_i, zbuf_f, tri_buf, t, mode, layer, 
         _write_depth(s, j, i, z, int_depth, zbuf_i, zbuf_f, tri_buf, t)
     elif mode == LAYER:
         if seen[s, j, i] == layer:
-            _write_depth(s, j, i, z, int_depth, zbuf_i, zbuf_f, tri_buf, t)
-        seen[s, j, i] += 1
+            seen[s, j, i] += _write_depth(s, j, i, z, int_depth, zbuf_i, zbuf_f, tri_buf, t)
+        elif z < 2147483647.0 and (int_depth or np.float32(z) < np.float32(2147483647.0)):
+            seen[s, j, i] += 1
     elif int_depth:
-        zi = np.int32(np.floor(z)) if z < 2147483647.0 else np.int32(2147483647)
+        zi = _stored_int_depth(z)
         if zi < zbuf_i[s, j, i]:
             zbuf_i[s, j, i] = zi
             tri_buf[s, j, i] = t
@@ -271,10 +288,11 @@ def raster_tiles(lo, hi, tile_order, xy, zcorner, offsets, jitter_first, jitter_
 
     Each tile owns its pixels, so the z-buffer has no races and the result is
     independent of the thread count.  Each tile first clears its own part of
-    the buffers (z to MAXINT; ``tri_buf`` to -1, or 0 with ``count``), then
+    the buffers (z to MAXINT; ``tri_buf`` to -1, or 0 in mode COUNT), then
     ``tri_buf`` receives the winning triangle per sample, or (``mode`` COUNT) the
     number of triangles covering it; OVERWRITE keeps the last drawn, LAYER the
-    ``layer``-th drawn (from 0; ``seen`` counts them, ``tri_buf`` is -1 where fewer cover it).  ``inclusive`` drops the top-left rule
+    ``layer``-th drawn (from 0; ``seen`` counts them, ``tri_buf`` is -1 where fewer cover it); like the
+    depth test, those two draw nothing at or beyond MAXINT.  ``inclusive`` drops the top-left rule
     (render.fill_rule = "none"): a sample exactly on an edge is inside both
     triangles that share it, and the depth test keeps the first drawn.
     The pattern arguments are :meth:`SamplePattern.kernel_arguments`.

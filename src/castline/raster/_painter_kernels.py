@@ -7,7 +7,7 @@ from castline._numba import inline_kernel, kernel
 # Two footprints overlap when their intersection has more than this area (pixels squared): touching along a
 # shared edge or at a corner is not an overlap.
 OVERLAP_AREA = 1e-9
-# Depth difference (screen z units, relative to the pair's depth range) below which two planes are tied.
+# Depth difference below which two planes are tied: this fraction of 1 + the largest |screen z| of the pair.
 DEPTH_TIE = 1e-9
 # Relation of a pair (a, b), a < b: which one is in front over the whole overlap, both in turn, or neither
 # (coplanar: a depth tie, which the z-buffer gives to the first drawn and the painter to the last).
@@ -44,11 +44,16 @@ def candidate_pairs(tile_start, tile_items, tiles_x, tile, width, height, xy, z,
                 cy_lo, cy_hi = min(xy[c, 0, 1], xy[c, 1, 1], xy[c, 2, 1]), max(xy[c, 0, 1], xy[c, 1, 1], xy[c, 2, 1])
                 if cy_lo > ay_hi or ay_lo > cy_hi:
                     continue
+                # the boxes' intersection, which must reach into the viewport
+                ix_lo, ix_hi = max(x_lo[by_x[u]], x_lo[by_x[v]]), min(ax_hi, max(xy[c, 0, 0], xy[c, 1, 0], xy[c, 2, 0]))
+                iy_lo, iy_hi = max(ay_lo, cy_lo), min(ay_hi, cy_hi)
+                if ix_hi < 0.0 or iy_hi < 0.0 or ix_lo > width - 1.0 or iy_lo > height - 1.0:
+                    continue
                 if min(z[c, 0], z[c, 1], z[c, 2]) > az_hi or az_lo > max(z[c, 0], z[c, 1], z[c, 2]):
                     continue  # depth ranges apart: the sort orders them right
                 # the tile of the intersection's low corner, clamped into the viewport
-                px = min(max(max(x_lo[by_x[u]], x_lo[by_x[v]]), 0.0), width - 1.0)
-                py = min(max(max(ay_lo, cy_lo), 0.0), height - 1.0)
+                px = min(max(ix_lo, 0.0), width - 1.0)
+                py = min(max(iy_lo, 0.0), height - 1.0)
                 if int(px) // tile + (int(py) // tile) * tiles_x != b:
                     continue
                 if fill:

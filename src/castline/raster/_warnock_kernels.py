@@ -19,7 +19,8 @@ z-buffer's id buffer exactly.
 import numpy as np
 
 from castline._numba import inline_kernel, kernel
-from castline.raster._kernels import SUBPIXEL, _ceil_div, _covers, _edge, _snap_origin, _snapped_corners
+from castline.raster._kernels import (DEPTH_TEST, SUBPIXEL, _covers, _depth_test, _edge, _snap_origin,
+                                     _snapped_corners)
 from castline.sampling import jitter_steps
 
 LEVELS = 16  # 64 px tiles need 7 levels; the stack has room for any tile size up to 2**15
@@ -201,7 +202,8 @@ def _outside(edges, r, X_lo, X_hi, Y_lo, Y_hi):
     """
     for e in range(3):
         a, b = edges[r, 4 * e], edges[r, 4 * e + 1]
-        largest = a * (X_hi if a > 0 else X_lo) + b * (Y_hi if b > 0 else Y_lo) + edges[r, 4 * e + 2] + edges[r, 4 * e + 3]
+        largest = (a * (X_hi if a > 0 else X_lo) + b * (Y_hi if b > 0 else Y_lo) + edges[r, 4 * e + 2]
+                   + edges[r, 4 * e + 3])
         if largest < 0:
             return True
     return False
@@ -229,7 +231,7 @@ def _front_cover(lists, lo, hi, edges, plane, bin_items, first, X_lo, X_hi, Y_lo
         r = lists[e]
         if (_inside(edges, r, X_lo, Y_lo) and _inside(edges, r, X_hi, Y_lo) and _inside(edges, r, X_lo, Y_hi)
                 and _inside(edges, r, X_hi, Y_hi)):
-            low, high = _plane_range(plane, r, x_lo, x_hi, y_lo, y_hi)
+            high = _plane_range(plane, r, x_lo, x_hi, y_lo, y_hi)[1]
             if high < best_high:
                 best, best_high = r, high
     if best < 0:
@@ -239,7 +241,7 @@ def _front_cover(lists, lo, hi, edges, plane, bin_items, first, X_lo, X_hi, Y_lo
         r = lists[e]
         if r == best:
             continue
-        low, high = _plane_range(plane, r, x_lo, x_hi, y_lo, y_hi)
+        low = _plane_range(plane, r, x_lo, x_hi, y_lo, y_hi)[0]
         if not best_high < low:
             return -1
         # same stored depth: the z-buffer keeps the first drawn (bins hold submission order)
@@ -272,14 +274,5 @@ def _resolve(s, i, j, lists, lo, hi, edges, plane, bin_items, first, cx, cy, jit
         if not _inside(edges, r, px, py):
             continue
         z = _sample_depth(plane, r, x, y)
-        t = bin_items[first + r]
-        if int_depth:
-            zi = np.int32(np.floor(z)) if z < 2147483647.0 else np.int32(2147483647)
-            if zi < zbuf_i[s, j, i]:
-                zbuf_i[s, j, i] = zi
-                tri_buf[s, j, i] = t
-        else:
-            zf = np.float32(z)
-            if zf < zbuf_f[s, j, i]:
-                zbuf_f[s, j, i] = zf
-                tri_buf[s, j, i] = t
+        # the z-buffer's own test (mode DEPTH_TEST never touches its last argument, the LAYER counter)
+        _depth_test(s, j, i, z, int_depth, zbuf_i, zbuf_f, tri_buf, bin_items[first + r], DEPTH_TEST, -1, zbuf_i)

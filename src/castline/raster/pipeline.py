@@ -102,8 +102,8 @@ def traverse(tris, camera, pattern, *, algorithm="lee", count=False, fill_rule="
             else _kernels.DEPTH_TEST if layer is None else _kernels.LAYER)
     seen = np.empty((k, height, width) if mode == _kernels.LAYER else (1, 1, 1), np.int32)
     run_rows(_kernels.raster_tiles, len(bins.order), bins.order, tris.xy, tris.z, *bins.arguments, bins.start,
-             bins.items, bins.tiles_x, TILE, width, height, algorithm == "scanline", int_depth, mode, -1 if layer is None else layer,
-             fill_rule == "none", zbuf_i, zbuf_f, seen, tri_buf)
+             bins.items, bins.tiles_x, TILE, width, height, algorithm == "scanline", int_depth, mode,
+             -1 if layer is None else layer, fill_rule == "none", zbuf_i, zbuf_f, seen, tri_buf)
     return tri_buf, (zbuf_i if int_depth else zbuf_f)
 
 

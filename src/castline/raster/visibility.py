@@ -1,10 +1,11 @@
 """The object-order pipeline's hidden-surface stage: z-buffer, painter's algorithm, Warnock or a BSP tree.
 
-Each algorithm resolves the same screen triangles (the vertex stage's) into a
-winning triangle per sample, so the same sample rebuild, shading and film
-follow; only the BSP tree draws other triangles: its fragments (source faces
-split by its planes), whose corners carry their barycentrics in the source
-face, so a sample's barycentrics are still those of the source face.
+Each algorithm resolves screen triangles into a winning triangle per sample,
+so the same sample rebuild, shading and film follow.  Z-buffer, painter and
+Warnock draw the vertex stage's triangles; the BSP tree draws its fragments
+(source faces split by its planes), whose corners carry their barycentrics
+in the source face, so a sample's barycentrics are still those of the source
+face.
 """
 
 import hashlib
@@ -13,9 +14,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from castline.raster.clip import ScreenTriangles, vertex_stage
+from castline.scene import VISIBILITIES as VISIBILITY  # the scene key's choices
 from castline.world import WorldMesh, dropped_faces
 
-VISIBILITY = ("zbuffer", "painter", "warnock", "bsp")
 _TREES = {}  # the last BSP trees built, by a digest of their world geometry (a tree is view-independent)
 KEPT_TREES = 2
 
@@ -44,7 +45,7 @@ class Visibility:
     report: object = None
 
 
-def resolve_visibility(method, tris, camera, pattern, *, algorithm="scanline", fill_rule="top-left", bsp=None):
+def resolve_visibility(method, tris, camera, pattern, *, algorithm="lee", fill_rule="top-left", bsp=None):
     """The winning triangle of every sample by ``method``.
 
     Parameters
@@ -54,7 +55,7 @@ def resolve_visibility(method, tris, camera, pattern, *, algorithm="scanline", f
         The vertex stage's triangles (BSP: unused, its fragments are drawn).
     camera : CameraModel
     pattern : SamplePattern
-    algorithm : {"scanline", "lee"}
+    algorithm : {"lee", "scanline"}
         Traversal of z-buffer, painter and BSP drawing (Warnock tests its regions itself).
     fill_rule : {"top-left", "none"}
     bsp : BSPFrame, optional
