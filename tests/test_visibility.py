@@ -254,8 +254,8 @@ def test_07_a_bad_visibility_names_the_field(write_scene, capsys):
 
 
 def test_08_painter_and_bsp_draw_nothing_beyond_the_far_plane(scene_from):
-    # a pinhole with far = 12: the wall 15 away is beyond it, the sphere 10 away in front of it
-    scene = scene_from(camera_toml(projection="pinhole", extra="near = 1\nfar = 12") + LIT + """
+    # a pinhole with far = 14: a slanted wall from 10 to 20 away crosses it (faces are not clipped at far)
+    scene = scene_from(camera_toml(projection="pinhole", extra="near = 1\nfar = 14") + LIT + """
     [[objects]]
     primitive = "sphere"
     radius = 1.5
@@ -264,13 +264,15 @@ def test_08_painter_and_bsp_draw_nothing_beyond_the_far_plane(scene_from):
     closed = true
     [[objects]]
     primitive = "quad"
-    size = [30, 30]
+    size = [12, 12]
+    segments = 4
     material = "m"
-    transform = [{ translate = [0, 0, 5] }]
+    transform = [{ translate = [0, 0, 5] }, { rotate_y = 56 }]
     """)
     prepared = Prepared(scene)
     zbuffer = faces(scene, "zbuffer", prepared).ravel()
-    wall = prepared.world.face_offset[1]
-    assert (zbuffer >= 0).any() and not (zbuffer >= wall).any()
+    covered, _ = traverse(prepared.triangles, scene.camera, scene.render.pattern, count=True)
+    beyond = (covered.ravel() > 0) & (zbuffer < 0)  # covered on screen, but only beyond the far plane
+    assert beyond.sum() > 100 and (zbuffer >= prepared.world.face_offset[1]).any()
     np.testing.assert_array_equal(faces(scene, "painter", prepared).ravel(), zbuffer)
     assert_edge_ties_only(prepared, scene, faces(scene, "bsp", prepared).ravel(), zbuffer)
