@@ -120,6 +120,17 @@ def _write_depth(s, j, i, z, int_depth, zbuf_i, zbuf_f, tri_buf, t):
     return True
 
 
+@loop_kernel
+def _draw_in_order(s, j, i, z, int_depth, zbuf_i, zbuf_f, tri_buf, t, mode, layer, seen):
+    """Modes OVERWRITE (the last drawn wins) and LAYER (the ``layer``-th visible one drawn wins) at a sample."""
+    if mode == OVERWRITE:
+        _write_depth(s, j, i, z, int_depth, zbuf_i, zbuf_f, tri_buf, t)
+    elif seen[s, j, i] == layer:
+        seen[s, j, i] += _write_depth(s, j, i, z, int_depth, zbuf_i, zbuf_f, tri_buf, t)
+    elif z < 2147483647.0 and (int_depth or np.float32(z) < np.float32(2147483647.0)):
+        seen[s, j, i] += 1
+
+
 @inline_kernel
 def _depth_test(s, j, i, z, int_depth, zbuf_i, zbuf_f, tri_buf, t, mode, layer, seen):
     """The note's rule: write only if the new z is less (ties keep the first); or another ``mode``.
@@ -128,13 +139,8 @@ def _depth_test(s, j, i, z, int_depth, zbuf_i, zbuf_f, tri_buf, t, mode, layer, 
     """
     if mode == COUNT:
         tri_buf[s, j, i] += 1
-    elif mode == OVERWRITE:
-        _write_depth(s, j, i, z, int_depth, zbuf_i, zbuf_f, tri_buf, t)
-    elif mode == LAYER:
-        if seen[s, j, i] == layer:
-            seen[s, j, i] += _write_depth(s, j, i, z, int_depth, zbuf_i, zbuf_f, tri_buf, t)
-        elif z < 2147483647.0 and (int_depth or np.float32(z) < np.float32(2147483647.0)):
-            seen[s, j, i] += 1
+    elif mode != DEPTH_TEST:  # one call, not inlined: the z-buffer's kernel compiles these modes once
+        _draw_in_order(s, j, i, z, int_depth, zbuf_i, zbuf_f, tri_buf, t, mode, layer, seen)
     elif int_depth:
         zi = _stored_int_depth(z)
         if zi < zbuf_i[s, j, i]:
