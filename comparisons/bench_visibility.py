@@ -39,7 +39,7 @@ from castline.compare import edge_distance  # noqa: E402
 from castline.raster.bsp import build_bsp  # noqa: E402
 from castline.raster.painter import ambiguities, depth_order, reordered  # noqa: E402
 from castline.raster.pipeline import tile_bins, traverse  # noqa: E402
-from castline.raster.visibility import bsp_frame  # noqa: E402
+from castline.raster.visibility import bsp_frame, shown_faces  # noqa: E402
 from castline.raster.warnock import warnock  # noqa: E402
 from castline.render import Prepared  # noqa: E402
 from castline.sampling import sample_positions  # noqa: E402
@@ -74,7 +74,7 @@ def mesh_scene(directory, name, path, size):
 
 
 def faces_of(tris, tri_buf):
-    return np.where(tri_buf >= 0, tris.face[np.maximum(tri_buf, 0)], -1).ravel()
+    return shown_faces(tris, tri_buf).ravel()
 
 
 def split_edge_gap(tris, faces, positions):

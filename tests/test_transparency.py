@@ -9,16 +9,9 @@ from castline.plan import build_plan
 from castline.render import Prepared, render
 from castline.sampling import sample_positions
 from conftest import camera_toml
-from test_visibility import EDGE_TIE_PX
+from test_visibility import EDGE_TIE_PX, LIGHTS
 
-GLASS = """
-[[lights]]
-type = "directional"
-direction = [-0.4, 0.6, -0.7]
-color = [0.8, 0.8, 0.8]
-[[lights]]
-type = "ambient"
-color = [0.2, 0.2, 0.2]
+GLASS = LIGHTS + """
 [materials.solid]
 kd = [0.3, 0.6, 0.8]
 shading = "phong"

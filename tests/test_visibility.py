@@ -19,7 +19,7 @@ SCENES = Path(__file__).resolve().parents[1] / "scenes"
 # corner is within 1/512 px of that edge, and the sample within 1/512 px of the snapped edge.
 EDGE_TIE_PX = 2.0 / 256
 
-LIT = """
+LIGHTS = """
 [[lights]]
 type = "directional"
 direction = [-0.4, 0.6, -0.7]
@@ -27,6 +27,8 @@ color = [0.8, 0.8, 0.8]
 [[lights]]
 type = "ambient"
 color = [0.2, 0.2, 0.2]
+"""
+LIT = LIGHTS + """
 [materials.m]
 shading = "phong"
 """

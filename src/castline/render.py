@@ -100,8 +100,7 @@ class Prepared:
             from castline.raster.visibility import bsp_frame
 
             frame = bsp_frame(self.bsp_tree, self.world, self.scene.camera, self.closed)
-            self._bsp_frame = replace(frame, back_to_front=self._portal_culled(frame.back_to_front),
-                                      front_to_back=self._portal_culled(frame.front_to_back))
+            self._bsp_frame = replace(frame, back_to_front=self._portal_culled(frame.back_to_front))
         return self._bsp_frame
 
     def textures(self, scene):

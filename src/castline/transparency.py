@@ -56,17 +56,18 @@ def raster_layers(scene, prepared, *, derivatives=False):
     complete : bool
         False when some ray had more than ``MAX_LAYERS`` surfaces.
     """
-    from castline.raster.pipeline import surface_samples, traverse
+    from castline.raster.pipeline import surface_samples, tile_bins, traverse
 
     camera, pattern = scene.camera, scene.render.pattern
     tris = prepared.bsp_frame.front_to_back
     opacity = object_opacity(scene)
     needed = np.ones(pattern.count * camera.width * camera.height, bool)
+    bins = tile_bins(tris, camera, pattern)  # binned once, traversed once per layer
     layers, reached = [], []
     while needed.any() and len(layers) < MAX_LAYERS:
         reached.append(needed)
         tri_buf, zbuf = traverse(tris, camera, pattern, algorithm=scene.render.raster,
-                                 fill_rule=scene.render.fill_rule, layer=len(layers))
+                                 fill_rule=scene.render.fill_rule, layer=len(layers), bins=bins)
         samples = _masked(surface_samples(tri_buf, zbuf, tris, prepared.world, camera, pattern,
                                           derivatives=derivatives), needed)
         layers.append(samples)

@@ -160,6 +160,28 @@ def _covers(a0, b0, c0, k0, a1, b1, c1, k1, a2, b2, c2, k2, px, py):
 
 
 @inline_kernel
+def depth_plane(xy, zcorner, t):
+    """Triangle t's screen-depth plane ``z = z0 + gx (x - x0) + gy (y - y0)`` from its unsnapped corners.
+
+    Every kernel that evaluates a triangle's depth takes the plane from here, so the z-buffer, Warnock's
+    regions and the painter's pair check compute bit-identical depths.
+
+    Returns
+    -------
+    det, gx, gy, x0, y0
+        ``det``: twice the signed screen area (not nonzero: no plane, and gx = gy = 0).
+    """
+    x0, y0 = xy[t, 0, 0], xy[t, 0, 1]
+    dx1, dy1 = xy[t, 1, 0] - x0, xy[t, 1, 1] - y0
+    dx2, dy2 = xy[t, 2, 0] - x0, xy[t, 2, 1] - y0
+    det = dx1 * dy2 - dy1 * dx2
+    if not det != 0.0:
+        return det, 0.0, 0.0, x0, y0
+    dz1, dz2 = zcorner[t, 1] - zcorner[t, 0], zcorner[t, 2] - zcorner[t, 0]
+    return det, (dz1 * dy2 - dz2 * dy1) / det, (dx1 * dz2 - dx2 * dz1) / det, x0, y0
+
+
+@inline_kernel
 def _snap_origin(offsets, jitter_first, s):
     """Offset the corners are snapped relative to for sample s: its fixed offset, or the grid point (jittered).
 
@@ -192,15 +214,9 @@ def raster_tile(b, xy, zcorner, offsets, jitter_first, jitter_count, seed, bin_s
     for item in range(bin_start[b], bin_start[b + 1]):
         t = bin_items[item]
         # float depth plane of the unsnapped corners: z = z0 + gx (x - x0) + gy (y - y0)
-        x0, y0 = xy[t, 0, 0], xy[t, 0, 1]
-        dx1, dy1 = xy[t, 1, 0] - x0, xy[t, 1, 1] - y0
-        dx2, dy2 = xy[t, 2, 0] - x0, xy[t, 2, 1] - y0
-        det = dx1 * dy2 - dy1 * dx2
+        det, gx, gy, x0, y0 = depth_plane(xy, zcorner, t)
         if not det != 0.0:
             continue  # no area on screen (edge-on, or collapsed by float rounding): covers nothing
-        dz1, dz2 = zcorner[t, 1] - zcorner[t, 0], zcorner[t, 2] - zcorner[t, 0]
-        gx = (dz1 * dy2 - dz2 * dy1) / det
-        gy = (dx1 * dz2 - dx2 * dz1) / det
         for s in range(offsets.shape[0]):
             cx, cy = _snap_origin(offsets, jitter_first, s)
             # the range of the sample's steps from its grid point: one value for a fixed pattern
@@ -502,10 +518,7 @@ def sample_edge_tests(xy, zcorner, offsets, jitter_first, jitter_count, seed, wi
         inside_exact[q] = inside
         edge_gap[q] = gap
         if det != 0.0:
-            dx1, dy1 = xy[t, 1, 0] - xy[t, 0, 0], xy[t, 1, 1] - xy[t, 0, 1]
-            dx2, dy2 = xy[t, 2, 0] - xy[t, 0, 0], xy[t, 2, 1] - xy[t, 0, 1]
-            dz1, dz2 = zcorner[t, 1] - zcorner[t, 0], zcorner[t, 2] - zcorner[t, 0]
-            plane_z[q] = (zcorner[t, 0] + (dz1 * dy2 - dz2 * dy1) / det * (x - xy[t, 0, 0])
-                          + (dx1 * dz2 - dx2 * dz1) / det * (y - xy[t, 0, 1]))
+            _, gx, gy, x0, y0 = depth_plane(xy, zcorner, t)
+            plane_z[q] = zcorner[t, 0] + gx * (x - x0) + gy * (y - y0)
         else:
             plane_z[q] = np.inf

@@ -3,6 +3,7 @@
 import numpy as np
 
 from castline._numba import inline_kernel, kernel
+from castline.raster._kernels import depth_plane
 
 # Two footprints overlap when their intersection has more than this area (pixels squared): touching along a
 # shared edge or at a corner is not an overlap.
@@ -121,14 +122,10 @@ def pair_relations(pairs, xy, z, relation, overlap, polygons, sizes):
 @inline_kernel
 def _plane_depth(xy, z, t, x, y):
     """Screen z of triangle t's plane at (x, y) (inf when the triangle has no area on screen)."""
-    x0, y0 = xy[t, 0, 0], xy[t, 0, 1]
-    dx1, dy1 = xy[t, 1, 0] - x0, xy[t, 1, 1] - y0
-    dx2, dy2 = xy[t, 2, 0] - x0, xy[t, 2, 1] - y0
-    det = dx1 * dy2 - dy1 * dx2
-    if det == 0.0:
+    det, gx, gy, x0, y0 = depth_plane(xy, z, t)
+    if not det != 0.0:
         return np.inf
-    dz1, dz2 = z[t, 1] - z[t, 0], z[t, 2] - z[t, 0]
-    return z[t, 0] + (dz1 * dy2 - dz2 * dy1) / det * (x - x0) + (dx1 * dz2 - dx2 * dz1) / det * (y - y0)
+    return z[t, 0] + gx * (x - x0) + gy * (y - y0)
 
 
 @inline_kernel

@@ -20,7 +20,7 @@ import numpy as np
 
 from castline._numba import inline_kernel, kernel
 from castline.raster._kernels import (DEPTH_TEST, SUBPIXEL, _covers, _depth_test, _edge, _snap_origin,
-                                     _snapped_corners)
+                                     _snapped_corners, depth_plane)
 from castline.sampling import jitter_steps
 
 LEVELS = 16  # 64 px tiles need 7 levels; the stack has room for any tile size up to 2**15
@@ -106,20 +106,12 @@ def _warnock_tile(b, xy, zcorner, offsets, jitter_first, jitter_count, seed, bin
             qx_hi, qy_hi = qx_lo + jitter_count[s, 0] - 1, qy_lo + jitter_count[s, 1] - 1
         for r in range(m):
             t = bin_items[bin_start[b] + r]
-            x0, y0 = xy[t, 0, 0], xy[t, 0, 1]
-            dx1, dy1 = xy[t, 1, 0] - x0, xy[t, 1, 1] - y0
-            dx2, dy2 = xy[t, 2, 0] - x0, xy[t, 2, 1] - y0
-            det = dx1 * dy2 - dy1 * dx2
+            det, gx, gy, x0, y0 = depth_plane(xy, zcorner, t)  # the tile kernel's own plane
             area, X0, Y0, X1, Y1, X2, Y2 = _snapped_corners(xy, t, cx, cy)
             draws[r] = det != 0.0 and area != 0
             if not draws[r]:
                 continue
-            dz1, dz2 = zcorner[t, 1] - zcorner[t, 0], zcorner[t, 2] - zcorner[t, 0]
-            # the plane in terms of the sample's position relative to this pattern offset's grid
-            plane[r, 0] = zcorner[t, 0]
-            plane[r, 1] = (dz1 * dy2 - dz2 * dy1) / det
-            plane[r, 2] = (dx1 * dz2 - dx2 * dz1) / det
-            plane[r, 3], plane[r, 4] = x0, y0
+            plane[r, 0], plane[r, 1], plane[r, 2], plane[r, 3], plane[r, 4] = zcorner[t, 0], gx, gy, x0, y0
             a0, b0, c0, k0 = _edge(X1, Y1, X2, Y2)
             a1, b1, c1, k1 = _edge(X2, Y2, X0, Y0)
             a2, b2, c2, k2 = _edge(X0, Y0, X1, Y1)

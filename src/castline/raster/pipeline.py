@@ -61,8 +61,20 @@ def tile_bins(tris, camera, pattern):
     return TileBins(arguments, start, items, tiles_x, order)
 
 
+def depth_buffers(camera, k):
+    """Uninitialised (k, height, width) buffers: int depth, float depth (one of them (1, 1, 1)), triangle ids.
+
+    The tile kernels clear their own tiles, so nothing is filled here.
+    """
+    int_depth = camera.depth == "int"
+    shape = (k, camera.height, camera.width)
+    zbuf_i = np.empty(shape if int_depth else (1, 1, 1), np.int32)
+    zbuf_f = np.empty((1, 1, 1) if int_depth else shape, np.float32)
+    return zbuf_i, zbuf_f, np.empty(shape, np.int32)
+
+
 def traverse(tris, camera, pattern, *, algorithm="lee", count=False, fill_rule="top-left", overwrite=False,
-             layer=None):
+             layer=None, bins=None):
     """Cover the samples with screen triangles: fixed point, tile bins, z-buffered traversal.
 
     Parameters
@@ -84,6 +96,8 @@ def traverse(tris, camera, pattern, *, algorithm="lee", count=False, fill_rule="
     layer : int, optional
         No depth test: the ``layer``-th triangle drawn at a sample (from 0) wins, -1 where fewer cover it
         (depth peeling of triangles submitted front to back).
+    bins : TileBins, optional
+        ``tile_bins(tris, camera, pattern)``, to reuse over several traversals of the same triangles.
 
     Returns
     -------
@@ -92,12 +106,10 @@ def traverse(tris, camera, pattern, *, algorithm="lee", count=False, fill_rule="
     zbuf : (k, height, width) int32 or float32
         Depth buffer in the camera's format (MAXINT where nothing was drawn).
     """
-    bins = tile_bins(tris, camera, pattern)
+    bins = bins if bins is not None else tile_bins(tris, camera, pattern)
     k, height, width = pattern.count, camera.height, camera.width
     int_depth = camera.depth == "int"
-    zbuf_i = np.empty((k, height, width) if int_depth else (1, 1, 1), np.int32)  # cleared per tile
-    zbuf_f = np.empty((1, 1, 1) if int_depth else (k, height, width), np.float32)
-    tri_buf = np.empty((k, height, width), np.int32)
+    zbuf_i, zbuf_f, tri_buf = depth_buffers(camera, k)
     mode = (_kernels.COUNT if count else _kernels.OVERWRITE if overwrite
             else _kernels.DEPTH_TEST if layer is None else _kernels.LAYER)
     seen = np.empty((k, height, width) if mode == _kernels.LAYER else (1, 1, 1), np.int32)

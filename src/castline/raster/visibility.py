@@ -79,12 +79,11 @@ def resolve_visibility(method, tris, camera, pattern, *, algorithm="lee", fill_r
         order = depth_order(tris)
         drawn = reordered(tris, order)
         tri_buf, zbuf = traverse(drawn, camera, pattern, algorithm=algorithm, fill_rule=fill_rule, overwrite=True)
-        report = ambiguities(tris, tile_bins(tris, camera, pattern), camera, order)
+        bins = tile_bins(tris, camera, pattern)
+        report = ambiguities(tris, bins, camera, order)
         # the samples it gets wrong: those whose face differs from the z-buffer's
-        depth_tested, _ = traverse(tris, camera, pattern, algorithm=algorithm, fill_rule=fill_rule)
-        painted = np.where(tri_buf >= 0, drawn.face[np.maximum(tri_buf, 0)], -1)
-        tested = np.where(depth_tested >= 0, tris.face[np.maximum(depth_tested, 0)], -1)
-        wrong = int((painted != tested).sum())
+        depth_tested, _ = traverse(tris, camera, pattern, algorithm=algorithm, fill_rule=fill_rule, bins=bins)
+        wrong = int((shown_faces(drawn, tri_buf) != shown_faces(tris, depth_tested)).sum())
         stats = {"ambiguous pairs": report.overlapping, "misordered": report.misordered,
                  "crossing": report.crossing, "cycles": report.cycles, "samples unlike the z-buffer": wrong}
         return Visibility(tri_buf, zbuf, drawn, stats, report)
@@ -117,13 +116,18 @@ def bsp_tree(world):
     return _TREES[key]
 
 
+def shown_faces(tris, tri_buf):
+    """The source face each sample of an id buffer over ``tris`` shows (-1: none), in ``tri_buf``'s shape."""
+    return np.where(tri_buf >= 0, tris.face[np.maximum(tri_buf, 0)], -1)
+
+
 @dataclass(frozen=True)
 class BSPFrame:
     """A BSP tree's fragments projected for one camera, in both traversal orders.
 
     Attributes
     ----------
-    back_to_front, front_to_back : ScreenTriangles
+    back_to_front : ScreenTriangles
         The fragments the camera draws (culled and clipped like faces), with
         ``face`` the source face and ``clip_bary`` each corner's barycentrics
         in it.
@@ -132,8 +136,15 @@ class BSPFrame:
     """
 
     back_to_front: ScreenTriangles
-    front_to_back: ScreenTriangles
     stats: dict
+
+    @property
+    def front_to_back(self):
+        """``back_to_front`` reversed (a clipped fragment's pieces share its plane and do not overlap, so
+        their own order is free)."""
+        from castline.raster.painter import reordered
+
+        return reordered(self.back_to_front, np.arange(len(self.back_to_front.face))[::-1])
 
 
 def bsp_frame(tree, world, camera, closed):
@@ -151,16 +162,12 @@ def bsp_frame(tree, world, camera, closed):
     -------
     BSPFrame
     """
-    from castline.raster.painter import reordered
-
     dropped = dropped_faces(world, camera, closed)
     order = tree.order(camera.eye_world, back_to_front=True)
     back_to_front = _project_fragments(tree, order, world, camera, dropped)
-    # reversed; the clipped pieces of one fragment share its plane and do not overlap, so their order is free
-    front_to_back = reordered(back_to_front, np.arange(len(back_to_front.face))[::-1])
     stats = {"fragments": int(len(tree.fragment_face)), "split faces": int(tree.split_faces),
              "tree depth": int(tree.depth)}
-    return BSPFrame(back_to_front, front_to_back, stats)
+    return BSPFrame(back_to_front, stats)
 
 
 def _project_fragments(tree, order, world, camera, dropped):

@@ -3,7 +3,7 @@
 import numpy as np
 
 from castline.raster import _warnock_kernels as kernels
-from castline.raster.pipeline import TILE, tile_bins
+from castline.raster.pipeline import TILE, depth_buffers, tile_bins
 from castline.threads import run_rows
 
 
@@ -29,9 +29,7 @@ def warnock(tris, camera, pattern, *, fill_rule="top-left"):
     bins = tile_bins(tris, camera, pattern)
     k, height, width = pattern.count, camera.height, camera.width
     int_depth = camera.depth == "int"
-    zbuf_i = np.empty((k, height, width) if int_depth else (1, 1, 1), np.int32)
-    zbuf_f = np.empty((1, 1, 1) if int_depth else (k, height, width), np.float32)
-    tri_buf = np.empty((k, height, width), np.int32)
+    zbuf_i, zbuf_f, tri_buf = depth_buffers(camera, k)
     stats = np.empty((len(bins.order), kernels.STATS), np.int64)
     run_rows(kernels.warnock_tiles, len(bins.order), bins.order, tris.xy, tris.z, *bins.arguments, bins.start,
              bins.items, bins.tiles_x, TILE, width, height, int_depth, fill_rule == "none", zbuf_i, zbuf_f, tri_buf,
