@@ -204,14 +204,26 @@ def _grid(size, segments, *, normal_axis):
 
 
 def make_primitive(name, parameters, *, source, field):
-    """Build a primitive mesh; ``parameters`` override :data:`PRIMITIVE_PARAMETERS`."""
-    import trimesh
+    """Build a primitive mesh; ``parameters`` override :data:`PRIMITIVE_PARAMETERS`.
+
+    trimesh's primitives come from the user cache after their first build (:mod:`castline.primitive_cache`).
+    """
+    from castline.primitive_cache import cached_primitive
 
     p = {**PRIMITIVE_PARAMETERS[name], **parameters}
     if name in ("plane", "quad"):
         positions, faces, normals, uvs = _grid(p["size"], p["segments"],
                                                normal_axis="+y" if name == "plane" else "-z")
-        return checked_mesh(positions, faces, normals, uvs, source=source, field=field)
+    else:
+        positions, faces, normals, uvs = cached_primitive(
+            name, p, lambda n, q: _trimesh_primitive(n, q, source=source, field=field))
+    return checked_mesh(positions, faces, normals, uvs, source=source, field=field)
+
+
+def _trimesh_primitive(name, p, *, source, field):
+    """trimesh's primitive ``name`` with parameters ``p``, as a checked :class:`Mesh`."""
+    import trimesh
+
     if name == "sphere":
         mesh = trimesh.creation.icosphere(subdivisions=p["subdivisions"], radius=p["radius"])
         # Exact sphere normals, not face averages.

@@ -12,7 +12,6 @@ user cache directory (``$XDG_CACHE_HOME/castline``, else
 
 import hashlib
 import json
-import os
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -20,11 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from castline.film import read_image, write_image
-
-
-def cache_dir():
-    """Where references are kept."""
-    return Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "castline"
+from castline.user_cache import cache_dir
 
 
 @dataclass

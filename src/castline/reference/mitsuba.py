@@ -12,7 +12,7 @@ import os
 import numpy as np
 
 from castline.film import write_image
-from castline.reference.cache import cache_dir
+from castline.user_cache import cache_dir
 from castline.reference.materials import bsdf_dict, material_notes
 from castline.reference.local import register as register_local
 from castline.sampling import pixel_centre_offset

@@ -2,22 +2,17 @@
 
 import numpy as np
 
+from castline.report.panels import heat, picture, write_sheet
+
 
 def pyplot():
-    """matplotlib's pyplot on the file-only Agg backend (no display needed)."""
+    """matplotlib's pyplot on the file-only Agg backend (no display needed), for plots."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     return plt
-
-
-def bare(axes):
-    """Images need no ticks: remove them from every axis in ``axes`` (an array of axes)."""
-    for ax in np.ravel(axes):
-        ax.set_xticks([])
-        ax.set_yticks([])
 
 
 def comparison_sheet(path, comparison, *, title):
@@ -29,29 +24,28 @@ def comparison_sheet(path, comparison, *, title):
     comparison : castline.compare.Comparison
     title : str
     """
-    plt = pyplot()
-
     ray, ras = comparison.raycast, comparison.raster
     k, height, width = ray.samples.shape
     differ = ((ray.samples.prim_id != ras.samples.prim_id) | (ray.samples.object_id != ras.samples.object_id))
     differ_pixels = differ.reshape(k, height, width).any(axis=0)
-    fig, axes = plt.subplots(1, 4, figsize=(16, 4.6), constrained_layout=True)
-    for ax, result, name in ((axes[0], ray, "ray cast"), (axes[1], ras, "rasterized")):
-        image = result.image
+    panels = []
+    for result, name in ((ray, "ray cast"), (ras, "rasterized")):
         stage, seconds = next(item for item in result.timings.items() if item[0].startswith("visibility"))
-        label = f"{name} ({seconds * 1e3:.0f} ms {stage})"
-        ax.imshow(np.clip(image, 0, 1), interpolation="nearest")
-        ax.set_title(label)
-    heat = axes[2].imshow(comparison.difference.max(axis=2), cmap="magma", interpolation="nearest")
-    axes[2].set_title(f"|difference| (max {comparison.max_difference:.3g})")
-    fig.colorbar(heat, ax=axes[2], shrink=0.8)
-    axes[3].imshow(differ_pixels, cmap="gray_r", interpolation="nearest")
-    axes[3].set_title(f"visibility differs: {comparison.differing_samples} samples,\n"
-                      f"{comparison.unexplained_samples} unexplained")
-    bare(axes)
-    fig.suptitle(f"{title}\ntimes exclude numba compilation ({comparison.warm_up_seconds:.1f} s before the renders)")
-    fig.savefig(path, dpi=80)
-    plt.close(fig)
+        panels.append(picture(result.image, f"{name}\n{seconds * 1e3:.0f} ms {stage}"))
+    largest = comparison.max_difference
+    panels.append(heat(comparison.difference.max(axis=2), 0.0, largest, "magma", f"|difference|\nmax {largest:.3g}"))
+    panels.append(heat(differ_pixels, 0.0, 1.0, "gray_r", bar=False,  # differing pixels black on white
+                       title=f"visibility differs: {comparison.differing_samples} samples,\n"
+                             f"{comparison.unexplained_samples} unexplained"))
+    write_sheet(path, [panels], title=f"{title}\ntimes exclude numba compilation "
+                                      f"({comparison.warm_up_seconds:.1f} s before the renders)")
+
+
+def signed_panel(a, b, title):
+    """A heat map of ``b - a`` (mean over channels): red where b is brighter, blue where darker."""
+    signed = (b - a).mean(axis=2)
+    limit = max(float(np.abs(signed).max()), 1e-12)
+    return heat(signed, -limit, limit, "diverging", title)
 
 
 def reference_sheet(path, comparison, *, title):
@@ -64,43 +58,25 @@ def reference_sheet(path, comparison, *, title):
     title : str
         Scene, resolution, spp; the variant and integrator are added.
     """
-    plt = pyplot()
-
-    fig, axes = plt.subplots(2, 3, figsize=(15, 8.4), constrained_layout=True)
     labels = {"raycast": "ray cast", "scanline": "rasterized", "mitsuba": f"Mitsuba ({comparison.integrator})"}
-    for ax, (name, image) in zip(axes[0], comparison.images.items()):
+    images = []
+    for name, image in comparison.images.items():
         seconds = comparison.seconds[name]
         timing = "from cache" if name == "mitsuba" and comparison.reference_cached else f"{seconds * 1e3:.0f} ms"
-        ax.imshow(np.clip(image, 0, 1), interpolation="nearest")
-        ax.set_title(f"{labels[name]}, {timing}")
-    for ax, pair in zip(axes[1], comparison.pairs):
-        # signed: red where b is brighter than a, blue where darker (mean over channels)
-        signed = (comparison.images[pair["b"]] - comparison.images[pair["a"]]).mean(axis=2)
-        limit = max(float(np.abs(signed).max()), 1e-12)
-        heat = ax.imshow(signed, cmap="RdBu_r", vmin=-limit, vmax=limit, interpolation="nearest")
-        fig.colorbar(heat, ax=ax, shrink=0.8)
-        ax.set_title(f"{labels[pair['b']]} - {labels[pair['a']]}\nRMSE {pair['rmse']:.3g}, max {pair['max_abs']:.3g}")
-    bare(axes)
-    fig.suptitle(f"{title}; Mitsuba {comparison.variant}; times exclude numba compilation and the BVH build")
-    fig.savefig(path, dpi=80)
-    plt.close(fig)
+        images.append(picture(image, f"{labels[name]}, {timing}"))
+    pairs = [signed_panel(comparison.images[pair["a"]], comparison.images[pair["b"]],
+                          f"{labels[pair['b']]} - {labels[pair['a']]}\n"
+                          f"RMSE {pair['rmse']:.3g}, max {pair['max_abs']:.3g}")
+             for pair in comparison.pairs]
+    write_sheet(path, [images, pairs],
+                title=f"{title}; Mitsuba {comparison.variant}\n"
+                      "times exclude numba compilation and the BVH build")
 
 
 def validation_sheet(path, validation, *, title):
     """Write a PNG: their image | castline's | signed difference heatmap, diagnoses underneath."""
-    plt = pyplot()
-
-    fig, axes = plt.subplots(1, 3, figsize=(15, 5), constrained_layout=True)
-    for ax, image, label in ((axes[0], validation.theirs, "their image"), (axes[1], validation.castline, "castline")):
-        ax.imshow(np.clip(image, 0, 1), interpolation="nearest")
-        ax.set_title(label)
-    signed = (validation.theirs - validation.castline).mean(axis=2)
-    limit = max(float(np.abs(signed).max()), 1e-12)
-    heat = axes[2].imshow(signed, cmap="RdBu_r", vmin=-limit, vmax=limit, interpolation="nearest")
-    fig.colorbar(heat, ax=axes[2], shrink=0.8)
-    axes[2].set_title(f"theirs - castline (RMSE {validation.metrics['rmse']:.3g})")
-    bare(axes)
     found = "; ".join(d.name for d in validation.diagnoses) or "no diagnosis"
-    fig.suptitle(f"{title}\n{found}")
-    fig.savefig(path, dpi=80)
-    plt.close(fig)
+    panels = [picture(validation.theirs, "their image"), picture(validation.castline, "castline"),
+              signed_panel(validation.castline, validation.theirs,
+                           f"theirs - castline (RMSE {validation.metrics['rmse']:.3g})")]
+    write_sheet(path, [panels], title=f"{title}\n{found}")

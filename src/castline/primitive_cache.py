@@ -1,0 +1,69 @@
+"""trimesh's primitive meshes kept on disk, so a scene of primitives renders without importing trimesh.
+
+Importing trimesh (and the scipy modules it loads) takes about 1.4 s, more than
+a warm render of the default scene.  A primitive's arrays are stored once in
+the user cache folder (``primitives/`` under :func:`castline.user_cache.cache_dir`)
+as ``.npz``, keyed by the primitive's name, its parameters and trimesh's
+version.  A file that cannot be read is built again; a folder that cannot be
+written is skipped (the mesh is then built every time).
+"""
+
+import contextlib
+import hashlib
+import json
+import os
+import zipfile
+from importlib.metadata import version
+
+import numpy as np
+
+from castline.user_cache import cache_dir
+
+FORMAT = 1  # bump when the stored arrays change meaning
+FIELDS = ("positions", "faces", "normals", "uvs")
+
+
+def cached_primitive(name, parameters, build):
+    """The arrays of a primitive, from the cache or from ``build(name, parameters)``.
+
+    Parameters
+    ----------
+    name : str
+    parameters : dict
+        Every parameter (defaults filled in); JSON values.
+    build : callable
+        Returns a mesh with ``positions`` (n, 3), ``faces`` (m, 3), ``normals``
+        (n, 3) or None and ``uvs`` (n, 2) or None.
+
+    Returns
+    -------
+    tuple of (positions, faces, normals, uvs); normals and uvs may be None.
+    """
+    path = primitive_path(name, parameters)
+    try:
+        with np.load(path, allow_pickle=False) as stored:
+            return tuple(stored[key] if key in stored.files else None for key in FIELDS)
+    except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile):
+        pass  # not there yet, or unreadable: build it
+    mesh = build(name, parameters)
+    arrays = {key: getattr(mesh, key) for key in FIELDS}
+    _store(path, {key: value for key, value in arrays.items() if value is not None})
+    return tuple(arrays[key] for key in FIELDS)
+
+
+def primitive_path(name, parameters):
+    """The cache file of a primitive."""
+    key = json.dumps([FORMAT, name, parameters, version("trimesh")], sort_keys=True)
+    return cache_dir() / "primitives" / f"{name}-{hashlib.sha256(key.encode()).hexdigest()[:24]}.npz"
+
+
+def _store(path, arrays):
+    """Write ``arrays`` to ``path`` through a temporary file (readers never see half a file)."""
+    temporary = path.with_name(f"{path.stem}.{os.getpid()}.tmp.npz")
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        np.savez(temporary, **arrays)
+        os.replace(temporary, path)
+    except OSError:  # a read-only cache: the mesh is built every time
+        with contextlib.suppress(OSError):
+            temporary.unlink(missing_ok=True)

@@ -1,0 +1,194 @@
+"""Sheets of titled image panels, composed in numpy and lettered by OpenImageIO.
+
+The comparison, reference and validation sheets are grids of images with a
+title each and colour bars beside the heat maps.  OpenImageIO renders the text
+and holds the colour maps, so writing a sheet imports no plotting library
+(matplotlib took 1.1 s to import and 0.6 s to save, most of a warm
+``castline render``).  Panels keep the image's own pixels (nearest, no
+resampling), enlarged by a whole factor below :data:`MIN_PANEL_WIDTH`; images
+wider than :data:`MAX_PANEL_WIDTH` are reduced by a whole
+factor: block means for pictures, and for heat maps the value of each block
+farthest from the map's neutral value, so a single differing pixel stays visible.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+MIN_PANEL_WIDTH, MAX_PANEL_WIDTH = 320, 640  # narrower images are enlarged by whole factors (nearest)
+MARGIN = 12  # pixels around and between panels
+FONT_SIZE = 16
+LINE_HEIGHT = 20  # pixels per line of a title
+BAR_WIDTH = 14  # the colour strip of a colour bar
+BAR_LABEL_WIDTH = 72  # room right of the strip for its numbers
+TEXT = (0.0, 0.0, 0.0)
+PAPER = (1.0, 1.0, 1.0)
+FRAME = (0.6, 0.6, 0.6)  # a one-pixel line around every image, so white panels show their edges
+DIVERGING_KNOTS = [0.13, 0.25, 0.65, 1.0, 1.0, 1.0, 0.75, 0.1, 0.13]
+"""Display colours (blue, white, red) of the signed maps: blue where the difference is negative."""
+
+
+@dataclass
+class Panel:
+    """One image of a sheet, made by :func:`picture` or :func:`heat`.
+
+    Attributes
+    ----------
+    image : (h, w, 3) float array
+        Display values in [0, 1], at most MAX_PANEL_WIDTH wide.
+    title : str
+        Lines separated by newlines, drawn centred above the image.
+    bar : tuple or None
+        ``(colours, low, high)`` of a colour bar drawn right of the image.
+    """
+
+    image: np.ndarray
+    title: str
+    bar: tuple = None
+
+
+def picture(image, title):
+    """A panel showing ``image`` (h, w, 3) display values, reduced by block means if too wide."""
+    factor = _reduction(image)
+    if factor > 1:
+        image = _blocks(image, factor).mean(axis=(1, 3))
+    return Panel(_enlarged(np.clip(image, 0.0, 1.0)), title)
+
+
+def heat(values, low, high, colours, title, *, bar=True):
+    """A panel colouring ``values`` (h, w) from ``low`` to ``high`` (see :func:`heat_map`).
+
+    A reduced block shows its value farthest from the map's neutral value
+    (``low`` for sequential maps, the middle for ``"diverging"``).
+    """
+    values = np.asarray(values, dtype=np.float32)
+    factor = _reduction(values)
+    if factor > 1:
+        neutral = 0.5 * (low + high) if colours == "diverging" else low
+        blocks = _blocks(values[..., None], factor)[..., 0] - neutral
+        flat = blocks.transpose(0, 2, 1, 3).reshape(blocks.shape[0], blocks.shape[2], -1)
+        farthest = np.abs(flat).argmax(axis=2)
+        values = np.take_along_axis(flat, farthest[..., None], axis=2)[..., 0] + neutral
+    return Panel(_enlarged(heat_map(values, low, high, colours)), title, (colours, low, high) if bar else None)
+
+
+def heat_map(values, low, high, colours):
+    """Colour ``values`` (h, w) from ``low`` to ``high`` with the map ``colours``.
+
+    Parameters
+    ----------
+    values : (h, w) float array
+    low, high : float
+        The values at the map's ends; values outside are clamped.
+    colours : str
+        ``"magma"`` (sequential, OpenImageIO's map converted to display values),
+        ``"gray_r"`` (white to black) or ``"diverging"`` (blue, white at the middle, red).
+
+    Returns
+    -------
+    (h, w, 3) float32 array of display values.
+    """
+    import OpenImageIO as oiio
+
+    span = high - low if high > low else 1.0
+    unit = np.clip((np.asarray(values, dtype=np.float32) - low) / span, 0.0, 1.0)
+    if colours == "gray_r":
+        return np.repeat(1.0 - unit[..., None], 3, axis=2)
+    source = oiio.ImageBuf(np.ascontiguousarray(unit[..., None]))
+    if colours == "magma":
+        # OpenImageIO's named maps are linear values; the sheet is written as display values
+        coloured = oiio.ImageBufAlgo.colorconvert(oiio.ImageBufAlgo.color_map(source, 0, "magma"),
+                                                  "linear", "sRGB")
+    elif colours == "diverging":
+        coloured = oiio.ImageBufAlgo.color_map(source, 0, 3, 3, DIVERGING_KNOTS)
+    else:
+        raise ValueError(f"unknown colour map {colours!r} (use 'magma', 'gray_r' or 'diverging')")
+    return coloured.get_pixels(oiio.FLOAT)[..., :3]
+
+
+def write_sheet(path, rows, *, title):
+    """Compose ``rows`` of panels under ``title`` and write them as an 8-bit image.
+
+    Parameters
+    ----------
+    path : str or Path
+    rows : list of list of Panel
+    title : str
+        Lines separated by newlines, drawn at the top.
+    """
+    import OpenImageIO as oiio
+
+    from castline.film import write_image
+
+    title_lines = title.count("\n") + 1
+    row_heights = [max(_lines(p.title) * LINE_HEIGHT + p.image.shape[0] for p in row) for row in rows]
+    row_widths = [sum(_cell_width(p) for p in row) + MARGIN * (len(row) - 1) for row in rows]
+    width = max(row_widths) + 2 * MARGIN
+    height = MARGIN + title_lines * LINE_HEIGHT + sum(h + MARGIN for h in row_heights) + MARGIN
+    canvas = np.empty((height, width, 3), dtype=np.float32)
+    canvas[:] = PAPER
+    labels = [(width // 2, MARGIN, title)]  # (x of the centre, top y, text)
+    y = MARGIN + title_lines * LINE_HEIGHT + MARGIN
+    for row, row_height in zip(rows, row_heights):
+        x = MARGIN
+        for panel in row:
+            h, w = panel.image.shape[:2]
+            cell = _cell_width(panel)
+            left, top = x + (cell - _content_width(panel)) // 2, y + _lines(panel.title) * LINE_HEIGHT
+            labels.append((x + cell // 2, y, panel.title))
+            canvas[top - 1:top + h + 1, left - 1:left + w + 1] = FRAME
+            canvas[top:top + h, left:left + w] = panel.image
+            if panel.bar is not None:
+                labels += _draw_bar(canvas, left + w + MARGIN // 2, top, h, panel.bar)
+            x += cell + MARGIN
+        y += row_height + MARGIN
+    lettered = oiio.ImageBuf(canvas)
+    for x, top, text in labels:
+        oiio.ImageBufAlgo.render_text(lettered, int(x), int(top) + FONT_SIZE, text, FONT_SIZE, "", TEXT,
+                                      "center", "baseline")
+    write_image(path, lettered.get_pixels(oiio.FLOAT))
+
+
+def _lines(text):
+    """Lines of a title."""
+    return text.count("\n") + 1
+
+
+def _content_width(panel):
+    """Width of a panel's image with its colour bar."""
+    return panel.image.shape[1] + (MARGIN // 2 + BAR_WIDTH + BAR_LABEL_WIDTH if panel.bar is not None else 0)
+
+
+def _cell_width(panel):
+    """Width of a panel's column: its content, or its title where that is wider."""
+    import OpenImageIO as oiio
+
+    return max(_content_width(panel), oiio.ImageBufAlgo.text_size(panel.title, FONT_SIZE).width)
+
+
+def _reduction(image):
+    """The whole factor that brings ``image`` to at most MAX_PANEL_WIDTH wide."""
+    return -(-image.shape[1] // MAX_PANEL_WIDTH)
+
+
+def _enlarged(image):
+    """``image`` repeated by the whole factor that brings it to at least MIN_PANEL_WIDTH wide."""
+    factor = max(1, MIN_PANEL_WIDTH // image.shape[1])
+    return np.repeat(np.repeat(image, factor, axis=0), factor, axis=1) if factor > 1 else image
+
+
+def _blocks(image, factor):
+    """``image`` (h, w, c) as (h // factor, factor, w // factor, factor, c) blocks, the last partial ones cut."""
+    h, w = image.shape[0] - image.shape[0] % factor, image.shape[1] - image.shape[1] % factor
+    return image[:h, :w].reshape(h // factor, factor, w // factor, factor, -1)
+
+
+def _draw_bar(canvas, x, top, height, bar):
+    """Paint a vertical colour strip at ``x`` (high at the top) and return its three number labels."""
+    colours, low, high = bar
+    ramp = np.linspace(1.0, 0.0, height, dtype=np.float32)[:, None] * np.ones((1, BAR_WIDTH), np.float32)
+    canvas[top:top + height, x:x + BAR_WIDTH] = heat_map(ramp, 0.0, 1.0, colours)
+    label_x = x + BAR_WIDTH + BAR_LABEL_WIDTH // 2
+    middle = 0.5 * (low + high)
+    return [(label_x, top, f"{high:.3g}"), (label_x, top + height // 2 - FONT_SIZE // 2, f"{middle:.3g}"),
+            (label_x, top + height - FONT_SIZE - 2, f"{low:.3g}")]

@@ -1,0 +1,72 @@
+"""trimesh's primitives come from the user cache after their first build, without importing trimesh."""
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from castline.meshes import PRIMITIVE_PARAMETERS, make_primitive
+from castline.primitive_cache import primitive_path
+
+ROOT = Path(__file__).resolve().parents[1]
+TRIMESH_PRIMITIVES = [name for name in PRIMITIVE_PARAMETERS if name not in ("plane", "quad")]
+
+
+@pytest.fixture
+def cache(tmp_path, monkeypatch):
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
+    return tmp_path / "cache" / "castline" / "primitives"
+
+
+def _arrays(mesh):
+    return [mesh.positions, mesh.faces, mesh.normals, mesh.uvs]
+
+
+@pytest.mark.parametrize("name", TRIMESH_PRIMITIVES)
+def test_01_a_cached_primitive_is_the_mesh_trimesh_builds(name, cache):
+    built = make_primitive(name, {}, source="s.toml", field="objects[0].primitive")
+    assert len(list(cache.glob(f"{name}-*.npz"))) == 1
+    loaded = make_primitive(name, {}, source="s.toml", field="objects[0].primitive")
+    for a, b in zip(_arrays(built), _arrays(loaded)):
+        assert (a is None) == (b is None)
+        if a is not None:
+            np.testing.assert_array_equal(a, b)
+
+
+def test_02_parameters_key_the_cache(cache):
+    coarse = make_primitive("sphere", {"subdivisions": 1}, source="s", field="f")
+    fine = make_primitive("sphere", {"subdivisions": 2}, source="s", field="f")
+    assert len(fine.faces) == 4 * len(coarse.faces) == 320
+    assert primitive_path("sphere", {"radius": 1.0, "subdivisions": 1}) != \
+        primitive_path("sphere", {"radius": 1.0, "subdivisions": 2})
+
+
+def test_03_an_unreadable_cache_file_is_built_again(cache):
+    first = make_primitive("torus", {}, source="s", field="f")
+    (path,) = cache.glob("torus-*.npz")
+    path.write_bytes(b"not a zip file")
+    again = make_primitive("torus", {}, source="s", field="f")
+    np.testing.assert_array_equal(first.positions, again.positions)
+    with np.load(path) as stored:  # and written anew
+        np.testing.assert_array_equal(stored["positions"], first.positions)
+
+
+def test_04_a_cache_folder_that_cannot_be_written_still_builds(tmp_path, monkeypatch):
+    blocker = tmp_path / "file"
+    blocker.write_text("a file where the cache folder would be")
+    monkeypatch.setenv("XDG_CACHE_HOME", str(blocker))
+    mesh = make_primitive("sphere", {"subdivisions": 1}, source="s", field="f")
+    assert len(mesh.faces) == 80
+
+
+def test_05_a_second_process_loads_the_default_scene_without_importing_trimesh(cache):
+    load = ("import sys; from castline.scene import load_scene; "
+            f"load_scene({str(ROOT / 'scenes' / 'default.toml')!r}); print('trimesh' in sys.modules)")
+    env = {**os.environ, "XDG_CACHE_HOME": str(cache.parents[1])}
+    runs = [subprocess.run([sys.executable, "-c", load], capture_output=True, text=True, env=env, timeout=300)
+            for _ in range(2)]
+    assert [r.returncode for r in runs] == [0, 0], runs[0].stderr[-2000:] + runs[1].stderr[-2000:]
+    assert [r.stdout.split()[-1] for r in runs] == ["True", "False"]
