@@ -194,7 +194,7 @@ def test_mutated_scene_is_one_error_line_or_a_finite_image(index, tmp_path, capf
         pytest.fail(f"{description}: {type(error).__name__}: {error}")
     seconds = time.perf_counter() - start
     err = capfd.readouterr().err
-    assert seconds < 20, f"{description}: took {seconds:.1f} s"
+    assert seconds < 60, f"{description}: took {seconds:.1f} s"  # a hang guard: a cold first case compiles 20 s
     if status == 0:  # success prints nothing on stderr but one warning line per clamped material
         for line in err.splitlines():
             assert line.startswith(f"castline: warning: {path}: materials."), f"{description}: stderr {err!r}"

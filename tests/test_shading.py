@@ -210,6 +210,25 @@ def test_11_streamed_shading_equals_shading_after_visibility(scene_from):
     assert not build_plan(flat).runs("streamed shading")
 
 
+def test_11b_the_rasterizer_streams_its_shading_too_with_the_same_colours(scene_from):
+    from castline.plan import build_plan
+    from castline.raster.pipeline import SAMPLES_PER_CHUNK
+    from castline.shading.shader import Shader
+    from castline.world import build_world
+
+    scene = sphere_scene(scene_from, subdivisions=3).with_overrides(pipeline="scanline", width=512, height=400)
+    plan = build_plan(scene)
+    stage = next(stage for stage in plan.stages if stage.name == "streamed shading")
+    assert stage.runs and "as its samples are rebuilt" in stage.why
+    result = render(scene)
+    assert "visibility+shading" in result.timings and "shading" not in result.timings
+    assert result.samples.count >= 3 * SAMPLES_PER_CHUNK  # several chunks, shaded on their own threads
+    colors = np.empty((result.samples.count, 3), np.float32)
+    Shader(scene, build_world(scene)).shade(result.samples, colors)
+    np.testing.assert_array_equal(result.image.reshape(-1, 3), colors)
+    np.testing.assert_array_equal(result.samples.hit, result.samples.object_id >= 0)
+
+
 @pytest.mark.parametrize("scale, equal", [("1.7", True), ("[2.5, 1, 0.4]", False)])
 def test_12_hw4_normal_shortcut_is_right_only_for_uniform_scale(scene_from, scale, equal):
     base = SPHERE.format(space="world", spec=10, shading="phong", eye="per_point", subdivisions=3,

@@ -33,6 +33,9 @@ def _texture_file(tmp_path, texels, name="tex.exr"):
     return path.name
 
 
+PHONG_FLOOR = 'ka = [1, 1, 1]\nkd = [0, 0, 0]\nks = [0, 0, 0]\nshading = "phong"'
+
+
 def _floor_scene(tmp_path, texture, *, render_extra="", camera=GRAZING, material='ka = [1, 1, 1]\nkd = [0, 0, 0]\n'
                  'ks = [0, 0, 0]', lights='[[lights]]\ntype = "ambient"\ncolor = [1, 1, 1]', size=FLOOR_SIZE):
     text = f"""{camera}
@@ -130,6 +133,24 @@ def test_02_screen_linear_interpolation_shows_other_texels_and_by_how_much(tmp_p
         wrong = np.any(np.abs(image - expected) > 1e-6, axis=1).mean()
         # the floor is two triangles spanning the whole view: screen-linear uv is off by many texels
         assert wrong > 0.5, f"{pipeline}: only {wrong:.1%} of the samples differ"
+
+
+def test_02b_footprints_keep_the_rasterizer_from_streaming_its_shading_but_not_the_ray_caster(tmp_path):
+    def streamed(scene, pipeline):
+        stage = next(s for s in build_plan(scene.with_overrides(pipeline=pipeline)).stages
+                     if s.name == "streamed shading")
+        return stage.runs, stage.why
+
+    texture = f'{{ file = "{_texture_file(tmp_path, np.ones((4, 4, 3)))}", filter = "%s" }}'
+    footprint = _floor_scene(tmp_path, texture % "trilinear", material=PHONG_FLOOR)
+    assert streamed(footprint, "scanline") == (False, "texture footprints need every sample's derivatives first")
+    assert streamed(footprint, "raycast")[0]
+    assert "not the rasterizer's" in streamed(footprint, "both")[1]
+    assert "texture footprints" in build_plan(footprint.with_overrides(pipeline="both")).format()
+    point = _floor_scene(tmp_path, texture % "bilinear", material=PHONG_FLOOR)
+    assert streamed(point, "scanline")[0]
+    result = render(point.with_overrides(pipeline="scanline"))
+    assert "visibility+shading" in result.timings and np.isfinite(result.image).all()
 
 
 def test_03_both_pipelines_give_the_same_footprint_and_the_analytic_one(tmp_path):

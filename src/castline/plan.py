@@ -96,8 +96,12 @@ def build_plan(scene):
     raster_kind = "scan-line" if render.raster == "scanline" else "LEE"
     shading = render.wireframe != "only"
     transparent = sorted(name for name in used if scene.materials[name].opacity < 1.0)
-    streamed = "raycast" in wanted and modes == {"phong"} and shading and not transparent
     rasterizes = "rasterize" in wanted
+    textures = texture_stages(scene, used if shading else set())
+    footprints = next(stage for stage in textures if stage.name == "uv derivatives").runs
+    phong_only = modes == {"phong"} and shading and not transparent
+    # the rasterizer's texture footprints are derived from every sample, so it streams only without them
+    streamed = phong_only and ("raycast" in wanted or not footprints)
     method = render.visibility
     resolves = pattern.count > 1 or render.reconstruction.name != "box"
     stages = [
@@ -119,8 +123,7 @@ def build_plan(scene):
         Stage("shading", shading, f"models: {', '.join(model_names)}" if shading
               else "wireframe 'only': lines over the background"),
         Stage("streamed shading", streamed,
-              "phong-only scene: each ray chunk is shaded on its worker thread beside Embree" if streamed
-              else _why_not_streamed(wanted, modes, shading, transparent)),
+              _streamed_line(wanted, footprints) if streamed else _why_not_streamed(modes, footprints, shading, transparent)),
         Stage("flat shading (per face)", shading and "flat" in modes, _who(scene, "flat")),
         Stage("gouraud shading (per corner)", shading and "gouraud" in modes, _who(scene, "gouraud")),
         Stage("phong shading (per sample)", shading and "phong" in modes, _who(scene, "phong")),
@@ -133,7 +136,7 @@ def build_plan(scene):
               else "the scene has no directional light"),
         Stage("ambient term", scene.ambient is not None,
               "one ambient light" if scene.ambient is not None else "the scene has no ambient light"),
-        *texture_stages(scene, used if shading else set()),
+        *textures,
         *environment_stages(scene, used if shading else set()),
         Stage("shadow rays", False, "the classic model has no shadows"),
         Stage("resolve", resolves,
@@ -222,14 +225,25 @@ def _material_lobes(name, material, scene, used):
                          tuple((lobe, why) for lobe, why in lobes if why is not None), used)
 
 
-def _why_not_streamed(wanted, modes, shading, transparent):
-    if "raycast" not in wanted:
-        return "only the ray caster streams its samples"
+def _streamed_line(wanted, footprints):
+    """What streamed shading does in the pipelines of a phong-only plan."""
+    ways = []
+    if "raycast" in wanted:
+        ways.append("the ray caster's beside Embree")
+    if "rasterize" in wanted:
+        ways.append("the rasterizer's as its samples are rebuilt" if not footprints
+                    else "not the rasterizer's (texture footprints need every sample first)")
+    return f"phong-only scene: each chunk of samples is shaded on its worker thread, {' and '.join(ways)}"
+
+
+def _why_not_streamed(modes, footprints, shading, transparent):
     if not shading:
         return "nothing is shaded"
     if transparent:
         return "transparent surfaces are shaded layer by layer, then blended"
-    return "flat or gouraud faces need all visible faces first"
+    if modes != {"phong"}:
+        return "flat or gouraud faces need all visible faces first"
+    return "texture footprints need every sample's derivatives first"
 
 
 def _who(scene, mode):

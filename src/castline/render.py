@@ -150,7 +150,7 @@ def visibility(scene, prepared, pipeline, *, progress=None, on_chunk=None, deriv
     The object-order pipeline resolves visibility with ``scene.render.visibility`` (z-buffer, painter,
     Warnock or BSP), traverses with ``scene.render.raster`` ("scanline" or "lee"), and records its culling
     counts and the algorithm's statistics in ``statistics`` (a dict) where given.
-    ``on_chunk(samples, lo, hi)`` (ray caster only) sees each finished range of samples.
+    ``on_chunk(samples, lo, hi)`` sees each finished range of samples, on the thread that found it.
     ``derivatives``: also the barycentrics' screen derivatives (texture footprints).
     """
     camera = scene.camera
@@ -169,7 +169,8 @@ def visibility(scene, prepared, pipeline, *, progress=None, on_chunk=None, deriv
         tris = prepared.drawn
         samples, visible = rasterize(prepared.world, camera, pattern, prepared.closed, algorithm=scene.render.raster,
                                      triangles=tris, fill_rule=scene.render.fill_rule, derivatives=derivatives,
-                                     visibility=method, bsp=prepared.bsp_frame if method == "bsp" else None)
+                                     visibility=method, bsp=prepared.bsp_frame if method == "bsp" else None,
+                                     on_chunk=on_chunk)
         if statistics is not None:
             statistics["faces"] = len(prepared.world.faces)
             statistics["culling"] = dict(tris.culled)  # per source face, whichever algorithm draws them
@@ -216,7 +217,7 @@ def render(scene, *, pipeline=None, progress=None, prepared=None):
     pipeline = pipeline or scene.render.pipeline
     if pipeline == "both":
         raise CastlineError("render() draws one pipeline; use compare_pipelines() for 'both'")
-    # the float64 reference shades like the rasterizer: after visibility, not streamed
+    # the float64 reference runs the rasterizer's stages, but shades after visibility
     plan = build_plan(scene.with_overrides(pipeline="scanline" if pipeline == "float64" else pipeline))
     timings = {}
     start = time.perf_counter()
@@ -241,7 +242,8 @@ def render(scene, *, pipeline=None, progress=None, prepared=None):
                         prepared.environment(scene) if plan.runs("environment") else None,
                         traced=plan.runs("traced reflection and refraction"))
     on_chunk = None
-    if plan.runs("streamed shading"):  # shade each ray chunk on its worker thread, beside Embree
+    # shade each chunk of samples on the worker thread that found it (the float64 reference returns them whole)
+    if plan.runs("streamed shading") and pipeline != "float64":
         def on_chunk(samples, lo, hi):
             shader.shade_range(samples, colors, lo, hi)
     statistics = {}

@@ -24,7 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from castline._numba import kernel
-from castline.threads import run_rows
+from castline.threads import FACE_ROWS, run_rows
 
 # A face whose doubled area is below this fraction of its longest edge squared has no area: its
 # corners are collinear up to float64 rounding (aspect ratio beyond 1e12).
@@ -134,7 +134,7 @@ def dropped_faces(world, camera, closed):
     """
     out = np.empty(len(world.faces), np.bool_)
     run_rows(_mark_dropped, len(world.faces), world.positions, world.faces, world.face_normals, world.degenerate,
-             world.face_object, np.asarray(closed, np.bool_), np.asarray(camera.eye_world, np.float64), out)
+             world.face_object, np.asarray(closed, np.bool_), np.asarray(camera.eye_world, np.float64), out, min_rows=FACE_ROWS)
     return out
 
 

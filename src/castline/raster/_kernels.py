@@ -342,9 +342,13 @@ def rebuild_samples(lo, hi, tri_buf, xy, inv_w, clip_slot, clip_bary, face, face
     :meth:`SamplePattern.kernel_arguments`.  Rows ``lo..hi - 1`` of the (k height) sample rows.
     """
     k, height, width = tri_buf.shape
+    fixed = jitter_first.shape[0] == 0  # no jitter: one offset per sample index, read once a row
+    ox = oy = 0.0
     for r in range(lo, hi):
         s = r // height
         j = r % height
+        if fixed:
+            ox, oy = offsets[s, 0], offsets[s, 1]
         for i in range(width):
             n = r * width + i
             t = tri_buf[s, j, i]
@@ -354,7 +358,8 @@ def rebuild_samples(lo, hi, tri_buf, xy, inv_w, clip_slot, clip_bary, face, face
                 bary[n, 0] = bary[n, 1] = bary[n, 2] = 0.0
                 world_position[n, 0] = world_position[n, 1] = world_position[n, 2] = 0.0
                 continue
-            ox, oy = sample_offset(offsets, jitter_first, jitter_count, seed, s, i, j, width)
+            if not fixed:
+                ox, oy = sample_offset(offsets, jitter_first, jitter_count, seed, s, i, j, width)
             px, py = i + ox, j + oy
             xa, ya = xy[t, 0, 0] - px, xy[t, 0, 1] - py
             xb, yb = xy[t, 1, 0] - px, xy[t, 1, 1] - py
@@ -367,17 +372,17 @@ def rebuild_samples(lo, hi, tri_buf, xy, inv_w, clip_slot, clip_bary, face, face
             l1 = min(max(e1 / area, 0.0), 1.0) * inv_w[t, 1]
             l2 = min(max(e2 / area, 0.0), 1.0) * inv_w[t, 2]
             inv_total = 1.0 / (l0 + l1 + l2)
-            l0, l1, l2 = l0 * inv_total, l1 * inv_total, l2 * inv_total
+            b0, b1, b2 = l0 * inv_total, l1 * inv_total, l2 * inv_total
             f = face[t]
             q = clip_slot[t]
-            if q < 0:  # unclipped: the corners are the source triangle's
-                bary[n, 0], bary[n, 1], bary[n, 2] = l0, l1, l2
-            else:
-                for c in range(3):
-                    bary[n, c] = l0 * clip_bary[q, 0, c] + l1 * clip_bary[q, 1, c] + l2 * clip_bary[q, 2, c]
+            if q >= 0:  # clipped: blend the piece's corners' source barycentrics
+                b0, b1, b2 = (b0 * clip_bary[q, 0, 0] + b1 * clip_bary[q, 1, 0] + b2 * clip_bary[q, 2, 0],
+                              b0 * clip_bary[q, 0, 1] + b1 * clip_bary[q, 1, 1] + b2 * clip_bary[q, 2, 1],
+                              b0 * clip_bary[q, 0, 2] + b1 * clip_bary[q, 1, 2] + b2 * clip_bary[q, 2, 2])
+            bary[n, 0], bary[n, 1], bary[n, 2] = b0, b1, b2
+            v0, v1, v2 = faces[f, 0], faces[f, 1], faces[f, 2]
             for c in range(3):
-                world_position[n, c] = (bary[n, 0] * positions[faces[f, 0], c] + bary[n, 1] * positions[faces[f, 1], c]
-                                        + bary[n, 2] * positions[faces[f, 2], c])
+                world_position[n, c] = b0 * positions[v0, c] + b1 * positions[v1, c] + b2 * positions[v2, c]
             o = face_object[f]
             object_id[n] = o
             prim_id[n] = f - face_offset[o]

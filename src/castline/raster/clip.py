@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from castline.raster import _kernels
-from castline.threads import run_rows
+from castline.threads import FACE_ROWS, run_rows
 from castline.world import dropped_faces
 
 # Guard band: 2**20 pixels in screen space (fixed-point products stay < 2**62).
@@ -122,10 +122,11 @@ def vertex_stage(world, camera, closed):
     clip, vertex_xy = np.empty((n_vertices, 4)), np.empty((n_vertices, 2))
     vertex_z, outcode = np.empty(n_vertices), np.empty(n_vertices, np.uint8)
     run_rows(_kernels.project_vertices, n_vertices, world.positions, camera.ndc_from_world.matrix, screen, side_x,
-             side_y, guard_x, guard_y, camera.projection == "pinhole", clip, vertex_xy, vertex_z, outcode)
+             side_y, guard_x, guard_y, camera.projection == "pinhole", clip, vertex_xy, vertex_z, outcode,
+             min_rows=FACE_ROWS)
     status = np.empty(len(world.faces), np.int8)
     dropped = dropped_faces(world, camera, closed)
-    run_rows(_kernels.classify_faces, len(world.faces), world.faces, outcode, dropped, status)
+    run_rows(_kernels.classify_faces, len(world.faces), world.faces, outcode, dropped, status, min_rows=FACE_ROWS)
     no_area = int(world.degenerate.sum())
     culled = {"no area": no_area, "back-face": int(dropped.sum()) - no_area,
               "view frustum": int(((status == 0) & ~dropped).sum())}
@@ -144,7 +145,7 @@ def vertex_stage(world, camera, closed):
     xy, z, inv_w = np.empty((total, 3, 2)), np.empty((total, 3)), np.empty((total, 3))
     face, clip_slot = np.empty(total, np.int64), np.empty(total, np.int64)
     run_rows(_kernels.emit_faces, len(world.faces), world.faces, clip, vertex_xy, vertex_z, status, slot, xy, z, inv_w,
-             face, clip_slot)
+             face, clip_slot, min_rows=FACE_ROWS)
     clip_bary = []
     for f, triangles in pieces.items():
         for k, (points, bary) in enumerate(triangles):

@@ -9,7 +9,7 @@ from castline.raster.clip import vertex_stage
 from castline.raster.derivatives import screen_bary_derivatives
 from castline.sampling import POSITION_STEPS
 from castline.surface import SurfaceSamples
-from castline.threads import CHUNKS_PER_THREAD, run_rows, thread_count
+from castline.threads import CHUNKS_PER_THREAD, run_chunks, run_rows, thread_count
 
 TILE = 64
 
@@ -120,7 +120,7 @@ def traverse(tris, camera, pattern, *, algorithm="lee", count=False, fill_rule="
 
 
 def rasterize(world, camera, pattern, closed, *, algorithm="lee", triangles=None, fill_rule="top-left",
-              derivatives=False, visibility="zbuffer", bsp=None):
+              derivatives=False, visibility="zbuffer", bsp=None, on_chunk=None):
     """Visibility by rasterization: the :class:`SurfaceSamples` of every sample.
 
     Parameters
@@ -140,6 +140,8 @@ def rasterize(world, camera, pattern, closed, *, algorithm="lee", triangles=None
         The hidden-surface algorithm (:mod:`castline.raster.visibility`).
     bsp : BSPFrame, optional
         The BSP tree's fragments for this camera (``visibility`` "bsp").
+    on_chunk : callable(SurfaceSamples, lo, hi), optional
+        Called on the worker thread that rebuilt samples ``lo:hi`` (see :func:`surface_samples`).
 
     Returns
     -------
@@ -152,10 +154,14 @@ def rasterize(world, camera, pattern, closed, *, algorithm="lee", triangles=None
     tris = triangles if triangles is not None else vertex_stage(world, camera, closed)
     visible = resolve_visibility(visibility, tris, camera, pattern, algorithm=algorithm, fill_rule=fill_rule, bsp=bsp)
     return surface_samples(visible.tri_buf, visible.zbuf, visible.triangles, world, camera, pattern,
-                           derivatives=derivatives), visible
+                           derivatives=derivatives, on_chunk=on_chunk), visible
 
 
-def surface_samples(tri_buf, zbuf, tris, world, camera, pattern, *, derivatives=False):
+SAMPLES_PER_CHUNK = 1 << 16
+"""Samples a worker rebuilds (and, streamed, shades) at a time: its records stay in cache for the shading."""
+
+
+def surface_samples(tri_buf, zbuf, tris, world, camera, pattern, *, derivatives=False, on_chunk=None):
     """The :class:`SurfaceSamples` of a resolved id buffer: source face, barycentrics, world point per sample.
 
     Parameters
@@ -168,23 +174,37 @@ def surface_samples(tri_buf, zbuf, tris, world, camera, pattern, *, derivatives=
     camera : CameraModel
     pattern : SamplePattern
     derivatives : bool
+        Also fill ``bary_derivatives`` (after every sample is rebuilt; not with ``on_chunk``).
+    on_chunk : callable(SurfaceSamples, lo, hi), optional
+        Called with each range of samples as soon as its rows are rebuilt, on
+        the same worker thread (streamed shading); it must touch only that range.
 
     Returns
     -------
     SurfaceSamples
     """
+    if derivatives and on_chunk is not None:
+        raise ValueError("derivatives need every sample first: they cannot be streamed")
     k, height, width = tri_buf.shape
     n = k * height * width
     object_id = np.empty(n, np.int32)
     prim_id = np.empty(n, np.int32)
     bary = np.empty((n, 3))
     world_position = np.empty((n, 3))
-    run_rows(_kernels.rebuild_samples, k * height, tri_buf, tris.xy, tris.inv_w, tris.clip_slot, tris.clip_bary,
-             tris.face, world.face_object, world.face_offset, *pattern.kernel_arguments(camera.pixel_center),
-             world.faces, world.positions, object_id, prim_id, bary, world_position)
     samples = SurfaceSamples(
-        shape=(k, height, width), hit=object_id >= 0, object_id=object_id, prim_id=prim_id, bary=bary,
+        shape=(k, height, width), hit=np.empty(n, np.bool_), object_id=object_id, prim_id=prim_id, bary=bary,
         screen_z=zbuf.reshape(-1), world_position=world_position)
+    arguments = (tri_buf, tris.xy, tris.inv_w, tris.clip_slot, tris.clip_bary, tris.face, world.face_object,
+                 world.face_offset, *pattern.kernel_arguments(camera.pixel_center), world.faces, world.positions,
+                 object_id, prim_id, bary, world_position)
+
+    def rows(lo, hi):  # sample rows lo..hi - 1 of the (k height) rows
+        _kernels.rebuild_samples(lo, hi, *arguments)
+        np.greater_equal(object_id[lo * width:hi * width], 0, out=samples.hit[lo * width:hi * width])
+        if on_chunk is not None:
+            on_chunk(samples, lo * width, hi * width)
+
+    run_chunks(rows, k * height, chunk=max(1, SAMPLES_PER_CHUNK // width))
     if derivatives:
         samples.bary_derivatives = screen_bary_derivatives(samples, world, camera, pattern)
     return samples

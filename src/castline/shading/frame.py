@@ -10,7 +10,7 @@ Isotropic models do not depend on the choice.
 import numpy as np
 
 from castline._numba import inline_kernel, kernel
-from castline.threads import run_rows
+from castline.threads import FACE_ROWS, run_rows
 
 TANGENT_MIN = 1e-9  # a tangent shorter than this after removing its normal part is degenerate
 
@@ -61,7 +61,7 @@ def face_uv_derivatives(world):
     """(F, 6) float64 world dp/du and dp/dv of every face (zeros where the object has no uvs or they are degenerate)."""
     out = np.empty((len(world.faces), 6))
     run_rows(_face_uv_derivatives, len(world.faces), world.positions, world.uvs, world.faces, world.face_object,
-             world.has_uvs, out)
+             world.has_uvs, out, min_rows=FACE_ROWS)
     return out
 
 

@@ -1,0 +1,61 @@
+"""castline.threads: one pool for the process, chunks that write their own rows, no deadlock when nested."""
+
+import threading
+
+import numpy as np
+
+from castline.threads import run_chunks, run_rows
+
+
+def _squares(lo, hi, values, out, where):
+    out[lo:hi] = values[lo:hi] ** 2
+    where.append((lo, hi, threading.get_ident()))
+
+
+def test_01_rows_give_the_same_result_whatever_the_threads_and_chunk_sizes():
+    values = np.arange(10_000, dtype=np.float64)
+    results = []
+    for threads, min_rows in ((1, 1), (2, 1), (2, 300), (2, 10_000)):
+        out, where = np.full_like(values, np.nan), []
+        run_rows(_squares, len(values), values, out, where, threads=threads, min_rows=min_rows)
+        results.append(out)
+        covered = sorted((lo, hi) for lo, hi, _ in where)
+        assert covered[0][0] == 0 and covered[-1][1] == len(values)
+        assert all(a[1] == b[0] for a, b in zip(covered, covered[1:]))  # each row once
+        assert all(hi - lo >= min(min_rows, len(values)) or hi == len(values) for lo, hi in covered)
+    for out in results:
+        np.testing.assert_array_equal(out, values ** 2)
+
+
+def test_02_fewer_rows_than_min_rows_run_on_the_calling_thread():
+    where = []
+    run_rows(_squares, 500, np.ones(500), np.empty(500), where, threads=2, min_rows=8192)
+    assert [(lo, hi) for lo, hi, _ in where] == [(0, 500)]
+    assert where[0][2] == threading.get_ident()
+
+
+def test_03_the_pool_is_kept_between_calls():
+    def idents():
+        seen = []
+        run_chunks(lambda lo, hi: seen.append(threading.get_ident()), 64, threads=2, chunk=1)
+        return set(seen)
+
+    first = idents()
+    count = threading.active_count()
+    assert idents() <= first | {threading.get_ident()}
+    assert threading.active_count() == count
+    assert all(t.name.startswith("castline") for t in threading.enumerate() if t.ident in first)
+
+
+def test_04_work_started_on_a_pool_thread_runs_there_serially_instead_of_waiting_on_its_own_pool():
+    inner = []
+
+    def outer(lo, hi):
+        here = threading.get_ident()
+        run_chunks(lambda a, b: inner.append((a, b, threading.get_ident() == here)), 40, threads=2, chunk=4)
+
+    done = threading.Thread(target=lambda: run_chunks(outer, 8, threads=2, chunk=1), daemon=True)
+    done.start()
+    done.join(timeout=60)
+    assert not done.is_alive(), "nested run_chunks waited on its own pool"
+    assert len(inner) == 8 * 10 and all(same for _, _, same in inner)
