@@ -123,7 +123,8 @@ def build_plan(scene):
         Stage("shading", shading, f"models: {', '.join(model_names)}" if shading
               else "wireframe 'only': lines over the background"),
         Stage("streamed shading", streamed,
-              _streamed_line(wanted, footprints) if streamed else _why_not_streamed(modes, footprints, shading, transparent)),
+              _streamed_line(wanted, footprints) if streamed
+              else _why_not_streamed(modes, footprints, shading, transparent)),
         Stage("flat shading (per face)", shading and "flat" in modes, _who(scene, "flat")),
         Stage("gouraud shading (per corner)", shading and "gouraud" in modes, _who(scene, "gouraud")),
         Stage("phong shading (per sample)", shading and "phong" in modes, _who(scene, "phong")),

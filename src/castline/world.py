@@ -134,7 +134,8 @@ def dropped_faces(world, camera, closed):
     """
     out = np.empty(len(world.faces), np.bool_)
     run_rows(_mark_dropped, len(world.faces), world.positions, world.faces, world.face_normals, world.degenerate,
-             world.face_object, np.asarray(closed, np.bool_), np.asarray(camera.eye_world, np.float64), out, min_rows=FACE_ROWS)
+             world.face_object, np.asarray(closed, np.bool_), np.asarray(camera.eye_world, np.float64), out,
+             min_rows=FACE_ROWS)
     return out
 
 
