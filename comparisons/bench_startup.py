@@ -35,6 +35,7 @@ def one(x):
     return x + 1
 one(1)
 """
+DEFAULT_SCENE = Path(__file__).resolve().parents[1] / "scenes" / "default.toml"
 COMPILE_LINE = re.compile(r"compilation or cache load \(([0-9.]+) s")
 
 
@@ -57,7 +58,8 @@ def main():
     print(machine_line())
     with tempfile.TemporaryDirectory() as folder:
         folder = Path(folder)
-        render = [sys.executable, "-m", "castline.cli", "render", "-o", str(folder / "default.png"), "--no-progress"]
+        render = [sys.executable, "-m", "castline.cli", "render", str(DEFAULT_SCENE), "-o", str(folder / "default.png"),
+                  "--no-progress"]
         env = dict(os.environ)
         (folder / "floor").mkdir()
         floor_script = folder / "floor" / "floor.py"  # its own folder: numba caches beside the script
