@@ -1,8 +1,11 @@
 """castline.threads: one pool for the process, chunks that write their own rows, no deadlock when nested."""
 
+import subprocess
+import sys
 import threading
 
 import numpy as np
+import pytest
 
 from castline.threads import run_chunks, run_rows
 
@@ -47,15 +50,28 @@ def test_03_the_pool_is_kept_between_calls():
     assert all(t.name.startswith("castline") for t in threading.enumerate() if t.ident in first)
 
 
+NESTED = """
+import threading
+from castline.threads import run_chunks
+
+inner = []
+
+
+def outer(lo, hi):
+    here = threading.get_ident()
+    run_chunks(lambda a, b: inner.append(threading.get_ident() == here), 40, threads=2, chunk=4)
+
+
+run_chunks(outer, 8, threads=2, chunk=1)
+print(len(inner), all(inner))
+"""
+
+
 def test_04_work_started_on_a_pool_thread_runs_there_serially_instead_of_waiting_on_its_own_pool():
-    inner = []
-
-    def outer(lo, hi):
-        here = threading.get_ident()
-        run_chunks(lambda a, b: inner.append((a, b, threading.get_ident() == here)), 40, threads=2, chunk=4)
-
-    done = threading.Thread(target=lambda: run_chunks(outer, 8, threads=2, chunk=1), daemon=True)
-    done.start()
-    done.join(timeout=60)
-    assert not done.is_alive(), "nested run_chunks waited on its own pool"
-    assert len(inner) == 8 * 10 and all(same for _, _, same in inner)
+    # in a child process: a pool that waits on itself hangs, and its threads would keep pytest from exiting
+    try:
+        done = subprocess.run([sys.executable, "-c", NESTED], capture_output=True, text=True, timeout=60)
+    except subprocess.TimeoutExpired:
+        pytest.fail("nested run_chunks waited on its own pool")
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert done.stdout.split() == ["80", "True"]  # every inner chunk ran on its outer chunk's thread
