@@ -133,12 +133,20 @@ def _quote(tokens, limit=60):
 
 
 def read_mesh_file(path, *, field="mesh"):
-    """Read OBJ, PLY, STL, glTF/GLB (trimesh) or ``.asc`` (GzRender)."""
+    """Read OBJ, PLY, STL, glTF/GLB (trimesh; from the user cache after the first read) or ``.asc`` (GzRender)."""
+    from castline.mesh_cache import cached_file
+
     path = Path(path)
     if not path.is_file():
         raise SceneError(path, field, "mesh file not found")
     if path.suffix.lower() == ".asc":
         return read_asc(path, field=field)
+    positions, faces, normals, uvs = cached_file(path, lambda p: _trimesh_file(p, field=field))
+    return checked_mesh(positions, faces, normals, uvs, source=path, field=field)
+
+
+def _trimesh_file(path, *, field):
+    """The mesh in ``path`` read by trimesh, as a checked :class:`Mesh` (uvs with v down)."""
     import trimesh
 
     try:
@@ -206,9 +214,9 @@ def _grid(size, segments, *, normal_axis):
 def make_primitive(name, parameters, *, source, field):
     """Build a primitive mesh; ``parameters`` override :data:`PRIMITIVE_PARAMETERS`.
 
-    trimesh's primitives come from the user cache after their first build (:mod:`castline.primitive_cache`).
+    trimesh's primitives come from the user cache after their first build (:mod:`castline.mesh_cache`).
     """
-    from castline.primitive_cache import cached_primitive
+    from castline.mesh_cache import cached_primitive
 
     p = {**PRIMITIVE_PARAMETERS[name], **parameters}
     if name in ("plane", "quad"):

@@ -1,11 +1,13 @@
-"""trimesh's primitive meshes kept on disk, so a scene of primitives renders without importing trimesh.
+"""Meshes that trimesh builds or reads, kept on disk, so a warm render does not import trimesh.
 
 Importing trimesh (and the scipy modules it loads) takes about 1.4 s, more than
-a warm render of the default scene.  A primitive's arrays are stored once in
-the user cache folder (``primitives/`` under :func:`castline.user_cache.cache_dir`)
-as ``.npz``, keyed by the primitive's name, its parameters and trimesh's
-version.  A file that cannot be read is built again; a folder that cannot be
-written is skipped (the mesh is then built every time).
+a warm render of the default scene.  A mesh's arrays are stored once in the
+user cache folder (``meshes/`` under :func:`castline.user_cache.cache_dir`) as
+``.npz``: a primitive keyed by its name, its parameters and trimesh's version;
+a mesh file by the SHA-256 of its bytes, its suffix and trimesh's version (an
+edited file is a new key).  A cache file that cannot be read is built again; a
+folder that cannot be written is skipped (the mesh is then built every time).
+Only meshes that were built without error are stored.
 """
 
 import contextlib
@@ -39,22 +41,43 @@ def cached_primitive(name, parameters, build):
     -------
     tuple of (positions, faces, normals, uvs); normals and uvs may be None.
     """
-    path = primitive_path(name, parameters)
+    return _cached(primitive_path(name, parameters), lambda: build(name, parameters))
+
+
+def cached_file(path, build):
+    """The arrays of the mesh file ``path`` (a Path), from the cache or from ``build(path)``; see
+    :func:`cached_primitive`."""
     try:
-        with np.load(path, allow_pickle=False) as stored:
-            return tuple(stored[key] if key in stored.files else None for key in FIELDS)
-    except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile):
-        pass  # not there yet, or unreadable: build it
-    mesh = build(name, parameters)
-    arrays = {key: getattr(mesh, key) for key in FIELDS}
-    _store(path, {key: value for key, value in arrays.items() if value is not None})
-    return tuple(arrays[key] for key in FIELDS)
+        contents = path.read_bytes()
+    except OSError:  # unreadable: the reader reports it
+        mesh = build(path)
+        return tuple(getattr(mesh, key) for key in FIELDS)
+    key = json.dumps([FORMAT, path.suffix.lower(), hashlib.sha256(contents).hexdigest(), version("trimesh")])
+    stem = "".join(c if c.isalnum() or c in "-_" else "_" for c in path.stem)[:40]
+    return _cached(cache_dir() / "meshes" / f"{stem}-{_digest(key)}.npz", lambda: build(path))
 
 
 def primitive_path(name, parameters):
     """The cache file of a primitive."""
     key = json.dumps([FORMAT, name, parameters, version("trimesh")], sort_keys=True)
-    return cache_dir() / "primitives" / f"{name}-{hashlib.sha256(key.encode()).hexdigest()[:24]}.npz"
+    return cache_dir() / "meshes" / f"{name}-{_digest(key)}.npz"
+
+
+def _digest(key):
+    return hashlib.sha256(key.encode()).hexdigest()[:24]
+
+
+def _cached(path, build):
+    """The four arrays stored at ``path``, or built by ``build()`` and stored there."""
+    try:
+        with np.load(path, allow_pickle=False) as stored:
+            return tuple(stored[key] if key in stored.files else None for key in FIELDS)
+    except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile):
+        pass  # not there yet, or unreadable: build it
+    mesh = build()
+    arrays = {key: getattr(mesh, key) for key in FIELDS}
+    _store(path, {key: value for key, value in arrays.items() if value is not None})
+    return tuple(arrays[key] for key in FIELDS)
 
 
 def _store(path, arrays):

@@ -1,4 +1,4 @@
-"""trimesh's primitives come from the user cache after their first build, without importing trimesh."""
+"""Meshes trimesh builds or reads come from the user cache after their first use, without importing trimesh."""
 
 import os
 import subprocess
@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 from castline.meshes import PRIMITIVE_PARAMETERS, make_primitive
-from castline.primitive_cache import primitive_path
+from castline.mesh_cache import primitive_path
+from castline.meshes import read_mesh_file
 
 ROOT = Path(__file__).resolve().parents[1]
 TRIMESH_PRIMITIVES = [name for name in PRIMITIVE_PARAMETERS if name not in ("plane", "quad")]
@@ -18,7 +19,7 @@ TRIMESH_PRIMITIVES = [name for name in PRIMITIVE_PARAMETERS if name not in ("pla
 @pytest.fixture
 def cache(tmp_path, monkeypatch):
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
-    return tmp_path / "cache" / "castline" / "primitives"
+    return tmp_path / "cache" / "castline" / "meshes"
 
 
 def _arrays(mesh):
@@ -70,3 +71,33 @@ def test_05_a_second_process_loads_the_default_scene_without_importing_trimesh(c
             for _ in range(2)]
     assert [r.returncode for r in runs] == [0, 0], runs[0].stderr[-2000:] + runs[1].stderr[-2000:]
     assert [r.stdout.split()[-1] for r in runs] == ["True", "False"]
+
+
+def test_06_a_mesh_file_is_read_once_and_an_edited_file_again(cache, tmp_path):
+    source = ROOT / "scenes" / "teapot.obj"
+    copy = tmp_path / "pot.obj"
+    copy.write_bytes(source.read_bytes())
+    first = read_mesh_file(copy, field="objects[0].mesh")
+    assert len(list(cache.glob("pot-*.npz"))) == 1
+    again = read_mesh_file(copy, field="objects[0].mesh")
+    for a, b in zip(_arrays(first), _arrays(again)):
+        assert (a is None) == (b is None)
+        if a is not None:
+            np.testing.assert_array_equal(a, b)
+    lines = source.read_text().splitlines()
+    vertex = next(i for i, line in enumerate(lines) if line.startswith("v "))
+    lines[vertex] = "v 0 0 0"  # a moved vertex: new bytes, a new key
+    copy.write_text("\n".join(lines) + "\n")
+    edited = read_mesh_file(copy, field="objects[0].mesh")
+    assert len(list(cache.glob("pot-*.npz"))) == 2
+    assert not np.array_equal(edited.positions, first.positions)
+
+
+def test_07_an_unreadable_mesh_file_is_a_scene_error_and_is_not_cached(cache, tmp_path):
+    from castline.errors import SceneError
+
+    bad = tmp_path / "bad.ply"
+    bad.write_bytes(b"ply\nformat nonsense\n")
+    with pytest.raises(SceneError, match="bad.ply: objects.0..mesh: cannot read mesh"):
+        read_mesh_file(bad, field="objects[0].mesh")
+    assert not list(cache.glob("bad-*"))
