@@ -17,6 +17,7 @@ import numpy as np
 
 from castline.raster.clip import ScreenTriangles, clip_polygon
 from castline.scene_cells import camera_cell
+from castline.transparency import object_opacity
 
 MARGIN = 2.0  # pixels: beyond any sample offset (< 1 px) and fixed-point snapping (1/512 px)
 EYE_PLANE = np.array([[0.0, 0.0, 0.0, 1.0]])  # clip w >= 0: in front of the centre of projection
@@ -41,7 +42,7 @@ def portal_culling(scene, world, tris):
     camera = scene.camera
     if not scene.cells:
         return np.ones(len(tris.face), bool), "the scene declares no cells"
-    if any(scene.materials[o.material].opacity < 1.0 for o in scene.objects):
+    if (object_opacity(scene) < 1.0).any():
         return np.ones(len(tris.face), bool), "off: a transparent surface may show a cell that no portal shows"
     # the camera's position (image space's origin): for the gz projection the centre of projection lies
     # behind it, but nothing nearer than it is drawn (depth 0 there)

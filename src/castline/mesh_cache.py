@@ -26,7 +26,7 @@ FIELDS = ("positions", "faces", "normals", "uvs")
 
 
 def cached_primitive(name, parameters, build):
-    """The arrays of a primitive, from the cache or from ``build(name, parameters)``.
+    """The arrays of a primitive, from the cache or from ``build()``.
 
     Parameters
     ----------
@@ -34,27 +34,26 @@ def cached_primitive(name, parameters, build):
     parameters : dict
         Every parameter (defaults filled in); JSON values.
     build : callable
-        Returns a mesh with ``positions`` (n, 3), ``faces`` (m, 3), ``normals``
+        Called with no arguments on a miss; returns a mesh with ``positions`` (n, 3), ``faces`` (m, 3), ``normals``
         (n, 3) or None and ``uvs`` (n, 2) or None.
 
     Returns
     -------
     tuple of (positions, faces, normals, uvs); normals and uvs may be None.
     """
-    return _cached(primitive_path(name, parameters), lambda: build(name, parameters))
+    return _cached(primitive_path(name, parameters), build)
 
 
 def cached_file(path, build):
-    """The arrays of the mesh file ``path`` (a Path), from the cache or from ``build(path)``; see
+    """The arrays of the mesh file ``path`` (a Path), from the cache or from ``build()``; see
     :func:`cached_primitive`."""
     try:
         contents = path.read_bytes()
     except OSError:  # unreadable: the reader reports it
-        mesh = build(path)
-        return tuple(getattr(mesh, key) for key in FIELDS)
+        return _arrays(build())
     key = json.dumps([FORMAT, path.suffix.lower(), hashlib.sha256(contents).hexdigest(), version("trimesh")])
     stem = "".join(c if c.isalnum() or c in "-_" else "_" for c in path.stem)[:40]
-    return _cached(cache_dir() / "meshes" / f"{stem}-{_digest(key)}.npz", lambda: build(path))
+    return _cached(cache_dir() / "meshes" / f"{stem}-{_digest(key)}.npz", build)
 
 
 def primitive_path(name, parameters):
@@ -74,10 +73,14 @@ def _cached(path, build):
             return tuple(stored[key] if key in stored.files else None for key in FIELDS)
     except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile):
         pass  # not there yet, or unreadable: build it
-    mesh = build()
-    arrays = {key: getattr(mesh, key) for key in FIELDS}
-    _store(path, {key: value for key, value in arrays.items() if value is not None})
-    return tuple(arrays[key] for key in FIELDS)
+    arrays = _arrays(build())
+    _store(path, {key: value for key, value in zip(FIELDS, arrays) if value is not None})
+    return arrays
+
+
+def _arrays(mesh):
+    """A mesh's (positions, faces, normals, uvs)."""
+    return tuple(getattr(mesh, key) for key in FIELDS)
 
 
 def _store(path, arrays):

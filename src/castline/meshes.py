@@ -141,7 +141,7 @@ def read_mesh_file(path, *, field="mesh"):
         raise SceneError(path, field, "mesh file not found")
     if path.suffix.lower() == ".asc":
         return read_asc(path, field=field)
-    positions, faces, normals, uvs = cached_file(path, lambda p: _trimesh_file(p, field=field))
+    positions, faces, normals, uvs = cached_file(path, lambda: _trimesh_file(path, field=field))
     return checked_mesh(positions, faces, normals, uvs, source=path, field=field)
 
 
@@ -224,7 +224,7 @@ def make_primitive(name, parameters, *, source, field):
                                                normal_axis="+y" if name == "plane" else "-z")
     else:
         positions, faces, normals, uvs = cached_primitive(
-            name, p, lambda n, q: _trimesh_primitive(n, q, source=source, field=field))
+            name, p, lambda: _trimesh_primitive(name, p, source=source, field=field))
     return checked_mesh(positions, faces, normals, uvs, source=source, field=field)
 
 

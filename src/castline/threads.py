@@ -45,8 +45,9 @@ def run_chunks(task, n, *, threads=0, chunk=1 << 16, progress=None):
         task(lo, hi)
         return hi - lo
 
-    if threads == 1 or n <= chunk or getattr(_worker, "busy", False):  # a pool thread waiting on its own pool
-        for count in map(run, starts):                                   # could wait forever
+    # on a pool thread, run serially: a pool thread waiting on its own pool could wait forever
+    if threads == 1 or n <= chunk or getattr(_worker, "busy", False):
+        for count in map(run, starts):
             progress and progress(count)
         return
     for count in _pool(threads).map(run, starts):

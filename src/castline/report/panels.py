@@ -120,20 +120,19 @@ def write_sheet(path, rows, *, title):
 
     from castline.film import write_image
 
-    title_lines = title.count("\n") + 1
+    title_lines = _lines(title)
     row_heights = [max(_lines(p.title) * LINE_HEIGHT + p.image.shape[0] for p in row) for row in rows]
-    row_widths = [sum(_cell_width(p) for p in row) + MARGIN * (len(row) - 1) for row in rows]
-    width = max(row_widths) + 2 * MARGIN
+    cells = [[_cell_width(p) for p in row] for row in rows]
+    width = max(sum(row) + MARGIN * (len(row) - 1) for row in cells) + 2 * MARGIN
     height = MARGIN + title_lines * LINE_HEIGHT + sum(h + MARGIN for h in row_heights) + MARGIN
     canvas = np.empty((height, width, 3), dtype=np.float32)
     canvas[:] = PAPER
     labels = [(width // 2, MARGIN, title)]  # (x of the centre, top y, text)
     y = MARGIN + title_lines * LINE_HEIGHT + MARGIN
-    for row, row_height in zip(rows, row_heights):
+    for row, row_cells, row_height in zip(rows, cells, row_heights):
         x = MARGIN
-        for panel in row:
+        for panel, cell in zip(row, row_cells):
             h, w = panel.image.shape[:2]
-            cell = _cell_width(panel)
             left, top = x + (cell - _content_width(panel)) // 2, y + _lines(panel.title) * LINE_HEIGHT
             labels.append((x + cell // 2, y, panel.title))
             canvas[top - 1:top + h + 1, left - 1:left + w + 1] = FRAME
