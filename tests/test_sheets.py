@@ -105,3 +105,19 @@ def test_09_a_sheet_holds_the_same_display_values_in_8_bit_and_float_files(tmp_p
     assert sheet.max() <= 1.0 and sheet.max() == 1.0  # white paper is 1 in either file, not 255
     grey_rows = (np.abs(sheet - 128 / 255) < 1e-6).all(axis=2).sum(axis=1)
     assert (grey_rows >= MIN_PANEL_WIDTH).sum() == 40  # the panel: 40 rows of 0.5 as 128 / 255
+
+
+def test_10_fills_and_finite_masks_equal_numpy_s_broadcast_and_reductions():
+    from castline.metrics import largest_channel
+    from castline.report.panels import _fill, _finite_pixels
+
+    canvas = np.zeros((7, 11, 3), np.uint8)
+    _fill(canvas[1:5, 2:9], (0.2, 0.6, 1.0))
+    expected = np.zeros((7, 11, 3), np.uint8)
+    expected[1:5, 2:9] = (51, 153, 255)  # round(255 c)
+    np.testing.assert_array_equal(canvas, expected)
+    image = np.random.default_rng(3).normal(size=(5, 6, 3)).astype(np.float32)
+    image[1, 2, 0], image[3, 4, 2], image[0, 0, 1] = np.nan, np.inf, -np.inf
+    np.testing.assert_array_equal(_finite_pixels(image), np.isfinite(image).all(axis=2))
+    np.testing.assert_array_equal(largest_channel(image), image.max(axis=2))  # NaN where a channel is NaN
+    assert np.isnan(largest_channel(image)[1, 2])

@@ -119,3 +119,17 @@ def test_04_work_started_on_a_pool_thread_runs_there_serially_instead_of_waiting
         pytest.fail("nested run_chunks waited on its own pool")
     assert done.returncode == 0, done.stderr[-2000:]
     assert done.stdout.split() == ["44", "True"]  # every inner chunk ran on its outer chunk's thread
+
+
+def test_06_run_tasks_calls_each_task_once_and_raises_the_first_failure():
+    from castline.threads import run_tasks
+
+    calls = []
+    run_tasks([lambda k=k: calls.append(k) for k in range(7)], threads=2)
+    assert sorted(calls) == list(range(7))
+
+    def fails():
+        raise ValueError("the second task")
+
+    with pytest.raises(ValueError, match="the second task"):
+        run_tasks([lambda: None, fails, lambda: None], threads=2)

@@ -12,6 +12,7 @@ import sys
 import time
 from pathlib import Path
 
+from castline.allocator import keep_freed_memory
 from castline.errors import CastlineError
 
 SCENE_HELP = "scene TOML file, or the name of a shipped scene (default: the shipped default scene)"
@@ -220,27 +221,11 @@ def _load(args):
                                 visibility=getattr(args, "visibility", None))
 
 
-class _NoProgress:
-    """What ``--no-progress`` shows: nothing (and tqdm is not even imported)."""
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        return False
-
-    def update(self, count=1):
-        pass
-
-
 def _progress_bar(total, enabled):
-    if not enabled:
-        return _NoProgress()
-    from tqdm import tqdm
+    """The samples a render has done, as a bar on a terminal once it has lasted (:mod:`castline.progress`)."""
+    from castline.progress import Progress
 
-    # disable=None: tqdm hides the bar where stderr is not a terminal
-    return tqdm(total=total, unit="sample", unit_scale=True, leave=False, disable=None, mininterval=0.25,
-                file=sys.stderr)
+    return Progress(total, unit="sample", unit_scale=True, enabled=enabled)
 
 
 def _output_paths(scene, output):
@@ -405,37 +390,52 @@ def _render_both(scene, paths, args):
         print(line)
     for name, result in (("raycast", comparison.raycast), ("scanline", comparison.raster)):
         print(f"{name}: " + ", ".join(f"{k} {v * 1e3:.1f} ms" for k, v in result.timings.items()))
-    print("files written: " + ", ".join(f"{k} {v * 1e3:.1f} ms" for k, v in written.items()))
+    print(f"files written: 4 files in {written['4 files'] * 1e3:.1f} ms, in parallel: sheet {written['sheet'] * 1e3:.1f} ms, "
+          f"3 images {written['3 images'] * 1e3:.1f} ms")
     print(one_time_line(comparison.warm_up_seconds, comparison.prepared))
 
 
 def _write_both(scene, paths, args):
     """Render both pipelines and write their images, the difference and the sheet; returns the comparison
-    and the seconds the writing took (``{"3 images": ..., "sheet": ...}``)."""
+    and the seconds the writing took: ``{"4 files": wall, "sheet": ..., "3 images": ...}`` (the last two
+    overlap in time)."""
     from castline.commands.compare import compare_pipelines
     from castline.film import write_image
     from castline.gzpixel import write_gzpixel
     from castline.report.sheets import comparison_sheet
+    from castline.threads import run_tasks
 
     total = scene.render.pattern.count * scene.camera.width * scene.camera.height
     with _progress_bar(total, not args.no_progress) as bar:
         comparison = compare_pipelines(scene, progress=bar.update)
     raster = scene.render.raster
-    start = time.perf_counter()
-    write_image(paths["raycast"], comparison.raycast.image, quantization=scene.render.quantization)
-    write_image(paths[raster], comparison.raster.image, quantization=scene.render.quantization)
-    if args.gzpixel:
+    seconds = {}
+
+    def timed(name, write):
+        def task():
+            start = time.perf_counter()
+            write()
+            seconds[name] = time.perf_counter() - start
+        return task
+
+    def write_renders():
         for name, result in (("raycast", comparison.raycast), (raster, comparison.raster)):
-            write_gzpixel(paths[name].with_suffix(".npz"), result.image, result.samples, scene.render.pattern.count)
+            write_image(paths[name], result.image, quantization=scene.render.quantization)
+            if args.gzpixel:
+                write_gzpixel(paths[name].with_suffix(".npz"), result.image, result.samples,
+                              scene.render.pattern.count)
+
     # The difference image is scaled so its largest difference is white.
     scale = 1.0 / comparison.max_difference if comparison.max_difference > 0 else 1.0
-    write_image(paths["diff"], comparison.difference * scale)
-    written = {"3 images": time.perf_counter() - start}
+    title = (f"{scene.source}: {scene.camera.width}x{scene.camera.height}, {scene.render.pattern.count} spp, "
+             f"raster traversal {raster}")
     start = time.perf_counter()
-    comparison_sheet(paths["sheet"], comparison,
-                     title=f"{scene.source}: {scene.camera.width}x{scene.camera.height}, "
-                           f"{scene.render.pattern.count} spp, raster traversal {raster}", scene=scene)
-    written["sheet"] = time.perf_counter() - start
+    # the sheet (composed, then encoded) beside the images' encoding, which releases the GIL
+    run_tasks([timed("sheet", lambda: comparison_sheet(paths["sheet"], comparison, title=title, scene=scene)),
+               timed("renders", write_renders),
+               timed("difference", lambda: write_image(paths["diff"], comparison.difference * scale))])
+    written = {"4 files": time.perf_counter() - start, "sheet": seconds["sheet"],
+               "3 images": seconds["renders"] + seconds["difference"]}
     return comparison, written
 
 
@@ -622,17 +622,13 @@ def _activity(enabled, *, total=None, unit="render"):
     """A progress bar for work told as steps: yields ``step(text)``, which counts the step and shows ``text``.
 
     ``text`` says what is happening now; the bar counts the steps begun (of ``total`` where known).
-    Disabled, ``step`` does nothing (and tqdm is not imported).
+    Disabled, ``step`` does nothing.
     """
-    if not enabled:
-        yield lambda text: None
-        return
-    from tqdm import tqdm
+    from castline.progress import Progress
 
-    with tqdm(total=total, unit=unit, leave=False, disable=None, file=sys.stderr,  # None: no terminal, no bar
-              mininterval=0.25) as bar:
+    with Progress(total, unit=unit, enabled=enabled) as bar:
         def step(text):
-            bar.set_postfix_str(text, refresh=False)
+            bar.set_postfix_str(text)
             bar.update(1)
         yield step
 
@@ -671,6 +667,7 @@ def main(argv=None):
     """Entry point of the ``castline`` console script; returns the exit status."""
     argv = sys.argv[1:] if argv is None else list(argv)
     args = _parser().parse_args(argv or ["render"])  # bare `castline` renders the default comparison
+    keep_freed_memory()
     try:
         status = {"render": _render, "plan": _plan, "compare": _compare, "sweep": _sweep,
                   "validate": _validate_command, "stress": _stress, "scenes": _scenes, "export": _export,

@@ -14,6 +14,16 @@ HALF_STEP = 0.5 * ONE_STEP
 METRICS = ("rmse", "psnr", "max_abs", "over_1_255", "flip", "nonfinite")
 
 
+def largest_channel(image):
+    """(h, w): each pixel's largest channel of ``image`` (h, w, c), NaN where one is NaN.
+
+    The same values as ``image.max(axis=2)``, which numpy reduces along the
+    short last axis several times slower than these whole-plane maxima.
+    """
+    return np.maximum.reduce([image[..., c] for c in range(image.shape[2])]) if image.shape[2] > 1 \
+        else image[..., 0].copy()
+
+
 def image_metrics(reference, test):
     """Compare two (h, w, 3) images.
 

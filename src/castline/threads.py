@@ -76,3 +76,14 @@ def run_rows(kernel, n, *args, threads=0, min_rows=1):
     threads = thread_count(threads)
     chunk = max(min_rows, -(-n // (CHUNKS_PER_THREAD * threads)))
     run_chunks(lambda lo, hi: kernel(lo, hi, *args), n, threads=threads, chunk=chunk)
+
+
+def run_tasks(tasks, *, threads=0):
+    """Call each of ``tasks`` (callables without arguments) once, in parallel on the core's pool.
+
+    Tasks are taken in the order given, so put the longest first.  Meant for
+    work that releases the GIL for most of its time, such as encoding image
+    files; the first exception a task raises is raised here.
+    """
+    tasks = list(tasks)
+    run_chunks(lambda lo, hi: [task() for task in tasks[lo:hi]], len(tasks), threads=threads, chunk=1)

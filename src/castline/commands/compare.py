@@ -31,7 +31,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from castline import _core
-from castline.metrics import HALF_STEP
+from castline.metrics import HALF_STEP, largest_channel
 from castline.render import render, set_up, visibility
 from castline.sampling import offsets_at
 
@@ -81,6 +81,8 @@ class Comparison:
     differing_index: np.ndarray
     warm_up_seconds: float = 0.0
     prepared: object = None
+    largest_difference: np.ndarray = None
+    """(height, width) float32: each pixel's largest channel of ``difference``."""
 
     @property
     def causes(self):
@@ -300,5 +302,6 @@ def compare_pipelines(scene, *, progress=None):
     if scene.render.visibility == "painter":
         cause[painter_misordered(scene, prepared, b).ravel()[index]] = CAUSES.index("painter order")
     difference = np.abs(ras.image - ray.image)
-    return Comparison(ray, ras, difference, len(index), int((difference.max(axis=2) > PIXEL_THRESHOLD).sum()),
-                      float(difference.max()), cause, index, warm, prepared)
+    largest = largest_channel(difference)
+    return Comparison(ray, ras, difference, len(index), int((largest > PIXEL_THRESHOLD).sum()),
+                      float(largest.max()), cause, index, warm, prepared, largest)

@@ -54,7 +54,7 @@ def comparison_panels(comparison):
         stage, seconds = next(item for item in result.timings.items() if item[0].startswith("visibility"))
         panels.append(picture(result.image, f"{name}\n{seconds * 1e3:.0f} ms {stage}"))
     largest = comparison.max_difference  # the largest channel difference: the map shows each pixel's largest
-    panels.append(heat(comparison.difference.max(axis=2), 0.0, largest, "magma",
+    panels.append(heat(comparison.largest_difference, 0.0, largest, "magma",
                        f"|difference| (largest channel)\nmax abs {largest:.3g}"))
     panels.append(cause_panel(comparison))
     return panels

@@ -48,7 +48,7 @@ def assert_pipelines_agree(scene, *, max_unexplained=0, atol=1e-6):
         problems.append(f"{len(unexplained)} samples differ in visibility for no named cause (at most "
                         f"{max_unexplained} allowed), first at {where}")
     agreeing = ~_pixels_reached(comparison.differing_index, (k, height, width), scene.render.reconstruction.reach)
-    difference = np.where(agreeing, comparison.difference.max(axis=2), 0.0)
+    difference = np.where(agreeing, comparison.largest_difference, 0.0)
     over = difference > atol
     if over.any():
         row, col = np.unravel_index(np.argmax(difference), difference.shape)
