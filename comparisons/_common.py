@@ -1,4 +1,9 @@
-"""Helpers shared by the benchmark scripts: timing medians and the benchmark scenes."""
+"""Helpers shared by the benchmark scripts: timing medians and the benchmark scenes.
+
+Importing it sets the benchmark's process up as the ``castline`` command sets
+up its own (:func:`castline.allocator.keep_freed_memory`), so frames are timed
+as a user's command runs them; :func:`machine_line` says so.
+"""
 
 import os
 import platform
@@ -8,6 +13,9 @@ import time
 from pathlib import Path
 
 from castline import load_scene
+from castline.allocator import keep_freed_memory
+
+ALLOCATOR = keep_freed_memory()  # as castline.cli.main: a frame's fresh arrays reuse freed heap, not new pages
 
 
 def interleaved_medians(functions, repeats):
@@ -32,8 +40,9 @@ def interleaved_medians(functions, repeats):
 
 
 def machine_line():
+    allocator = "freed arrays kept as the castline command keeps them" if ALLOCATOR else "the C library's defaults"
     return (f"machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores, "
-            f"Python {platform.python_version()}")
+            f"Python {platform.python_version()}; malloc: {allocator}")
 
 
 def icosphere_scene(directory, *, subdivisions, size, radius=4.2, pipeline="raycast", shading="phong"):
