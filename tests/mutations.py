@@ -1330,6 +1330,20 @@ MUTATIONS = [
          old="width * 2**step < SHOWN_WIDTH", new="width * 2**step <= SHOWN_WIDTH",
          killer="tests/test_report_html.py::test_03_a_section_opens_at_the_least_zoom_that_shows_256_pixels",
          why="a section opens at the least zoom that draws its images SHOWN_WIDTH pixels wide"),
+    # --- issue 25 item 6: frames drawn in bands (castline.bands) -----------------------------------
+    dict(name="band-rebuild-row-off-by-one", file="bands.py",
+         old="out.world_position, sample0=s, row0=r0)", new="out.world_position, sample0=s, row0=r0 + 1)",
+         killer="tests/test_bands.py::test_01_each_pipeline_in_bands_renders_the_whole_frame_bit_for_bit",
+         why="a band's samples lie at their own rows of the frame: one row off moves every rebuilt sample"),
+    dict(name="band-without-filter-margin", file="bands.py",
+         old='reach = 0 if reconstruction is None or reconstruction.name == "box" else reconstruction.reach',
+         new="reach = 0",
+         killer="tests/test_bands.py::test_01_each_pipeline_in_bands_renders_the_whole_frame_bit_for_bit",
+         why="a filter wider than a pixel needs the rows it reaches beyond the band's own"),
+    dict(name="band-hits-count-the-margin", file="bands.py",
+         old="drawn[name].hits += int(samples.hit[own].sum())", new="drawn[name].hits += int(samples.hit.sum())",
+         killer="tests/test_bands.py::test_01_each_pipeline_in_bands_renders_the_whole_frame_bit_for_bit",
+         why="the margin's samples belong to the neighbouring band: counted there, not twice"),
 ]
 
 REPO = Path(__file__).resolve().parents[1]

@@ -222,13 +222,14 @@ def test_18_spp_is_capped(write_scene, capsys):
     assert "--spp" in err and "1000000" in err and "4096" in err
 
 
-def test_19_samples_per_frame_are_capped_before_allocating(write_scene, capsys):
+def test_19_output_pixels_are_capped_before_allocating(write_scene, capsys):
     path = write_scene(camera_toml(width=16384, height=16384) + SPHERE)
     err = cli_error(capsys, "plan", path)
-    assert "camera.width x camera.height x render.spp" in err and "268435456" in err and "67108864" in err
+    assert "camera.width x camera.height" in err and "268435456" in err and "67108864" in err
     small = write_scene(camera_toml(width=64, height=64) + "[render]\nspp = 4096\n" + SPHERE, "small.toml")
-    err = cli_error(capsys, "render", small, "--no-progress", "--width", 8192, "-o", small.with_suffix(".exr"))
-    assert "--width x --height x --spp" in err and "8192 x 64 x 4096" in err
+    err = cli_error(capsys, "render", small, "--no-progress", "--width", 16384, "--height", 8192,
+                    "-o", small.with_suffix(".exr"))
+    assert "--width x --height" in err and "16384 x 8192" in err
 
 
 def test_20_threads_are_capped(write_scene, capsys):

@@ -352,11 +352,12 @@ def _render(args):
     with _claimed(paths.values(), args.output):
         prepared, warm = set_up(scene, (pipeline,))
         with _progress_bar(total, not args.no_progress) as bar:
-            result = render(scene, pipeline=pipeline, progress=bar.update, prepared=prepared)
+            result = render(scene, pipeline=pipeline, progress=bar.update, prepared=prepared,
+                            needs_samples="--gzpixel" if args.gzpixel else None)
         write_image(output, result.image, quantization=scene.render.quantization)
         if args.gzpixel:
             write_gzpixel(output.with_suffix(".npz"), result.image, result.samples, scene.render.pattern.count)
-    hits = int(result.samples.hit.sum())
+    hits = result.hit_count
     t = result.timings
     print(f"{output}: {scene.camera.width}x{scene.camera.height}, {pipeline}, "
           f"{scene.render.pattern.count} spp, {hits} of {total} samples hit; "
@@ -419,7 +420,7 @@ def _write_both(scene, paths, args):
 
     total = scene.render.pattern.count * scene.camera.width * scene.camera.height
     with _progress_bar(total, not args.no_progress) as bar:
-        comparison = compare_pipelines(scene, progress=bar.update)
+        comparison = compare_pipelines(scene, progress=bar.update, needs_samples="--gzpixel" if args.gzpixel else None)
     raster = scene.render.raster
     start = time.perf_counter()
     write_image(paths["raycast"], comparison.raycast.image, quantization=scene.render.quantization)

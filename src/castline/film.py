@@ -33,23 +33,50 @@ def resolve(sample_colors, pattern, shape, reconstruction=None):
 
     Notes
     -----
-    The tent and Gaussian filters are summed in float64 by the compiled core
-    (src/core/film/resolve.cpp) on :func:`castline.threads.thread_count`
-    threads, in fixed tiles of rows: the image does not depend on the count.
+    The box filter sums each pixel's samples in float64 in the pattern's
+    order; the tent and Gaussian filters are summed in float64 by the compiled
+    core (src/core/film/resolve.cpp) on :func:`castline.threads.thread_count`
+    threads, in fixed tiles of rows: the image depends on neither the thread
+    count nor on which rows are resolved together (:func:`resolve_rows`).
     """
     k, height, width = shape
-    samples = sample_colors.reshape(k, height, width, 3)
-    box = reconstruction is None or reconstruction.name == "box"
-    if box and k == 1:
-        return samples[0].astype(np.float32, copy=False)
-    if box:
-        return np.tensordot(pattern.weights, samples, axes=1).astype(np.float32)
-    image = np.empty((height, width, 3))
+    return resolve_rows(sample_colors.reshape(k, height, width, 3), pattern, reconstruction, height, 0, 0, height)
+
+
+def resolve_rows(samples, pattern, reconstruction, height, row0, first, rows):
+    """Output rows ``first .. first + rows - 1`` of a frame of ``height`` rows (a band of it, :mod:`castline.bands`).
+
+    Parameters
+    ----------
+    samples : (k, held, width, 3) float
+        The colours of the frame's rows ``row0 .. row0 + held - 1``: every row within the filter's
+        reach of the output rows (``reconstruction.reach`` rows above and below, inside the frame).
+    pattern : SamplePattern
+    reconstruction : ReconstructionFilter or None
+    height, row0, first, rows : int
+
+    Returns
+    -------
+    (rows, width, 3) float32
+        What :func:`resolve` of the whole frame has in those rows, bit for bit.
+    """
+    k, held, width = samples.shape[:3]
+    if reconstruction is None or reconstruction.name == "box":
+        own = samples[:, first - row0:first - row0 + rows]
+        if k == 1:
+            return own[0].astype(np.float32, copy=False)
+        # an elementwise sum in the pattern's order (a BLAS product's order depends on the array's length)
+        total = own[0].astype(np.float64) * pattern.weights[0]
+        for s in range(1, k):
+            total += own[s].astype(np.float64) * pattern.weights[s]
+        return total.astype(np.float32)
+    image = np.empty((rows, width, 3))
     offsets, jitter_first, jitter_count, seed = pattern.kernel_arguments("integer")
     _core.resolve_filtered(np.ascontiguousarray(samples, np.float64), np.ascontiguousarray(offsets, np.float64),
                            np.ascontiguousarray(jitter_first, np.int64), np.ascontiguousarray(jitter_count, np.int64),
                            int(seed), np.ascontiguousarray(pattern.weights, np.float64),
-                           reconstruction.code, reconstruction.radius, reconstruction.reach, image, thread_count())
+                           reconstruction.code, reconstruction.radius, reconstruction.reach, image, thread_count(),
+                           frame_height=height, row0=row0, first_row=first)
     return image.astype(np.float32)
 
 

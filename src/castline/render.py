@@ -5,6 +5,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from castline import bands
 from castline.errors import CastlineError
 from castline.film import resolve
 from castline.plan import build_plan
@@ -19,7 +20,8 @@ class RenderResult:
     Attributes
     ----------
     image : (height, width, 3) float32
-    samples : SurfaceSamples
+    samples : SurfaceSamples or SampleTally
+        Every sample, or (a frame drawn in bands, :mod:`castline.bands`) their shape and hit count.
     pipeline : str
     plan : Plan
     timings : dict of str -> float
@@ -36,6 +38,12 @@ class RenderResult:
     plan: object
     timings: dict = field(default_factory=dict)
     statistics: dict = field(default_factory=dict)
+
+    @property
+    def hit_count(self):
+        """Samples that hit a surface."""
+        hits = getattr(self.samples, "hit_count", None)
+        return int(self.samples.hit.sum()) if hits is None else hits
 
 
 class Prepared:
@@ -222,7 +230,31 @@ def overlay_wireframe(scene, prepared, samples, image):
                    offset=scene.render.line_depth_offset, color=scene.render.wire_color)
 
 
-def render(scene, *, pipeline=None, progress=None, prepared=None):
+MAX_WHOLE_FRAME_SAMPLES = 2**26
+"""The most samples a render that needs every sample at once may draw (about 100 bytes each)."""
+
+
+def whole_frame_check(scene, reason):
+    """Raise a one-line CastlineError where a frame too large to hold every sample of needs them all (``reason``)."""
+    n = bands.frame_samples(scene)
+    if n > MAX_WHOLE_FRAME_SAMPLES:
+        camera = scene.camera
+        raise CastlineError(f"{camera.width} x {camera.height} x {scene.render.pattern.count} = {n} samples: "
+                            f"{reason} needs every sample of the frame at once, at most {MAX_WHOLE_FRAME_SAMPLES} "
+                            "(about 100 bytes each); lower the resolution or spp")
+
+
+def shader_of(scene, prepared, plan):
+    """The :class:`Shader` a render with ``plan`` shades with, or None where the plan runs no shading."""
+    if not plan.runs("shading"):
+        return None
+    return Shader(scene, prepared.world, prepared.textures(scene),
+                  prepared.environment(scene) if plan.runs("environment") else None,
+                  traced=plan.runs("traced reflection and refraction"))
+
+
+def render(scene, *, pipeline=None, progress=None, prepared=None, band_samples=bands.BAND_SAMPLES,
+           needs_samples=None):
     """Render ``scene`` with one pipeline.
 
     Parameters
@@ -236,6 +268,10 @@ def render(scene, *, pipeline=None, progress=None, prepared=None):
     prepared : Prepared, optional
         Reuse the scene's world geometry and acceleration structures; their
         build time is then left out of ``timings``.
+    band_samples : int
+        Frames of more samples are drawn in bands where the plan allows (:mod:`castline.bands`).
+    needs_samples : str, optional
+        What needs every sample (``"--gzpixel"``): the frame is then drawn whole.
 
     Returns
     -------
@@ -262,12 +298,15 @@ def render(scene, *, pipeline=None, progress=None, prepared=None):
             prepared.environment(scene)
         timings["setup"] = time.perf_counter() - start
     pattern = scene.render.pattern
+    shader = shader_of(scene, prepared, plan)
+    if needs_samples is None and bands.banded(scene, {pipeline: plan}, band_samples):
+        frame = bands.draw_bands(scene, prepared, {pipeline: (plan, shader)}, progress=progress,
+                                 band_samples=band_samples)
+        timings.update(frame.timings)
+        return RenderResult(frame.images[pipeline], bands.tally_of(scene, frame.hits[pipeline]), pipeline, plan,
+                            timings, frame.statistics[pipeline])
+    whole_frame_check(scene, needs_samples or bands.whole_frame_reason(scene, plan, pipeline) or "this render")
     colors = np.empty((pattern.count * scene.camera.height * scene.camera.width, 3), np.float32)
-    shader = None
-    if plan.runs("shading"):
-        shader = Shader(scene, prepared.world, prepared.textures(scene),
-                        prepared.environment(scene) if plan.runs("environment") else None,
-                        traced=plan.runs("traced reflection and refraction"))
     on_chunk = None
     # shade each chunk of samples on the worker thread that found it (the float64 reference returns them whole)
     if plan.runs("streamed shading") and pipeline != "float64":

@@ -50,3 +50,22 @@ class SurfaceSamples:
     @property
     def count(self):
         return int(np.prod(self.shape))
+
+
+@dataclass(frozen=True)
+class SampleTally:
+    """What a render drawn in bands (:mod:`castline.bands`) keeps of its samples: their shape and hits.
+
+    Attributes
+    ----------
+    shape : tuple (k, height, width)
+    hit_count : int
+        Samples that hit a surface.
+    """
+
+    shape: tuple
+    hit_count: int
+
+    @property
+    def count(self):
+        return int(np.prod(self.shape))

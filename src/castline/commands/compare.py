@@ -32,7 +32,9 @@ import numpy as np
 
 from castline import _core
 from castline.metrics import HALF_STEP
-from castline.render import render, set_up, visibility
+from castline.plan import build_plan
+from castline import bands
+from castline.render import RenderResult, render, set_up, shader_of, visibility
 from castline.sampling import offsets_at
 
 CAUSES = ("fill rule", "snapping", "float32", "depth tie", "painter order", "unexplained")
@@ -273,13 +275,18 @@ def painter_misordered(scene, prepared, painted):
     return (painted.hit != z.hit) | (painted.object_id != z.object_id) | (painted.prim_id != z.prim_id)
 
 
-def compare_pipelines(scene, *, progress=None):
+def compare_pipelines(scene, *, progress=None, band_samples=bands.BAND_SAMPLES, needs_samples=None):
     """Render ``scene`` with the ray caster and a rasterizer and measure the difference.
 
     Parameters
     ----------
     scene : Scene
         Its ``render.raster`` picks the rasterizer's traversal.
+    band_samples : int
+        Frames of more samples are drawn in bands where both plans allow (:mod:`castline.bands`): both
+        pipelines band by band, each chunk of samples compared as it is found.
+    needs_samples : str, optional
+        What needs every sample of both renders (``"--gzpixel"``): the frame is then drawn whole.
 
     Returns
     -------
@@ -287,8 +294,11 @@ def compare_pipelines(scene, *, progress=None):
         Its renders' timings leave out the first render's one-time costs (``warm_up_seconds``).
     """
     prepared, warm = set_up(scene, ("raycast", "scanline"))
-    ray = render(scene, pipeline="raycast", prepared=prepared, progress=progress)
-    ras = render(scene, pipeline="scanline", prepared=prepared)
+    plans = {name: build_plan(scene.with_overrides(pipeline=name)) for name in ("raycast", "scanline")}
+    if needs_samples is None and bands.banded(scene, plans, band_samples):
+        return _compare_in_bands(scene, prepared, warm, plans, progress, band_samples)
+    ray = render(scene, pipeline="raycast", prepared=prepared, progress=progress, needs_samples=needs_samples)
+    ras = render(scene, pipeline="scanline", prepared=prepared, needs_samples=needs_samples)
     a, b = ray.samples, ras.samples
     world = prepared.world
     differ = (a.hit != b.hit) | (a.object_id != b.object_id) | (a.prim_id != b.prim_id)
@@ -299,6 +309,23 @@ def compare_pipelines(scene, *, progress=None):
                                    coverage=scene.render.coverage)
     if scene.render.visibility == "painter":
         cause[painter_misordered(scene, prepared, b).ravel()[index]] = CAUSES.index("painter order")
+    difference = np.abs(ras.image - ray.image)
+    return Comparison(ray, ras, difference, len(index), int((difference.max(axis=2) > PIXEL_THRESHOLD).sum()),
+                      float(difference.max()), cause, index, warm, prepared)
+
+
+def _compare_in_bands(scene, prepared, warm, plans, progress, band_samples):
+    """:func:`compare_pipelines` of a large frame: both pipelines drawn band by band, only the differing
+    samples' indices and faces kept (the painter's order, which needs a second frame, never comes here)."""
+    frame = bands.draw_bands(scene, prepared, {name: (plan, shader_of(scene, prepared, plan))
+                                               for name, plan in plans.items()},
+                             progress=progress, band_samples=band_samples)
+    results = {name: RenderResult(frame.images[name], bands.tally_of(scene, frame.hits[name]), name, plan,
+                                  dict(frame.timings), frame.statistics[name]) for name, plan in plans.items()}
+    index = frame.differing_index
+    cause = classify_disagreements(prepared, scene.camera, scene.render.pattern, index, frame.faces["raycast"],
+                                   frame.faces["scanline"], coverage=scene.render.coverage)
+    ray, ras = results["raycast"], results["scanline"]
     difference = np.abs(ras.image - ray.image)
     return Comparison(ray, ras, difference, len(index), int((difference.max(axis=2) > PIXEL_THRESHOLD).sum()),
                       float(difference.max()), cause, index, warm, prepared)

@@ -51,7 +51,7 @@ def camera_rays(camera, positions, *, dtype=np.float64, frame=None):
 
 
 def trace_primary(world, camera, samples, shape, *, closed=None, threads=0, progress=None, embree=None,
-                  on_chunk=None, derivatives=False):
+                  on_chunk=None, derivatives=False, first=0):
     """Visibility by ray casting: the :class:`SurfaceSamples` of every sample.
 
     Parameters
@@ -74,6 +74,9 @@ def trace_primary(world, camera, samples, shape, *, closed=None, threads=0, prog
         (streamed shading); it must touch only that range.
     derivatives : bool
         Also fill ``bary_derivatives`` from ray differentials (``samples`` must be a pattern).
+    first : int
+        With a pattern and ``shape`` (n,): the frame's sample the first of the n traced is (a chunk of a
+        band, :mod:`castline.bands`).
     """
     if embree is None:
         closed = np.zeros(len(world.face_offset) - 1, bool) if closed is None else closed
@@ -108,13 +111,13 @@ def trace_primary(world, camera, samples, shape, *, closed=None, threads=0, prog
 
     def task(lo, hi):
         if in_core:
-            _core.trace_pattern(lo, *frame, object_id[lo:hi], prim_id[lo:hi], bary[lo:hi], world_position[lo:hi],
+            _core.trace_pattern(first + lo, *frame, object_id[lo:hi], prim_id[lo:hi], bary[lo:hi], world_position[lo:hi],
                                 z_float[lo:hi] if not int_depth else z_float, z_int[lo:hi] if int_depth else z_int)
         else:
             _trace_chunk(lo, hi)
         np.greater_equal(object_id[lo:hi], 0, out=result.hit[lo:hi])
         if derivatives:
-            ray_bary_derivatives(lo, camera.width, camera.height, *pattern_arguments, world_from_screen, AIM_DEPTH,
+            ray_bary_derivatives(first + lo, camera.width, camera.height, *pattern_arguments, world_from_screen, AIM_DEPTH,
                                  object_id[lo:hi], prim_id[lo:hi], world_position[lo:hi], world.face_offset,
                                  world.faces, world.positions, result.bary_derivatives[lo:hi])
         if on_chunk is not None:
@@ -125,7 +128,7 @@ def trace_primary(world, camera, samples, shape, *, closed=None, threads=0, prog
         origins = np.empty((hi - lo, 3))
         directions = np.empty((hi - lo, 3))
         if positions is None:
-            _core.generate_pattern_rays(lo, camera.width, camera.height, *pattern_arguments, world_from_screen,
+            _core.generate_pattern_rays(first + lo, camera.width, camera.height, *pattern_arguments, world_from_screen,
                                         AIM_DEPTH, embree.origin, origins, directions)
         else:
             _core.generate_rays(positions[lo:hi], world_from_screen, AIM_DEPTH, embree.origin, origins, directions)
@@ -134,7 +137,7 @@ def trace_primary(world, camera, samples, shape, *, closed=None, threads=0, prog
                      object_id[lo:hi], prim_id[lo:hi], bary[lo:hi], world_position[lo:hi],
                      z_float[lo:hi] if not int_depth else z_float, z_int[lo:hi] if int_depth else z_int)
 
-    if in_core and on_chunk is None and not derivatives and progress is None:
+    if in_core and on_chunk is None and not derivatives and progress is None and len(shape) == 3:
         # visibility alone: the frame in one call, its tiles on the core's pool with no Python between them
         _core.trace_frame(thread_count(threads), TRACE_CHUNK, *frame, object_id, prim_id, bary, world_position,
                           z_float, z_int)

@@ -16,8 +16,11 @@ message states its cap):
 * ``fov`` in [0.001, 179.9] degrees: ``1 / tan(fov / 2)`` stays within [0.00087, 114592]
   (``castline stress`` renders both ends: cases fov-1e-3 and fov-179.9);
 * image sides <= 32768 pixels, ``spp <= 4096`` (a 64 x 64 grid) and
-  ``width * height * spp <= 2**26`` samples (about 160 bytes per sample with
-  pipeline ``"both"``: 11 GB at the cap), checked before anything is allocated;
+  ``width * height <= 2**26`` pixels (the output image: 16 bytes a pixel per
+  pipeline, 2 GB with ``"both"`` at the cap), checked before anything is
+  allocated; the sample count is not capped, since large frames are drawn in
+  bands (:mod:`castline.bands`), except where a render needs every sample at
+  once (:data:`castline.render.MAX_WHOLE_FRAME_SAMPLES`);
 * ``threads <= 1024``; colours within [0, 1e12]: background and wire colours
   go into the float32 image as they are, and products of two colours stay finite;
 * primitive resolution: ``subdivisions`` 0..8 (20 * 4**8 = 1.3 M triangles),
@@ -51,7 +54,7 @@ from castline.shading.materials import PhysicalMaterial
 from castline.shading.texture_slots import COLOR_PARAMETER, NO_TEXTURES, ROUGH_MODELS, MaterialTextures
 from castline.shading.models import MODELS
 
-MAX_SAMPLES = 2**26
+MAX_PIXELS = 2**26
 MAX_FAR_OVER_NEAR = 1e6
 TABLES = ("camera", "render", "lights", "materials", "objects", "environment", "cells", "portals", "orbit")
 
@@ -262,7 +265,7 @@ class Scene:
             if value is not None:
                 check(choice_problem(value, choices), self.source, f"--{flag}")
                 render = replace(render, **{flag: value})
-        check(_samples_problem(camera, render.pattern), self.source, "--width x --height x --spp")
+        check(_pixels_problem(camera), self.source, "--width x --height")
         return Scene(self.source, camera, settings, render, self.lights, self.ambient,
                      self.materials, self.objects, self.warnings, self.environment, self.cells, self.portals,
                      self.profile, self.preset, self.orbit)
@@ -281,13 +284,13 @@ def _size_problem(value):
     return _count_problem(value, MAX_IMAGE_SIZE, "pixels")
 
 
-def _samples_problem(camera, pattern):
-    """Samples per frame within :data:`MAX_SAMPLES`, or what is wrong (checked before allocating)."""
-    width, height, spp = camera.width, camera.height, pattern.count
-    if width * height * spp <= MAX_SAMPLES:
+def _pixels_problem(camera):
+    """Output pixels within :data:`MAX_PIXELS`, or what is wrong (checked before allocating)."""
+    width, height = camera.width, camera.height
+    if width * height <= MAX_PIXELS:
         return None
-    return (f"{width} x {height} x {spp} = {width * height * spp} samples per frame is over the cap of "
-            f"{MAX_SAMPLES} (about 160 bytes each with pipeline 'both'); lower the resolution or spp")
+    return (f"{width} x {height} = {width * height} pixels is over the cap of {MAX_PIXELS} "
+            "(16 bytes each per pipeline); lower the resolution")
 
 
 def _vector_problem(value, bound=MAX_COORDINATE):
@@ -339,7 +342,7 @@ def load_scene(path):
     orbit = root.table("orbit", None, "orbit")
     orbit = read_orbit(orbit) if orbit is not None else None
     root.finish()
-    check(_samples_problem(camera, render.pattern), path, "camera.width x camera.height x render.spp")
+    check(_pixels_problem(camera), path, "camera.width x camera.height")
     return Scene(path, camera, camera_settings, render, lights, ambient, materials, objects, tuple(warnings),
                  environment, cells, portals, profile, preset, orbit)
 

@@ -157,9 +157,16 @@ class Shader:
             self._shade_visible_faces(samples)
         run_chunks(lambda lo, hi: self._run(samples, out, lo, hi), samples.count, threads=self.threads)
 
-    def shade_range(self, samples, out, lo, hi):
-        """Colour samples ``lo:hi`` on the calling thread (``streamable`` scenes only)."""
-        self._run(samples, out, lo, hi)
+    def shade_every_face(self):
+        """Shade the faces (flat) or corners (Gouraud) of every face of those modes, not only the visible ones,
+        so :meth:`shade_range` colours any samples of them (a frame drawn in bands, :mod:`castline.bands`)."""
+        if self.per_face_modes:
+            self._shade_visible_faces(None)
+
+    def shade_range(self, samples, out, lo, hi, *, first=0):
+        """Colour samples ``lo:hi`` on the calling thread (``streamable`` scenes only); ``samples`` are the
+        frame's from sample ``first`` on (a band of it, :mod:`castline.bands`)."""
+        self._run(samples, out, lo, hi, first=first)
 
     def shade_rays(self, samples, directions, eye_points, out):
         """Colour the hits of secondary rays (the ray caster's traced reflections and refractions) into ``out``.
@@ -174,7 +181,7 @@ class Shader:
         """
         self._run(samples, out, 0, samples.count, directions=directions, eye_points=eye_points)
 
-    def _run(self, samples, out, lo, hi, *, directions=np.zeros((0, 3)), eye_points=np.zeros((0, 3))):
+    def _run(self, samples, out, lo, hi, *, directions=np.zeros((0, 3)), eye_points=np.zeros((0, 3)), first=0):
         derivatives = samples.bary_derivatives
         # without textures (texture_table None) no texture code runs; eye_points (0, 3): camera samples
         _core.shade_samples(self.mesh, self.lighting, self.texture_table, self.footprint, samples.object_id[lo:hi],
@@ -182,7 +189,7 @@ class Shader:
                             derivatives[lo:hi] if len(derivatives) else derivatives, self.face_slot,
                             self.corner_colors, self.background, out[lo:hi])
         if self.environment is not None:
-            _core.add_environment(self.mesh, self.tables.objects, self.responses, self.environment_table, lo,
+            _core.add_environment(self.mesh, self.tables.objects, self.responses, self.environment_table, first + lo,
                                   samples.object_id[lo:hi], samples.prim_id[lo:hi], samples.bary[lo:hi], directions,
                                   *self.rays, out[lo:hi])
 
@@ -191,8 +198,8 @@ class Shader:
         self.face_slot = np.full(len(world.faces), -1, np.int64)
         blocks = []
         for mode in self.per_face_modes:
-            visible = (np.flatnonzero(tables.object_mode[world.face_object] == mode) if self.all_faces
-                       else _visible_faces(samples, tables, world, mode))
+            visible = (np.flatnonzero(tables.object_mode[world.face_object] == mode)
+                       if self.all_faces or samples is None else _visible_faces(samples, tables, world, mode))
             self.face_slot[visible] = np.arange(len(visible)) + sum(len(b) for b in blocks)
             blocks.append(_flat_colors(world, tables, visible, self.face_tangent) if mode == MODES["flat"]
                           else _corner_colors(world, tables, visible, self.face_tangent))

@@ -1,6 +1,7 @@
 // castline._core's rasterizer functions (src/core/raster/).
 #include <nanobind/nanobind.h>
 
+#include <algorithm>
 #include <array>
 #include <vector>
 
@@ -87,20 +88,42 @@ TraversalFrame traversal_frame(const Indices& order, const Corners& xy, const Co
   return {grid, pattern_arguments(offsets, jitter_first, jitter_count, seed, k), k};
 }
 
+// A band of a frame of frame_height rows: the buffers hold rows row0 .. row0 + height - 1, and order lists
+// tiles lying within them only.
+void require_band(const Indices& order, const raster::TileGrid& grid, int64_t row0, int64_t rows) {
+  require(row0 >= 0 && row0 % grid.tile == 0 && row0 + rows <= grid.height, "row0: a tile row of the frame");
+  for (int64_t n = 0; n < static_cast<int64_t>(order.shape(0)); ++n) {
+    const int64_t t = order.data()[n], y0 = t / grid.tiles_x * grid.tile;
+    require(t >= 0 && t < tile_count(grid) && y0 >= row0 && std::min(y0 + grid.tile, grid.height) <= row0 + rows,
+            "order: tiles within the band's rows");
+  }
+}
+
 void traverse_tiles(Indices order, Corners xy, CornerZ z, Offsets offsets, Jitter jitter_first, Jitter jitter_count,
                     int64_t seed, Indices bin_start, Indices bin_items, int64_t tiles_x, int64_t tile, bool scanline,
                     bool int_depth, int64_t mode, int64_t layer, bool inclusive, bool float_coverage,
                     Out<int32_t, nb::shape<-1, -1, -1>> zbuf_i, Out<float, nb::shape<-1, -1, -1>> zbuf_f,
-                    Out<int32_t, nb::shape<-1, -1, -1>> seen, Samples tri_buf, int threads) {
-  const auto frame = traversal_frame(order, xy, z, offsets, jitter_first, jitter_count, seed, bin_start, bin_items,
-                                     tiles_x, tile, tri_buf);
+                    Out<int32_t, nb::shape<-1, -1, -1>> seen, Samples tri_buf, int threads, int64_t frame_height,
+                    int64_t row0) {
+  const bool band = frame_height >= 0;
+  auto frame = band ? TraversalFrame{tile_grid(tile, tiles_x, static_cast<int64_t>(tri_buf.shape(2)), frame_height),
+                                     pattern_arguments(offsets, jitter_first, jitter_count, seed,
+                                                       static_cast<int64_t>(tri_buf.shape(0))),
+                                     static_cast<int64_t>(tri_buf.shape(0))}
+                    : traversal_frame(order, xy, z, offsets, jitter_first, jitter_count, seed, bin_start, bin_items,
+                                      tiles_x, tile, tri_buf);
+  if (band) {
+    require(rows(z) == rows(xy) && rows(bin_start) == tile_count(frame.grid) + 1, "z, bin_start: the frame's");
+    require_band(order, frame.grid, row0, static_cast<int64_t>(tri_buf.shape(1)));
+  }
   require(mode >= 0 && mode <= 4, "mode: DEPTH_TEST, COUNT, OVERWRITE, LAYER or DEPTH_TEST_LAST");
   const auto rule = raster::DepthRule{static_cast<raster::Mode>(mode), layer};
   if (rule.mode == raster::Mode::layer)
     require(seen.shape(0) == tri_buf.shape(0) && seen.shape(1) == tri_buf.shape(1) &&
                 seen.shape(2) == tri_buf.shape(2),
             "seen: tri_buf's shape in mode LAYER");
-  const auto buffers = sample_buffers(tri_buf, zbuf_i, zbuf_f, seen.data(), int_depth);
+  auto buffers = sample_buffers(tri_buf, zbuf_i, zbuf_f, seen.data(), int_depth);
+  buffers.row0 = band ? row0 : 0;
   nb::gil_scoped_release release;
   raster::traverse_tiles(order.data(), rows(order), {xy.data(), z.data()}, frame.pattern, frame.k,
                          {bin_start.data(), bin_items.data()}, frame.grid, {scanline, inclusive, rule, float_coverage}, buffers,
@@ -127,9 +150,11 @@ void rebuild_samples(int64_t lo, int64_t hi, In<int32_t, nb::shape<-1, -1, -1>> 
                      Jitter jitter_first, Jitter jitter_count, int64_t seed, In<int32_t, nb::shape<-1, 3>> faces,
                      In<double, nb::shape<-1, 3>> positions, Out<int32_t, nb::shape<-1>> object_id,
                      Out<int32_t, nb::shape<-1>> prim_id, Out<double, nb::shape<-1, 3>> bary,
-                     Out<double, nb::shape<-1, 3>> world_position) {
+                     Out<double, nb::shape<-1, 3>> world_position, int64_t sample0, int64_t row0) {
+  require(sample0 >= 0 && row0 >= 0, "sample0, row0: where tri_buf lies in the frame");
   const raster::IdBuffer ids{tri_buf.data(), static_cast<int64_t>(tri_buf.shape(0)),
-                             static_cast<int64_t>(tri_buf.shape(1)), static_cast<int64_t>(tri_buf.shape(2))};
+                             static_cast<int64_t>(tri_buf.shape(1)), static_cast<int64_t>(tri_buf.shape(2)), sample0,
+                             row0};
   const int64_t n = ids.k * ids.height * ids.width;
   require(0 <= lo && lo <= hi && hi <= ids.k * ids.height, "lo .. hi: sample rows of tri_buf");
   require(rows(object_id) == n && rows(prim_id) == n && rows(bary) == n && rows(world_position) == n,
@@ -137,7 +162,8 @@ void rebuild_samples(int64_t lo, int64_t hi, In<int32_t, nb::shape<-1, -1, -1>> 
   require(rows(inv_w) == rows(xy) && rows(clip_slot) == rows(xy) && rows(face) == rows(xy),
           "inv_w, clip_slot, face: one row per triangle");
   require(rows(face_object) == rows(faces), "face_object: one per face");
-  const auto pattern = pattern_arguments(offsets, jitter_first, jitter_count, seed, ids.k);
+  require(sample0 + ids.k <= rows(offsets), "sample0: tri_buf's samples within the pattern's");
+  const auto pattern = pattern_arguments(offsets, jitter_first, jitter_count, seed, rows(offsets));
   nb::gil_scoped_release release;
   raster::rebuild_samples(lo, hi, ids, {xy.data(), inv_w.data(), clip_slot.data(), clip_bary.data(), face.data()},
                           {face_object.data(), face_offset.data(), faces.data(), positions.data()}, pattern,
@@ -278,9 +304,10 @@ void bind_raster(nb::module_& m) {
         "offsets"_a.noconvert(), "jitter_first"_a.noconvert(), "jitter_count"_a.noconvert(), "seed"_a,
         "bin_start"_a.noconvert(), "bin_items"_a.noconvert(), "tiles_x"_a, "tile"_a, "scanline"_a, "int_depth"_a,
         "mode"_a, "layer"_a, "inclusive"_a, "float_coverage"_a, "zbuf_i"_a.noconvert(), "zbuf_f"_a.noconvert(), "seen"_a.noconvert(),
-        "tri_buf"_a.noconvert(), "threads"_a,
+        "tri_buf"_a.noconvert(), "threads"_a, "frame_height"_a = -1, "row0"_a = 0,
         "Cover the samples (k, height, width) of every tile with its binned triangles: LEE or scan-line, "
-        "then the depth mode (castline.raster.traverse; src/core/raster/traverse.h).");
+        "then the depth mode (castline.raster.traverse; src/core/raster/traverse.h).  With frame_height >= 0 "
+        "the buffers hold rows row0 .. row0 + height - 1 of a frame of frame_height rows, and order its tiles there.");
   m.attr("DEPTH_TEST") = static_cast<int64_t>(raster::Mode::depth_test);
   m.attr("COUNT") = static_cast<int64_t>(raster::Mode::count);
   m.attr("OVERWRITE") = static_cast<int64_t>(raster::Mode::overwrite);
@@ -298,9 +325,9 @@ void bind_raster(nb::module_& m) {
         "face_object"_a.noconvert(), "face_offset"_a.noconvert(), "offsets"_a.noconvert(),
         "jitter_first"_a.noconvert(), "jitter_count"_a.noconvert(), "seed"_a, "faces"_a.noconvert(),
         "positions"_a.noconvert(), "object_id"_a.noconvert(), "prim_id"_a.noconvert(), "bary"_a.noconvert(),
-        "world_position"_a.noconvert(),
+        "world_position"_a.noconvert(), "sample0"_a = 0, "row0"_a = 0,
         "Sample rows lo .. hi - 1 of tri_buf rebuilt: object, primitive, source barycentrics, world point "
-        "(src/core/raster/rebuild.h).");
+        "(src/core/raster/rebuild.h); tri_buf holds the frame's samples sample0 .. and rows row0 ...");
   m.def("project_vertices", &project_vertices, "positions"_a.noconvert(), "ndc_from_world"_a.noconvert(),
         "screen"_a.noconvert(), "side_x"_a, "side_y"_a, "guard_x"_a, "guard_y"_a, "has_far"_a, "clip"_a.noconvert(),
         "xy"_a.noconvert(), "z"_a.noconvert(), "outcode"_a.noconvert(), "threads"_a,

@@ -47,13 +47,12 @@ void spread_sample(const SampleFrame& frame, const sampling::PatternArguments& p
 
 // Output row j: the samples of the source rows within reach, normalised by the weight that reached each pixel.
 void resolve_row(const SampleFrame& frame, const sampling::PatternArguments& pattern, const double* weights,
-                 const Reconstruction& filter, int64_t j, RowSums& sums, double* image) {
+                 const Reconstruction& filter, int64_t j, RowSums& sums, double* row) {
   sums.clear();
   const int64_t first = std::max<int64_t>(0, j - filter.reach), last = std::min(frame.height, j + filter.reach + 1);
   for (int64_t jj = first; jj < last; ++jj)
     for (int64_t ii = 0; ii < frame.width; ++ii)
       for (int64_t s = 0; s < frame.count; ++s) spread_sample(frame, pattern, weights, filter, s, ii, jj, j, sums);
-  double* row = image + j * frame.width * 3;
   for (int64_t i = 0; i < frame.width; ++i)
     for (int c = 0; c < 3; ++c) row[i * 3 + c] = sums.total[i * 3 + c] / sums.norm[i];
 }
@@ -61,10 +60,11 @@ void resolve_row(const SampleFrame& frame, const sampling::PatternArguments& pat
 }  // namespace
 
 void resolve_filtered(const SampleFrame& frame, const sampling::PatternArguments& pattern, const double* weights,
-                      const Reconstruction& filter, double* image, int threads) {
-  run_tiles(frame.height, tile_rows, threads, [&](int64_t lo, int64_t hi) {
+                      const Reconstruction& filter, const OutputRows& out, double* image, int threads) {
+  run_tiles(out.count, tile_rows, threads, [&](int64_t lo, int64_t hi) {
     RowSums sums(frame.width);
-    for (int64_t j = lo; j < hi; ++j) resolve_row(frame, pattern, weights, filter, j, sums, image);
+    for (int64_t j = lo; j < hi; ++j)
+      resolve_row(frame, pattern, weights, filter, out.first + j, sums, image + j * frame.width * 3);
   });
 }
 

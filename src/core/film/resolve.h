@@ -12,12 +12,21 @@
 
 namespace castline::film {
 
-// The samples of one frame: colours (count, height, width, 3) float64, ordered (sample, row, col).
+// The samples of one frame of height rows: colours (count, rows, width, 3) float64, ordered (sample, row, col),
+// of its rows row0 .. row0 + rows - 1 (a band and the margin its filter reaches; rows = height: the whole frame).
 struct SampleFrame {
   const double* colors;
   int64_t count, height, width;
+  int64_t row0, rows;
 
-  const double* color(int64_t s, int64_t j, int64_t i) const { return colors + ((s * height + j) * width + i) * 3; }
+  const double* color(int64_t s, int64_t j, int64_t i) const {
+    return colors + ((s * rows + j - row0) * width + i) * 3;
+  }
+};
+
+// The output rows first .. first + count - 1 of the frame; image holds them alone.
+struct OutputRows {
+  int64_t first, count;
 };
 
 // A separable filter: its profile code (filters.h), radius in pixels, and how many pixels it reaches.
@@ -27,8 +36,9 @@ struct Reconstruction {
   int64_t reach;
 };
 
-// image (height, width, 3) float64 from the frame's samples, weighted by the pattern's weights (count,).
+// image (out.count, width, 3) float64 from the frame's samples, weighted by the pattern's weights (count,):
+// the output rows `out`, whose source rows within reach the frame's samples must hold.
 void resolve_filtered(const SampleFrame& frame, const sampling::PatternArguments& pattern, const double* weights,
-                      const Reconstruction& filter, double* image, int threads);
+                      const Reconstruction& filter, const OutputRows& out, double* image, int threads);
 
 }  // namespace castline::film

@@ -18,6 +18,7 @@ inline constexpr double maxint_z = 2147483647.0;
 
 // The per-sample buffers (k, height, width), row-major: the winner (or count) and the depth in the
 // camera's format (z_int or z_float; the other is unused), and (mode LAYER) the visible ones drawn so far.
+// They hold the frame's rows row0 .. row0 + height - 1 (a band of whole tiles; row0 = 0: the whole frame).
 struct SampleBuffers {
   int32_t* tri;
   int32_t* z_int;
@@ -25,8 +26,9 @@ struct SampleBuffers {
   int32_t* seen;
   int64_t height, width;
   bool int_depth;
+  int64_t row0 = 0;
 
-  int64_t index(int64_t s, int64_t j, int64_t i) const { return (s * height + j) * width + i; }
+  int64_t index(int64_t s, int64_t j, int64_t i) const { return (s * height + j - row0) * width + i; }
 };
 
 // The mode and its argument, as the traversal applies them.

@@ -65,7 +65,7 @@ void write_hit(int64_t n, int64_t t, double px, double py, const DrawnTriangles&
 void rebuild_samples(int64_t lo, int64_t hi, const IdBuffer& ids, const DrawnTriangles& tris, const SourceFaces& world,
                      const sampling::PatternArguments& pattern, const SurfaceRows& rows) {
   for (int64_t r = lo; r < hi; ++r) {
-    const int64_t s = r / ids.height, j = r % ids.height;
+    const int64_t s = ids.sample0 + r / ids.height, j = ids.row0 + r % ids.height;
     for (int64_t i = 0; i < ids.width; ++i) {
       const int64_t n = r * ids.width + i;
       const int32_t t = ids.tri[n];

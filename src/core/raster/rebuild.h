@@ -25,10 +25,12 @@ struct SourceFaces {
   const double* positions;     // (V, 3)
 };
 
-// The id buffer tri (k, height, width) int32 (-1: none).
+// The id buffer tri (k, height, width) int32 (-1: none): the frame's samples sample0 .. sample0 + k - 1 of
+// rows row0 .. row0 + height - 1 (sample0 = row0 = 0: the whole frame).
 struct IdBuffer {
   const int32_t* tri;
   int64_t k, height, width;
+  int64_t sample0 = 0, row0 = 0;
 };
 
 // Where the rebuilt samples go, one row per sample (castline.surface.SurfaceSamples' arrays).

@@ -1,0 +1,282 @@
+"""Rendering in bands: a large frame drawn, shaded and resolved a few tile rows at a time.
+
+A band is the frame's output rows ``y0 .. y1 - 1`` (whole ``TILE``-row tiles)
+with the margin its reconstruction filter reaches (``reach`` rows above and
+below).  Its samples are found by the same camera and kernels as the whole
+frame's, each told where in the frame it lies (the ray caster's first sample,
+the traversal's and the rebuild's first row, the film's rows), shaded in
+chunks of ``CHUNK_SAMPLES``, resolved into the band's image rows and freed:
+what a render holds is its image plus one band's colours (and, for the
+rasterizer, its id and depth buffers), whatever the sample count.  Pixel
+for pixel the image equals the whole frame's (``tests/test_bands.py``).
+
+What needs every sample at once (transparency's layers, traced reflection
+and refraction, the wireframe overlay through the depth buffer, the painter's
+and Warnock's frame-wide statistics, the rasterizer's texture footprints, the float64 reference, GzRender's
+frame buffer) keeps the whole-frame path: :func:`whole_frame_reason` names it.
+"""
+
+import threading
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from castline import _core
+from castline.film import resolve_rows
+from castline.surface import SampleTally, SurfaceSamples
+from castline.threads import run_chunks, thread_count
+
+BAND_SAMPLES = 1 << 20
+"""Frames of more samples than this are drawn in bands (smaller frames, the tests and the golden record keep
+the whole-frame path); a band is as many tile rows as hold about this many samples, at least one."""
+CHUNK_SAMPLES = 1 << 16
+"""Samples a worker traces or rebuilds, then shades, at a time."""
+
+
+def whole_frame_reason(scene, plan, pipeline):
+    """Why ``pipeline`` draws ``scene`` as a whole frame (a short phrase), or None where it can draw it in bands."""
+    if pipeline not in ("raycast", "scanline"):
+        return f"the {pipeline} pipeline"
+    for stage, reason in (("transparency", "transparency"), ("traced reflection and refraction", "traced rays"),
+                          ("wireframe", "the wireframe overlay")):
+        if plan.runs(stage):
+            return reason
+    if pipeline == "scanline" and scene.render.visibility not in ("zbuffer", "bsp"):
+        return f"visibility {scene.render.visibility}"
+    if pipeline == "scanline" and plan.runs("uv derivatives"):
+        return "the rasterizer's texture footprints"
+    return None
+
+
+def frame_samples(scene):
+    """Samples in a frame of ``scene``: width x height x spp."""
+    return scene.render.pattern.count * scene.camera.width * scene.camera.height
+
+
+def banded(scene, plans, band_samples=BAND_SAMPLES):
+    """Whether the frame is drawn in bands: more than ``band_samples`` samples, and every pipeline of
+    ``plans`` (dict of pipeline -> Plan) able to."""
+    return frame_samples(scene) > band_samples and all(
+        whole_frame_reason(scene, plan, pipeline) is None for pipeline, plan in plans.items())
+
+
+@dataclass(frozen=True)
+class Band:
+    """Output rows ``y0 .. y1 - 1``; samples of rows ``w0 .. w1 - 1`` (the filter's margin added, inside the
+    frame); the rasterizer's buffers hold rows ``t0 .. t1 - 1`` (the whole tiles over them)."""
+
+    y0: int
+    y1: int
+    w0: int
+    w1: int
+    t0: int
+    t1: int
+
+
+def bands(height, band_rows, reach, tile):
+    """The bands of a frame of ``height`` rows, ``band_rows`` (a multiple of ``tile``) output rows each."""
+    out = []
+    for y0 in range(0, height, band_rows):
+        y1 = min(height, y0 + band_rows)
+        w0, w1 = max(0, y0 - reach), min(height, y1 + reach)
+        out.append(Band(y0, y1, w0, w1, w0 // tile * tile, min(height, -(-w1 // tile) * tile)))
+    return out
+
+
+def band_rows_for(scene, band_samples, tile):
+    """Output rows per band: whole tiles holding about ``band_samples`` samples, at least one tile."""
+    per_row = frame_samples(scene) // scene.camera.height
+    return max(1, band_samples // (per_row * tile)) * tile
+
+
+class BandPipeline:
+    """One pipeline's samples of any rows of the frame, shaded: the ray caster traces them, the rasterizer
+    traverses a band's tiles once and rebuilds its samples from the id buffer."""
+
+    def __init__(self, scene, prepared, pipeline, plan, shader):
+        self.scene, self.prepared, self.pipeline, self.shader = scene, prepared, pipeline, shader
+        self.derivatives = plan.runs("uv derivatives")
+        self.hits = 0
+        self.statistics = {}
+        self.band = None
+        if shader is not None:
+            shader.shade_every_face()  # flat and Gouraud colours of any face a chunk may show
+        if pipeline == "scanline":
+            from castline.raster.traverse import tile_bins
+
+            method = scene.render.visibility
+            self.tris = prepared.bsp_frame.back_to_front if method == "bsp" else prepared.drawn
+            self.bins = tile_bins(self.tris, scene.camera, scene.render.pattern)
+            self.statistics = {"faces": len(prepared.world.faces), "culling": dict(prepared.drawn.culled),
+                               "visibility": prepared.bsp_frame.stats if method == "bsp" else {}}
+
+    def traverse(self, band):
+        """The rasterizer's id and depth buffers of the band's tile rows (the ray caster keeps nothing)."""
+        self.band = band
+        if self.pipeline != "scanline":
+            return
+        from castline.raster.traverse import DEPTH_TEST, DEPTH_TEST_LAST, OVERWRITE, TILE
+
+        scene, camera, bins = self.scene, self.scene.camera, self.bins
+        render = scene.render
+        k, rows = render.pattern.count, band.t1 - band.t0
+        tile_row = bins.order // bins.tiles_x
+        order = np.ascontiguousarray(bins.order[(tile_row >= band.t0 // TILE) & (tile_row * TILE < band.t1)])
+        int_depth = camera.depth == "int"
+        shape = (k, rows, camera.width)
+        self.zbuf_i = np.empty(shape if int_depth else (1, 1, 1), np.int32)
+        self.zbuf_f = np.empty((1, 1, 1) if int_depth else shape, np.float32)
+        self.tri_buf = np.empty(shape, np.int32)
+        mode = OVERWRITE if render.visibility == "bsp" else DEPTH_TEST_LAST if render.depth_ties == "last" \
+            else DEPTH_TEST
+        _core.traverse_tiles(order, self.tris.xy, self.tris.z, *bins.arguments, bins.start, bins.items,
+                             bins.tiles_x, TILE, render.raster == "scanline", int_depth, mode, -1,
+                             render.fill_rule == "none", render.coverage == "float", self.zbuf_i, self.zbuf_f,
+                             np.empty((1, 1, 1), np.int32), self.tri_buf, thread_count(render.threads),
+                             frame_height=camera.height, row0=band.t0)
+
+    def samples(self, s, r0, r1):
+        """The SurfaceSamples of sample ``s`` of the frame's rows ``r0 .. r1 - 1`` (within the band's)."""
+        camera, pattern = self.scene.camera, self.scene.render.pattern
+        width, per_frame = camera.width, camera.width * camera.height
+        n = (r1 - r0) * width
+        if self.pipeline == "raycast":
+            from castline.raycast import trace_primary
+
+            out = trace_primary(self.prepared.world, camera, pattern, (n,), closed=self.prepared.closed,
+                                threads=1, embree=self.prepared.embree, derivatives=self.derivatives,
+                                first=s * per_frame + r0 * width)
+        else:
+            world, tris = self.prepared.world, self.tris
+            ids = self.tri_buf[s, r0 - self.band.t0:r1 - self.band.t0][None]
+            zbuf = self.zbuf_i if camera.depth == "int" else self.zbuf_f
+            out = SurfaceSamples(shape=(n,), hit=np.empty(n, np.bool_), object_id=np.empty(n, np.int32),
+                                 prim_id=np.empty(n, np.int32), bary=np.empty((n, 3)),
+                                 screen_z=zbuf[s, r0 - self.band.t0:r1 - self.band.t0].reshape(-1),
+                                 world_position=np.empty((n, 3)))
+            _core.rebuild_samples(0, r1 - r0, ids, tris.xy, tris.inv_w, tris.clip_slot, tris.clip_bary, tris.face,
+                                  world.face_object, world.face_offset, *pattern.kernel_arguments(camera.pixel_center),
+                                  world.faces, world.positions, out.object_id, out.prim_id, out.bary,
+                                  out.world_position, sample0=s, row0=r0)
+            np.greater_equal(out.object_id, 0, out=out.hit)
+        return out
+
+    def shade(self, samples, s, r0, colors):
+        """Colour ``samples`` (sample ``s`` from row ``r0``) into ``colors`` (n, 3) float32."""
+        camera = self.scene.camera
+        if self.shader is None:
+            colors[:] = self.scene.render.background
+        else:
+            first = s * camera.width * camera.height + r0 * camera.width
+            self.shader.shade_range(samples, colors, 0, samples.count, first=first)
+
+
+@dataclass
+class BandedFrame:
+    """What :func:`draw_bands` produced: per pipeline its image, hits and timings, and (two pipelines) the
+    samples whose visibility differs.
+
+    Attributes
+    ----------
+    images : dict of str -> (height, width, 3) float32
+    hits : dict of str -> int
+    statistics : dict of str -> dict
+    timings : dict of str -> float
+        Seconds over all bands: ``traversal`` (the rasterizer's tiles), ``visibility+shading`` (samples found
+        and shaded, chunk by chunk), ``resolve``.
+    differing_index : (m,) int64
+        Flat frame indices of the samples whose hit, object or primitive differ, ascending.
+    faces : dict of str -> (m,) int64
+        Each pipeline's global face at those samples (-1: a miss).
+    """
+
+    images: dict
+    hits: dict
+    statistics: dict
+    timings: dict
+    differing_index: np.ndarray
+    faces: dict
+
+
+def draw_bands(scene, prepared, pipelines, *, progress=None, band_samples=BAND_SAMPLES):
+    """Draw ``scene`` with each of ``pipelines`` (dict of name -> (Plan, Shader or None)) band by band.
+
+    With two pipelines every chunk of samples is compared between them as it is found, and only the
+    differing samples' indices and faces are kept.
+
+    Returns
+    -------
+    BandedFrame
+    """
+    from castline.raster.traverse import TILE
+
+    camera, pattern = scene.camera, scene.render.pattern
+    k, height, width = pattern.count, camera.height, camera.width
+    reconstruction = scene.render.reconstruction
+    reach = 0 if reconstruction is None or reconstruction.name == "box" else reconstruction.reach
+    drawn = {name: BandPipeline(scene, prepared, name, plan, shader) for name, (plan, shader) in pipelines.items()}
+    images = {name: np.empty((height, width, 3), np.float32) for name in drawn}
+    timings = {"traversal": 0.0, "visibility+shading": 0.0, "resolve": 0.0}
+    found = {}  # frame index of a chunk's first sample -> (differing frame indices, faces per pipeline)
+    lock = threading.Lock()  # the chunks' tallies and the progress bar, one worker at a time
+    rows_per_chunk = max(1, CHUNK_SAMPLES // width)
+    for band in bands(height, band_rows_for(scene, band_samples, TILE), reach, TILE):
+        start = time.perf_counter()
+        for pipe in drawn.values():
+            pipe.traverse(band)
+        timings["traversal"] += time.perf_counter() - start
+        start = time.perf_counter()
+        rows = band.w1 - band.w0
+        colors = {name: np.empty((k, rows, width, 3), np.float32) for name in drawn}
+        chunks_per_sample = -(-rows // rows_per_chunk)
+
+        def chunk(lo, hi):
+            for c in range(lo, hi):
+                s, q = divmod(c, chunks_per_sample)
+                r0 = band.w0 + q * rows_per_chunk
+                r1 = min(band.w1, r0 + rows_per_chunk)
+                seen = {}
+                for name, pipe in drawn.items():
+                    samples = pipe.samples(s, r0, r1)
+                    pipe.shade(samples, s, r0, colors[name][s, r0 - band.w0:r1 - band.w0].reshape(-1, 3))
+                    seen[name] = samples
+                with lock:
+                    _tally(drawn, seen, s * width * height + r0 * width, band, r0, r1, width, prepared, found)
+                    progress and progress((r1 - r0) * width)
+
+        run_chunks(chunk, k * chunks_per_sample, threads=scene.render.threads, chunk=1)
+        timings["visibility+shading"] += time.perf_counter() - start
+        start = time.perf_counter()
+        for name in drawn:
+            images[name][band.y0:band.y1] = resolve_rows(colors[name], pattern, reconstruction, height, band.w0,
+                                                         band.y0, band.y1 - band.y0)
+        del colors
+        timings["resolve"] += time.perf_counter() - start
+    keys = sorted(found)
+    differing = np.concatenate([found[key][0] for key in keys]) if keys else np.zeros(0, np.int64)
+    faces = {name: (np.concatenate([found[key][1][name] for key in keys]) if keys else np.zeros(0, np.int64))
+             for name in drawn}
+    return BandedFrame(images, {name: pipe.hits for name, pipe in drawn.items()},
+                       {name: pipe.statistics for name, pipe in drawn.items()}, timings, differing, faces)
+
+
+def _tally(drawn, seen, first, band, r0, r1, width, prepared, found):
+    """Count a chunk's hits (its output rows only) and, with two pipelines, keep its differing samples."""
+    own = slice((max(r0, band.y0) - r0) * width, (min(r1, band.y1) - r0) * width)  # rows outside the margin
+    for name, samples in seen.items():
+        drawn[name].hits += int(samples.hit[own].sum())
+    if len(seen) != 2 or own.start >= own.stop:
+        return
+    a, b = seen.values()
+    differ = ((a.hit != b.hit) | (a.object_id != b.object_id) | (a.prim_id != b.prim_id))[own]
+    index = np.flatnonzero(differ)
+    world = prepared.world
+    found[first + own.start] = (first + own.start + index, {
+        name: world.global_face(s.object_id[own][index], s.prim_id[own][index]) for name, s in seen.items()})
+
+
+def tally_of(scene, hits):
+    """The :class:`SampleTally` a banded render reports for its samples."""
+    camera = scene.camera
+    return SampleTally((scene.render.pattern.count, camera.height, camera.width), hits)
