@@ -14,7 +14,6 @@ Run: ``python comparisons/bench_memory.py [--quick] [--json FILE]``
 import argparse
 import json
 import os
-import subprocess
 import sys
 import tempfile
 from pathlib import Path

@@ -1341,7 +1341,8 @@ MUTATIONS = [
          killer="tests/test_bands.py::test_01_each_pipeline_in_bands_renders_the_whole_frame_bit_for_bit",
          why="a filter wider than a pixel needs the rows it reaches beyond the band's own"),
     dict(name="band-hits-count-the-margin", file="bands.py",
-         old="drawn[name].hits += int(samples.hit[own].sum())", new="drawn[name].hits += int(samples.hit.sum())",
+         old="self.drawn[name].hits += int(samples.hit[own].sum())",
+         new="self.drawn[name].hits += int(samples.hit.sum())",
          killer="tests/test_bands.py::test_01_each_pipeline_in_bands_renders_the_whole_frame_bit_for_bit",
          why="the margin's samples belong to the neighbouring band: counted there, not twice"),
 ]

@@ -211,48 +211,23 @@ def draw_bands(scene, prepared, pipelines, *, progress=None, band_samples=BAND_S
     """
     from castline.raster.traverse import TILE
 
-    camera, pattern = scene.camera, scene.render.pattern
-    k, height, width = pattern.count, camera.height, camera.width
+    camera = scene.camera
+    height, width = camera.height, camera.width
     reconstruction = scene.render.reconstruction
     reach = 0 if reconstruction is None or reconstruction.name == "box" else reconstruction.reach
     drawn = {name: BandPipeline(scene, prepared, name, plan, shader) for name, (plan, shader) in pipelines.items()}
     images = {name: np.empty((height, width, 3), np.float32) for name in drawn}
     timings = {"traversal": 0.0, "visibility+shading": 0.0, "resolve": 0.0}
     found = {}  # frame index of a chunk's first sample -> (differing frame indices, faces per pipeline)
-    lock = threading.Lock()  # the chunks' tallies and the progress bar, one worker at a time
+    tally = Tally(drawn, prepared, found, progress)
+    draw = _box_band if reach == 0 else _filtered_band
     rows_per_chunk = max(1, CHUNK_SAMPLES // width)
     for band in bands(height, band_rows_for(scene, band_samples, TILE), reach, TILE):
         start = time.perf_counter()
         for pipe in drawn.values():
             pipe.traverse(band)
         timings["traversal"] += time.perf_counter() - start
-        start = time.perf_counter()
-        rows = band.w1 - band.w0
-        colors = {name: np.empty((k, rows, width, 3), np.float32) for name in drawn}
-        chunks_per_sample = -(-rows // rows_per_chunk)
-
-        def chunk(lo, hi):
-            for c in range(lo, hi):
-                s, q = divmod(c, chunks_per_sample)
-                r0 = band.w0 + q * rows_per_chunk
-                r1 = min(band.w1, r0 + rows_per_chunk)
-                seen = {}
-                for name, pipe in drawn.items():
-                    samples = pipe.samples(s, r0, r1)
-                    pipe.shade(samples, s, r0, colors[name][s, r0 - band.w0:r1 - band.w0].reshape(-1, 3))
-                    seen[name] = samples
-                with lock:
-                    _tally(drawn, seen, s * width * height + r0 * width, band, r0, r1, width, prepared, found)
-                    progress and progress((r1 - r0) * width)
-
-        run_chunks(chunk, k * chunks_per_sample, threads=scene.render.threads, chunk=1)
-        timings["visibility+shading"] += time.perf_counter() - start
-        start = time.perf_counter()
-        for name in drawn:
-            images[name][band.y0:band.y1] = resolve_rows(colors[name], pattern, reconstruction, height, band.w0,
-                                                         band.y0, band.y1 - band.y0)
-        del colors
-        timings["resolve"] += time.perf_counter() - start
+        draw(scene, drawn, band, rows_per_chunk, images, timings, tally)
     keys = sorted(found)
     differing = np.concatenate([found[key][0] for key in keys]) if keys else np.zeros(0, np.int64)
     faces = {name: (np.concatenate([found[key][1][name] for key in keys]) if keys else np.zeros(0, np.int64))
@@ -261,19 +236,95 @@ def draw_bands(scene, prepared, pipelines, *, progress=None, band_samples=BAND_S
                        {name: pipe.statistics for name, pipe in drawn.items()}, timings, differing, faces)
 
 
-def _tally(drawn, seen, first, band, r0, r1, width, prepared, found):
-    """Count a chunk's hits (its output rows only) and, with two pipelines, keep its differing samples."""
-    own = slice((max(r0, band.y0) - r0) * width, (min(r1, band.y1) - r0) * width)  # rows outside the margin
-    for name, samples in seen.items():
-        drawn[name].hits += int(samples.hit[own].sum())
-    if len(seen) != 2 or own.start >= own.stop:
-        return
-    a, b = seen.values()
-    differ = ((a.hit != b.hit) | (a.object_id != b.object_id) | (a.prim_id != b.prim_id))[own]
-    index = np.flatnonzero(differ)
-    world = prepared.world
-    found[first + own.start] = (first + own.start + index, {
-        name: world.global_face(s.object_id[own][index], s.prim_id[own][index]) for name, s in seen.items()})
+class Tally:
+    """What the chunks of a band report, one worker at a time: hits, differing samples, progress."""
+
+    def __init__(self, drawn, prepared, found, progress):
+        self.drawn, self.world, self.found, self.progress = drawn, prepared.world, found, progress
+        self.lock = threading.Lock()
+
+    def add(self, seen, first, band, r0, r1, width):
+        """Count the hits of a chunk (``seen``: pipeline -> SurfaceSamples of the frame's samples ``first``, ...,
+        rows ``r0 .. r1 - 1``) in the band's output rows only, and with two pipelines keep where they differ."""
+        own = slice((max(r0, band.y0) - r0) * width, (min(r1, band.y1) - r0) * width)  # the margin left out
+        with self.lock:
+            for name, samples in seen.items():
+                self.drawn[name].hits += int(samples.hit[own].sum())
+            if self.progress is not None:
+                self.progress((r1 - r0) * width)
+        if len(seen) != 2 or own.start >= own.stop:
+            return
+        a, b = seen.values()
+        differ = ((a.hit != b.hit) | (a.object_id != b.object_id) | (a.prim_id != b.prim_id))[own]
+        index = np.flatnonzero(differ)
+        faces = {name: self.world.global_face(s.object_id[own][index], s.prim_id[own][index])
+                 for name, s in seen.items()}
+        with self.lock:
+            self.found[first + own.start] = (first + own.start + index, faces)
+
+
+def _chunk_samples(drawn, s, r0, r1, colors_of):
+    """Every pipeline's samples of sample ``s``, rows ``r0 .. r1 - 1``, shaded into ``colors_of(name)``."""
+    seen = {}
+    for name, pipe in drawn.items():
+        samples = pipe.samples(s, r0, r1)
+        pipe.shade(samples, s, r0, colors_of(name))
+        seen[name] = samples
+    return seen
+
+
+def _box_band(scene, drawn, band, rows_per_chunk, images, timings, tally):
+    """A band under the box filter: each chunk of rows takes its pixels' samples in the pattern's order and
+    sums them into its image rows as they are shaded, so no colours of the band are kept."""
+    from castline.film import BoxSum
+
+    camera, pattern = scene.camera, scene.render.pattern
+    width, per_frame = camera.width, camera.width * camera.height
+    start = time.perf_counter()
+
+    def chunk(lo, hi):
+        for q in range(lo, hi):
+            r0 = band.y0 + q * rows_per_chunk
+            r1 = min(band.y1, r0 + rows_per_chunk)
+            sums = {name: BoxSum(pattern.weights) for name in drawn}
+            for s in range(pattern.count):
+                colors = {name: np.empty(((r1 - r0) * width, 3), np.float32) for name in drawn}
+                seen = _chunk_samples(drawn, s, r0, r1, colors.get)
+                for name in drawn:
+                    sums[name].add(colors[name].reshape(r1 - r0, width, 3))
+                tally.add(seen, s * per_frame + r0 * width, band, r0, r1, width)
+            for name in drawn:
+                images[name][r0:r1] = sums[name].pixels()
+
+    run_chunks(chunk, -(-(band.y1 - band.y0) // rows_per_chunk), threads=scene.render.threads, chunk=1)
+    timings["visibility+shading"] += time.perf_counter() - start
+
+
+def _filtered_band(scene, drawn, band, rows_per_chunk, images, timings, tally):
+    """A band under a filter wider than a pixel: the colours of its rows and margin kept, then resolved."""
+    camera, pattern = scene.camera, scene.render.pattern
+    k, height, width = pattern.count, camera.height, camera.width
+    start = time.perf_counter()
+    rows = band.w1 - band.w0
+    colors = {name: np.empty((k, rows, width, 3), np.float32) for name in drawn}
+    chunks_per_sample = -(-rows // rows_per_chunk)
+
+    def chunk(lo, hi):
+        for c in range(lo, hi):
+            s, q = divmod(c, chunks_per_sample)
+            r0 = band.w0 + q * rows_per_chunk
+            r1 = min(band.w1, r0 + rows_per_chunk)
+            seen = _chunk_samples(drawn, s, r0, r1,
+                                  lambda name: colors[name][s, r0 - band.w0:r1 - band.w0].reshape(-1, 3))
+            tally.add(seen, s * width * height + r0 * width, band, r0, r1, width)
+
+    run_chunks(chunk, k * chunks_per_sample, threads=scene.render.threads, chunk=1)
+    timings["visibility+shading"] += time.perf_counter() - start
+    start = time.perf_counter()
+    for name in drawn:
+        images[name][band.y0:band.y1] = resolve_rows(colors[name], pattern, scene.render.reconstruction, height,
+                                                     band.w0, band.y0, band.y1 - band.y0)
+    timings["resolve"] += time.perf_counter() - start
 
 
 def tally_of(scene, hits):

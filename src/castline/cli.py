@@ -430,7 +430,7 @@ def _write_both(scene, paths, args):
             write_gzpixel(paths[name].with_suffix(".npz"), result.image, result.samples, scene.render.pattern.count)
     # The difference image is scaled so its largest difference is white.
     scale = 1.0 / comparison.max_difference if comparison.max_difference > 0 else 1.0
-    write_image(paths["diff"], comparison.difference * scale)
+    write_image(paths["diff"], comparison.difference, scale=scale)
     written = {"3 images": time.perf_counter() - start}
     start = time.perf_counter()
     comparison_sheet(paths["sheet"], comparison,

@@ -62,14 +62,10 @@ def resolve_rows(samples, pattern, reconstruction, height, row0, first, rows):
     """
     k, held, width = samples.shape[:3]
     if reconstruction is None or reconstruction.name == "box":
-        own = samples[:, first - row0:first - row0 + rows]
-        if k == 1:
-            return own[0].astype(np.float32, copy=False)
-        # an elementwise sum in the pattern's order (a BLAS product's order depends on the array's length)
-        total = own[0].astype(np.float64) * pattern.weights[0]
-        for s in range(1, k):
-            total += own[s].astype(np.float64) * pattern.weights[s]
-        return total.astype(np.float32)
+        box = BoxSum(pattern.weights)
+        for s in range(k):
+            box.add(samples[s, first - row0:first - row0 + rows])
+        return box.pixels()
     image = np.empty((rows, width, 3))
     offsets, jitter_first, jitter_count, seed = pattern.kernel_arguments("integer")
     _core.resolve_filtered(np.ascontiguousarray(samples, np.float64), np.ascontiguousarray(offsets, np.float64),
@@ -78,6 +74,33 @@ def resolve_rows(samples, pattern, reconstruction, height, row0, first, rows):
                            reconstruction.code, reconstruction.radius, reconstruction.reach, image, thread_count(),
                            frame_height=height, row0=row0, first_row=first)
     return image.astype(np.float32)
+
+
+class BoxSum:
+    """The box filter's pixels of a block of pixels, from their samples given one at a time in the pattern's order.
+
+    Each pixel is the float64 sum of its samples' colours times the pattern's weights, added in sample
+    order (elementwise: a BLAS product's order would depend on the block's size), so any block of the
+    frame's rows gets the whole frame's pixels bit for bit; one sample is its colour as it is.
+    """
+
+    def __init__(self, weights):
+        self.weights = weights
+        self.total = None
+        self.added = 0
+
+    def add(self, colors):
+        """Add sample ``self.added``'s colours (rows, width, 3) float32 of the block."""
+        if len(self.weights) == 1:
+            self.total = colors
+        else:
+            term = colors.astype(np.float64) * self.weights[self.added]
+            self.total = term if self.total is None else np.add(self.total, term, out=self.total)
+        self.added += 1
+
+    def pixels(self):
+        """(rows, width, 3) float32, once every sample is added."""
+        return self.total.astype(np.float32, copy=False)
 
 
 @dataclass(frozen=True)
@@ -116,7 +139,7 @@ PNG_FILTER_NONE = 8  # libpng's PNG_FILTER_NONE: rows stored as they are, no per
 WRITERS = {".png": "uint8", ".ppm": "uint8", ".exr": "float", ".hdr": "float", ".tif": "float"}
 
 
-def write_image(path, image, *, quantization="none", metadata=None):
+def write_image(path, image, *, quantization="none", metadata=None, scale=None):
     """Write an (h, w, 3) float image through OpenImageIO.
 
     PNG and PPM get 8 bits per channel (clamped, no gamma): rounded, or with
@@ -125,6 +148,7 @@ def write_image(path, image, *, quantization="none", metadata=None):
     EXR, HDR and TIFF get linear floats (a uint8 image's values divided by
     255).  No time stamp is written, so files are reproducible.
     ``metadata`` (dict of str -> str) is written as header attributes.
+    ``scale`` multiplies a float image first (8-bit files: block by block of rows, with no scaled copy).
     """
     import OpenImageIO as oiio
 
@@ -144,11 +168,11 @@ def write_image(path, image, *, quantization="none", metadata=None):
     elif WRITERS[suffix] == "uint8":
         from castline.gzpixel import to_8bit
 
-        pixels, fmt = to_8bit(np.ascontiguousarray(image, dtype=np.float32), quantization), oiio.UINT8
+        pixels, fmt = to_8bit(np.asarray(image, dtype=np.float32), quantization, scale=scale), oiio.UINT8
     elif eight_bit:
         pixels, fmt = np.ascontiguousarray(image, dtype=np.float32) / np.float32(255.0), oiio.FLOAT
     else:
-        pixels, fmt = np.ascontiguousarray(image, dtype=np.float32), oiio.FLOAT
+        pixels, fmt = np.ascontiguousarray(image if scale is None else image * scale, dtype=np.float32), oiio.FLOAT
     path.parent.mkdir(parents=True, exist_ok=True)
     out = oiio.ImageOutput.create(str(path))
     if out is None:

@@ -15,11 +15,19 @@ import numpy as np
 from castline.film import to_gz12
 
 
-def to_8bit(image, quantization="none"):
-    """The 8-bit values a PNG or PPM of ``image`` (h, w, c) float holds: (h, w, c) uint8."""
-    if quantization == "gz":
-        return (to_gz12(image) >> 4).astype(np.uint8)
-    return np.round(np.clip(image, 0.0, 1.0) * 255.0).astype(np.uint8)
+ROWS_AT_A_TIME = 64  # to_8bit converts this many rows at a time: its float temporaries stay small
+
+
+def to_8bit(image, quantization="none", *, scale=None):
+    """The 8-bit values a PNG or PPM of ``image`` (h, w, c) float (times ``scale`` where given) holds: (h, w, c) uint8."""
+    out = np.empty(np.shape(image), np.uint8)
+    for lo in range(0, len(image), ROWS_AT_A_TIME):
+        rows = image[lo:lo + ROWS_AT_A_TIME] if scale is None else image[lo:lo + ROWS_AT_A_TIME] * scale
+        if quantization == "gz":
+            out[lo:lo + ROWS_AT_A_TIME] = to_gz12(rows) >> 4
+        else:
+            out[lo:lo + ROWS_AT_A_TIME] = np.round(np.clip(rows, 0.0, 1.0) * 255.0)
+    return out
 
 
 QUANTIZATION_COLUMNS = ("quantization_8bit", "quantization_12bit")

@@ -326,6 +326,7 @@ def _compare_in_bands(scene, prepared, warm, plans, progress, band_samples):
     cause = classify_disagreements(prepared, scene.camera, scene.render.pattern, index, frame.faces["raycast"],
                                    frame.faces["scanline"], coverage=scene.render.coverage)
     ray, ras = results["raycast"], results["scanline"]
-    difference = np.abs(ras.image - ray.image)
+    difference = np.subtract(ras.image, ray.image)
+    np.abs(difference, out=difference)  # in place: a frame-sized temporary less
     return Comparison(ray, ras, difference, len(index), int((difference.max(axis=2) > PIXEL_THRESHOLD).sum()),
                       float(difference.max()), cause, index, warm, prepared)

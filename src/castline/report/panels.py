@@ -80,11 +80,9 @@ def heat(values, low, high, colours, title, *, bar=True):
     factor = _reduction(values)
     if factor > 1:
         neutral = 0.5 * (low + high) if colours == "diverging" else low
-        blocks = _blocks(values[..., None], factor)[..., 0] - neutral
-        flat = blocks.transpose(0, 2, 1, 3).reshape(blocks.shape[0], blocks.shape[2], -1)
-        farthest = np.abs(flat).argmax(axis=2)
-        values = np.take_along_axis(flat, farthest[..., None], axis=2)[..., 0] + neutral
-        values[~np.isfinite(flat).all(axis=2)] = np.nan
+        step = max(1, REDUCED_ROWS // factor)  # block rows at a time: the temporaries stay small
+        values = np.concatenate([_farthest(values[lo:lo + step * factor], factor, neutral)
+                                 for lo in range(0, max(1, values.shape[0] // factor) * factor, step * factor)])
     finite = np.isfinite(values)
     coloured = heat_map(np.where(finite, values, low), low, high, colours)
     coloured[~finite] = NONFINITE
@@ -268,6 +266,20 @@ def _draw_legend(canvas, x, top, legend):
         canvas[y:y + SWATCH, x:x + SWATCH] = _eight_bit(colour)
         labels.append((x + SWATCH + MARGIN // 2, top + k * LINE_HEIGHT, text))
     return labels
+
+
+REDUCED_ROWS = 256  # heat reduces a wide image this many of its rows at a time
+
+
+def _farthest(values, factor, neutral):
+    """(h // factor, w // factor) of ``values`` (h, w) float32: each block's value farthest from ``neutral``, NaN
+    where the block holds a non-finite value."""
+    blocks = _blocks(values[..., None], factor)[..., 0] - neutral
+    flat = blocks.transpose(0, 2, 1, 3).reshape(blocks.shape[0], blocks.shape[2], -1)
+    farthest = np.abs(flat).argmax(axis=2)
+    reduced = np.take_along_axis(flat, farthest[..., None], axis=2)[..., 0] + neutral
+    reduced[~np.isfinite(flat).all(axis=2)] = np.nan
+    return reduced
 
 
 def _reduction(image):

@@ -36,8 +36,8 @@ def cause_panel(comparison):
     from castline.commands.compare import CAUSES
 
     k, height, width = comparison.raycast.samples.shape
-    labels = np.full(height * width, -1, np.int64)
-    np.maximum.at(labels, comparison.differing_index % (height * width), comparison.cause_of.astype(np.int64))
+    labels = np.full(height * width, -1, np.int8)  # a cause index a pixel: one byte (a 4K frame's 8 MB)
+    np.maximum.at(labels, comparison.differing_index % (height * width), comparison.cause_of.astype(np.int8))
     counts = comparison.causes
     legend = [(CAUSE_COLOURS[name], f"{name}: {counts[name]} sample{'' if counts[name] == 1 else 's'}")
               for name in CAUSES if counts[name]] or [((1.0, 1.0, 1.0), "no sample differs")]

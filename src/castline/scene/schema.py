@@ -109,8 +109,8 @@ def _keys():
         K("camera", "up", "vec3", (0.0, 1.0, 0.0), "the world's up; image y is its part orthogonal to the view",
           -MAX_COORDINATE, MAX_COORDINATE),
         K("camera", "fov", "number", 35.0, "field of view in degrees, across image x", *FOV_RANGE),
-        K("camera", "width", "int", 256, "image width in pixels", 1, MAX_IMAGE_SIZE),
-        K("camera", "height", "int", 256, "image height in pixels", 1, MAX_IMAGE_SIZE),
+        K("camera", "width", "int", 256, "image width in pixels; width x height <= 2**26 pixels", 1, MAX_IMAGE_SIZE),
+        K("camera", "height", "int", 256, "image height in pixels; width x height <= 2**26 pixels", 1, MAX_IMAGE_SIZE),
         K("camera", "projection", "str", "gz", "the note's gz projection or a pinhole with near and far",
           choices=("gz", "pinhole")),
         K("camera", "pixel_center", "str", "integer", "pixel (i, j)'s centre at (i, j) or (i + 0.5, j + 0.5)",
@@ -128,7 +128,10 @@ def _keys():
           choices=PIPELINES),
         K("render", "raster", "str", "scanline", "the object-order traversal: spans or LEE edge equations",
           choices=RASTERS),
-        K("render", "spp", "int", ABSENT, "samples per pixel", 1, MAX_SPP, computed="1"),
+        K("render", "spp", "int", ABSENT, "samples per pixel; samples per frame are not capped (frames over 2**20 samples are drawn in "
+          "bands of tile rows), except where a render needs every sample at once (--gzpixel, transparency, "
+          "traced rays, wireframe, painter, Warnock, the rasterizer's texture footprints): 2**26", 1, MAX_SPP,
+          computed="1"),
         K("render", "pattern", "str", ABSENT, "sample positions in a pixel",
           choices=("centre", "grid", "jitter", "gz6"), computed="\"centre\" at 1 spp, else \"grid\""),
         K("render", "seed", "int", 0, "the jitter pattern's seed", 0, MAX_SEED),
