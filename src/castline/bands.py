@@ -98,6 +98,8 @@ class BandPipeline:
         self.scene, self.prepared, self.pipeline, self.shader = scene, prepared, pipeline, shader
         self.derivatives = plan.runs("uv derivatives")
         self.hits = 0
+        self.traversal = 0.0  # seconds of the rasterizer's tiles
+        self.worker_seconds = 0.0  # seconds the workers spent finding and shading this pipeline's samples
         self.statistics = {}
         self.band = None
         if shader is not None:
@@ -118,6 +120,8 @@ class BandPipeline:
             return
         from castline.raster.traverse import DEPTH_TEST, DEPTH_TEST_LAST, OVERWRITE, TILE
 
+        start = time.perf_counter()
+
         scene, camera, bins = self.scene, self.scene.camera, self.bins
         render = scene.render
         k, rows = render.pattern.count, band.t1 - band.t0
@@ -135,6 +139,7 @@ class BandPipeline:
                              render.fill_rule == "none", render.coverage == "float", self.zbuf_i, self.zbuf_f,
                              np.empty((1, 1, 1), np.int32), self.tri_buf, thread_count(render.threads),
                              frame_height=camera.height, row0=band.t0)
+        self.traversal += time.perf_counter() - start
 
     def samples(self, s, r0, r1):
         """The SurfaceSamples of sample ``s`` of the frame's rows ``r0 .. r1 - 1`` (within the band's)."""
@@ -182,9 +187,12 @@ class BandedFrame:
     images : dict of str -> (height, width, 3) float32
     hits : dict of str -> int
     statistics : dict of str -> dict
-    timings : dict of str -> float
-        Seconds over all bands: ``traversal`` (the rasterizer's tiles), ``visibility+shading`` (samples found
-        and shaded, chunk by chunk), ``resolve``.
+    timings : dict of str -> dict of str -> float
+        Per pipeline, seconds over all bands: ``traversal`` (the rasterizer's tiles), then
+        ``visibility+shading+film`` (box filter: samples found, shaded and summed into pixels, chunk by
+        chunk) or ``visibility+shading`` and ``resolve`` (a wider filter); with two pipelines, drawn in the
+        same chunks, the workers' seconds on this one's samples (``visibility+shading (worker seconds)``)
+        and the wall seconds of both, named ``both pipelines' ...``.
     differing_index : (m,) int64
         Flat frame indices of the samples whose hit, object or primitive differ, ascending.
     faces : dict of str -> (m,) int64
@@ -217,23 +225,31 @@ def draw_bands(scene, prepared, pipelines, *, progress=None, band_samples=BAND_S
     reach = 0 if reconstruction is None or reconstruction.name == "box" else reconstruction.reach
     drawn = {name: BandPipeline(scene, prepared, name, plan, shader) for name, (plan, shader) in pipelines.items()}
     images = {name: np.empty((height, width, 3), np.float32) for name in drawn}
-    timings = {"traversal": 0.0, "visibility+shading": 0.0, "resolve": 0.0}
+    timings = {}  # wall seconds of every pipeline's chunks (and film)
     found = {}  # frame index of a chunk's first sample -> (differing frame indices, faces per pipeline)
     tally = Tally(drawn, prepared, found, progress)
     draw = _box_band if reach == 0 else _filtered_band
     rows_per_chunk = max(1, CHUNK_SAMPLES // width)
     for band in bands(height, band_rows_for(scene, band_samples, TILE), reach, TILE):
-        start = time.perf_counter()
         for pipe in drawn.values():
             pipe.traverse(band)
-        timings["traversal"] += time.perf_counter() - start
         draw(scene, drawn, band, rows_per_chunk, images, timings, tally)
     keys = sorted(found)
     differing = np.concatenate([found[key][0] for key in keys]) if keys else np.zeros(0, np.int64)
     faces = {name: (np.concatenate([found[key][1][name] for key in keys]) if keys else np.zeros(0, np.int64))
              for name in drawn}
     return BandedFrame(images, {name: pipe.hits for name, pipe in drawn.items()},
-                       {name: pipe.statistics for name, pipe in drawn.items()}, timings, differing, faces)
+                       {name: pipe.statistics for name, pipe in drawn.items()},
+                       {name: _timings(pipe, timings, len(drawn)) for name, pipe in drawn.items()}, differing, faces)
+
+
+def _timings(pipe, wall, pipelines):
+    """One pipeline's seconds (:class:`BandedFrame`'s ``timings``)."""
+    out = {"traversal": pipe.traversal} if pipe.pipeline == "scanline" else {}
+    if pipelines == 1:
+        return {**out, **wall}
+    return {**out, "visibility+shading (worker seconds)": pipe.worker_seconds,
+            **{f"both pipelines' {name}": seconds for name, seconds in wall.items()}}
 
 
 class Tally:
@@ -263,13 +279,16 @@ class Tally:
             self.found[first + own.start] = (first + own.start + index, faces)
 
 
-def _chunk_samples(drawn, s, r0, r1, colors_of):
+def _chunk_samples(drawn, s, r0, r1, colors_of, tally):
     """Every pipeline's samples of sample ``s``, rows ``r0 .. r1 - 1``, shaded into ``colors_of(name)``."""
     seen = {}
     for name, pipe in drawn.items():
+        start = time.perf_counter()
         samples = pipe.samples(s, r0, r1)
         pipe.shade(samples, s, r0, colors_of(name))
         seen[name] = samples
+        with tally.lock:
+            pipe.worker_seconds += time.perf_counter() - start
     return seen
 
 
@@ -289,7 +308,7 @@ def _box_band(scene, drawn, band, rows_per_chunk, images, timings, tally):
             sums = {name: BoxSum(pattern.weights) for name in drawn}
             for s in range(pattern.count):
                 colors = {name: np.empty(((r1 - r0) * width, 3), np.float32) for name in drawn}
-                seen = _chunk_samples(drawn, s, r0, r1, colors.get)
+                seen = _chunk_samples(drawn, s, r0, r1, colors.get, tally)
                 for name in drawn:
                     sums[name].add(colors[name].reshape(r1 - r0, width, 3))
                 tally.add(seen, s * per_frame + r0 * width, band, r0, r1, width)
@@ -297,7 +316,7 @@ def _box_band(scene, drawn, band, rows_per_chunk, images, timings, tally):
                 images[name][r0:r1] = sums[name].pixels()
 
     run_chunks(chunk, -(-(band.y1 - band.y0) // rows_per_chunk), threads=scene.render.threads, chunk=1)
-    timings["visibility+shading"] += time.perf_counter() - start
+    _add(timings, "visibility+shading+film", time.perf_counter() - start)
 
 
 def _filtered_band(scene, drawn, band, rows_per_chunk, images, timings, tally):
@@ -315,16 +334,20 @@ def _filtered_band(scene, drawn, band, rows_per_chunk, images, timings, tally):
             r0 = band.w0 + q * rows_per_chunk
             r1 = min(band.w1, r0 + rows_per_chunk)
             seen = _chunk_samples(drawn, s, r0, r1,
-                                  lambda name: colors[name][s, r0 - band.w0:r1 - band.w0].reshape(-1, 3))
+                                  lambda name: colors[name][s, r0 - band.w0:r1 - band.w0].reshape(-1, 3), tally)
             tally.add(seen, s * width * height + r0 * width, band, r0, r1, width)
 
     run_chunks(chunk, k * chunks_per_sample, threads=scene.render.threads, chunk=1)
-    timings["visibility+shading"] += time.perf_counter() - start
+    _add(timings, "visibility+shading", time.perf_counter() - start)
     start = time.perf_counter()
     for name in drawn:
         images[name][band.y0:band.y1] = resolve_rows(colors[name], pattern, scene.render.reconstruction, height,
                                                      band.w0, band.y0, band.y1 - band.y0)
-    timings["resolve"] += time.perf_counter() - start
+    _add(timings, "resolve", time.perf_counter() - start)
+
+
+def _add(timings, name, seconds):
+    timings[name] = timings.get(name, 0.0) + seconds
 
 
 def tally_of(scene, hits):

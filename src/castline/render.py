@@ -302,7 +302,7 @@ def render(scene, *, pipeline=None, progress=None, prepared=None, band_samples=b
     if needs_samples is None and bands.banded(scene, {pipeline: plan}, band_samples):
         frame = bands.draw_bands(scene, prepared, {pipeline: (plan, shader)}, progress=progress,
                                  band_samples=band_samples)
-        timings.update(frame.timings)
+        timings.update(frame.timings[pipeline])
         return RenderResult(frame.images[pipeline], bands.tally_of(scene, frame.hits[pipeline]), pipeline, plan,
                             timings, frame.statistics[pipeline])
     whole_frame_check(scene, needs_samples or bands.whole_frame_reason(scene, plan, pipeline) or "this render")

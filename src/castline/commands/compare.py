@@ -321,7 +321,7 @@ def _compare_in_bands(scene, prepared, warm, plans, progress, band_samples):
                                                for name, plan in plans.items()},
                              progress=progress, band_samples=band_samples)
     results = {name: RenderResult(frame.images[name], bands.tally_of(scene, frame.hits[name]), name, plan,
-                                  dict(frame.timings), frame.statistics[name]) for name, plan in plans.items()}
+                                  frame.timings[name], frame.statistics[name]) for name, plan in plans.items()}
     index = frame.differing_index
     cause = classify_disagreements(prepared, scene.camera, scene.render.pattern, index, frame.faces["raycast"],
                                    frame.faces["scanline"], coverage=scene.render.coverage)
