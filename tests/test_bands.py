@@ -92,3 +92,14 @@ def test_04_what_needs_every_sample_keeps_the_whole_frame_and_says_so_over_the_c
     with pytest.raises(CastlineError, match=r"8192 x 4096 x 4 = 134217728 samples: --gzpixel needs every "
                                             r"sample of the frame at once, at most 67108864"):
         render(big, pipeline="scanline", needs_samples="--gzpixel")
+
+
+def test_05_bands_do_not_depend_on_the_thread_count():
+    import dataclasses
+
+    scene = CASES["filters (4 jittered, Gaussian radius 2)"]()
+    compared = [compare_pipelines(dataclasses.replace(scene, render=dataclasses.replace(scene.render, threads=n)),
+                                  band_samples=FORCED) for n in (1, 2)]
+    one, two = compared
+    assert np.array_equal(one.raycast.image, two.raycast.image) and np.array_equal(one.raster.image, two.raster.image)
+    assert np.array_equal(one.differing_index, two.differing_index) and np.array_equal(one.cause_of, two.cause_of)

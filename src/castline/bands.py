@@ -121,7 +121,6 @@ class BandPipeline:
         from castline.raster.traverse import DEPTH_TEST, DEPTH_TEST_LAST, OVERWRITE, TILE
 
         start = time.perf_counter()
-
         scene, camera, bins = self.scene, self.scene.camera, self.bins
         render = scene.render
         k, rows = render.pattern.count, band.t1 - band.t0
