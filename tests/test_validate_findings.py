@@ -75,7 +75,8 @@ def test_02_a_shift_down_is_plus_y(scene, ours):
     theirs[1:] = ours[:-1]
     result = validate(scene, theirs)
     assert result.diagnoses[0].name == "one-pixel shift"
-    assert "moved by (0, +1) px" in result.diagnoses[0].detail and "-0" not in lines_of(result, scene)
+    assert "moved by (0, +1) px" in result.diagnoses[0].detail
+    assert "-0" not in lines_of(result, scene).replace(str(scene.source), "")  # no signed zero (the path may hold one)
 
 
 def test_03_a_gamma_encoded_image_with_another_ambient_term_is_named_and_the_ambient_remains(scene, ours, tmp_path):

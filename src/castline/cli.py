@@ -337,11 +337,12 @@ def _render(args):
     with _claimed(paths.values(), args.output):
         prepared, warm = set_up(scene, (pipeline,))
         with _progress_bar(total, not args.no_progress) as bar:
-            result = render(scene, pipeline=pipeline, progress=bar.update, prepared=prepared)
+            result = render(scene, pipeline=pipeline, progress=bar.update, prepared=prepared,
+                            needs_samples="--gzpixel" if args.gzpixel else None)
         write_image(output, result.image, quantization=scene.render.quantization)
         if args.gzpixel:
             write_gzpixel(output.with_suffix(".npz"), result.image, result.samples, scene.render.pattern.count)
-    hits = int(result.samples.hit.sum())
+    hits = result.hit_count
     t = result.timings
     print(f"{output}: {scene.camera.width}x{scene.camera.height}, {pipeline}, "
           f"{scene.render.pattern.count} spp, {hits} of {total} samples hit; "
@@ -407,7 +408,7 @@ def _write_both(scene, paths, args):
 
     total = scene.render.pattern.count * scene.camera.width * scene.camera.height
     with _progress_bar(total, not args.no_progress) as bar:
-        comparison = compare_pipelines(scene, progress=bar.update)
+        comparison = compare_pipelines(scene, progress=bar.update, needs_samples="--gzpixel" if args.gzpixel else None)
     raster = scene.render.raster
     seconds = {}
 
@@ -433,7 +434,7 @@ def _write_both(scene, paths, args):
     # the sheet (composed, then encoded) beside the images' encoding, which releases the GIL
     run_tasks([timed("sheet", lambda: comparison_sheet(paths["sheet"], comparison, title=title, scene=scene)),
                timed("renders", write_renders),
-               timed("difference", lambda: write_image(paths["diff"], comparison.difference * scale))])
+               timed("difference", lambda: write_image(paths["diff"], comparison.difference, scale=scale))])
     written = {"4 files": time.perf_counter() - start, "sheet": seconds["sheet"],
                "3 images": seconds["renders"] + seconds["difference"]}
     return comparison, written

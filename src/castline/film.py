@@ -33,24 +33,74 @@ def resolve(sample_colors, pattern, shape, reconstruction=None):
 
     Notes
     -----
-    The tent and Gaussian filters are summed in float64 by the compiled core
-    (src/core/film/resolve.cpp) on :func:`castline.threads.thread_count`
-    threads, in fixed tiles of rows: the image does not depend on the count.
+    The box filter sums each pixel's samples in float64 in the pattern's
+    order; the tent and Gaussian filters are summed in float64 by the compiled
+    core (src/core/film/resolve.cpp) on :func:`castline.threads.thread_count`
+    threads, in fixed tiles of rows: the image depends on neither the thread
+    count nor on which rows are resolved together (:func:`resolve_rows`).
     """
     k, height, width = shape
-    samples = sample_colors.reshape(k, height, width, 3)
-    box = reconstruction is None or reconstruction.name == "box"
-    if box and k == 1:
-        return samples[0].astype(np.float32, copy=False)
-    if box:
-        return np.tensordot(pattern.weights, samples, axes=1).astype(np.float32)
-    image = np.empty((height, width, 3))
+    return resolve_rows(sample_colors.reshape(k, height, width, 3), pattern, reconstruction, height, 0, 0, height)
+
+
+def resolve_rows(samples, pattern, reconstruction, height, row0, first, rows):
+    """Output rows ``first .. first + rows - 1`` of a frame of ``height`` rows (a band of it, :mod:`castline.bands`).
+
+    Parameters
+    ----------
+    samples : (k, held, width, 3) float
+        The colours of the frame's rows ``row0 .. row0 + held - 1``: every row within the filter's
+        reach of the output rows (``reconstruction.reach`` rows above and below, inside the frame).
+    pattern : SamplePattern
+    reconstruction : ReconstructionFilter or None
+    height, row0, first, rows : int
+
+    Returns
+    -------
+    (rows, width, 3) float32
+        What :func:`resolve` of the whole frame has in those rows, bit for bit.
+    """
+    k, held, width = samples.shape[:3]
+    if reconstruction is None or reconstruction.name == "box":
+        box = BoxSum(pattern.weights)
+        for s in range(k):
+            box.add(samples[s, first - row0:first - row0 + rows])
+        return box.pixels()
+    image = np.empty((rows, width, 3))
     offsets, jitter_first, jitter_count, seed = pattern.kernel_arguments("integer")
     _core.resolve_filtered(np.ascontiguousarray(samples, np.float64), np.ascontiguousarray(offsets, np.float64),
                            np.ascontiguousarray(jitter_first, np.int64), np.ascontiguousarray(jitter_count, np.int64),
                            int(seed), np.ascontiguousarray(pattern.weights, np.float64),
-                           reconstruction.code, reconstruction.radius, reconstruction.reach, image, thread_count())
+                           reconstruction.code, reconstruction.radius, reconstruction.reach, image, thread_count(),
+                           frame_height=height, row0=row0, first_row=first)
     return image.astype(np.float32)
+
+
+class BoxSum:
+    """The box filter's pixels of a block of pixels, from their samples given one at a time in the pattern's order.
+
+    Each pixel is the float64 sum of its samples' colours times the pattern's weights, added in sample
+    order (elementwise: a BLAS product's order would depend on the block's size), so any block of the
+    frame's rows gets the whole frame's pixels bit for bit; one sample is its colour as it is.
+    """
+
+    def __init__(self, weights):
+        self.weights = weights
+        self.total = None
+        self.added = 0
+
+    def add(self, colors):
+        """Add sample ``self.added``'s colours (rows, width, 3) float32 of the block."""
+        if len(self.weights) == 1:
+            self.total = colors
+        else:
+            term = colors.astype(np.float64) * self.weights[self.added]
+            self.total = term if self.total is None else np.add(self.total, term, out=self.total)
+        self.added += 1
+
+    def pixels(self):
+        """(rows, width, 3) float32, once every sample is added."""
+        return self.total.astype(np.float32, copy=False)
 
 
 @dataclass(frozen=True)
@@ -89,7 +139,7 @@ PNG_FILTER_NONE = 8  # libpng's PNG_FILTER_NONE: rows stored as they are, no per
 WRITERS = {".png": "uint8", ".ppm": "uint8", ".exr": "float", ".hdr": "float", ".tif": "float"}
 
 
-def write_image(path, image, *, quantization="none", metadata=None):
+def write_image(path, image, *, quantization="none", metadata=None, scale=None):
     """Write an (h, w, 3) float image through OpenImageIO.
 
     PNG and PPM get 8 bits per channel (clamped, no gamma): rounded, or with
@@ -98,6 +148,7 @@ def write_image(path, image, *, quantization="none", metadata=None):
     EXR, HDR and TIFF get linear floats (a uint8 image's values divided by
     255).  No time stamp is written, so files are reproducible.
     ``metadata`` (dict of str -> str) is written as header attributes.
+    ``scale`` multiplies a float image first (8-bit files: block by block of rows, with no scaled copy).
     """
     import OpenImageIO as oiio
 
@@ -117,11 +168,11 @@ def write_image(path, image, *, quantization="none", metadata=None):
     elif WRITERS[suffix] == "uint8":
         from castline.gzpixel import to_8bit
 
-        pixels, fmt = to_8bit(np.ascontiguousarray(image, dtype=np.float32), quantization), oiio.UINT8
+        pixels, fmt = to_8bit(np.asarray(image, dtype=np.float32), quantization, scale=scale), oiio.UINT8
     elif eight_bit:
         pixels, fmt = np.ascontiguousarray(image, dtype=np.float32) / np.float32(255.0), oiio.FLOAT
     else:
-        pixels, fmt = np.ascontiguousarray(image, dtype=np.float32), oiio.FLOAT
+        pixels, fmt = np.ascontiguousarray(image if scale is None else image * scale, dtype=np.float32), oiio.FLOAT
     path.parent.mkdir(parents=True, exist_ok=True)
     out = oiio.ImageOutput.create(str(path))
     if out is None:

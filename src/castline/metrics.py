@@ -20,8 +20,10 @@ def largest_channel(image):
     The same values as ``image.max(axis=2)``, which numpy reduces along the
     short last axis several times slower than these whole-plane maxima.
     """
-    return np.maximum.reduce([image[..., c] for c in range(image.shape[2])]) if image.shape[2] > 1 \
-        else image[..., 0].copy()
+    largest = image[..., 0].copy()
+    for c in range(1, image.shape[2]):
+        np.maximum(largest, image[..., c], out=largest)  # in place: one plane-sized array in all
+    return largest
 
 
 def image_metrics(reference, test):
