@@ -1,22 +1,27 @@
 """The vectorised shading (src/core/shading/simd/) under every clone this CPU runs.
 
-The untextured Phong-mode samples of the classic model, Lambert and normalised Phong are shaded by lanes
+The untextured Phong-mode samples of the classic model and of every BRDF model but the mirror
+(Lambert, normalised Phong, Blinn-Phong, GGX, Disney in its three variants) are shaded by lanes
 whose bodies are each compiled several ways: the scalar
 reference (one lane at a time, ``-fno-tree-vectorize``) and the SSE2, AVX2 and AVX-512 clones
 (``castline._core.shading_clones()`` lists the ones this CPU runs; ``set_shading_clone`` or the
 ``CASTLINE_SHADING_CLONE`` environment variable picks one).  Every operation in it is an IEEE operation
-(+ - * /, sqrt: correctly rounded, no FMA under -ffp-contract=off) or the same glibc ``pow`` call, in
-the per-sample path's order, so the bound is 0 ulp: every clone must give the per-sample path's
-doubles, bit for bit.  A clone this CPU lacks is skipped with its reason.
+(+ - * /, sqrt: correctly rounded, no FMA under -ffp-contract=off) or the same glibc ``pow``, ``exp2``
+or ``log`` call, in the per-sample path's order (GGX and Disney run the per-sample code itself per
+lane), so the bound is 0 ulp: every clone must give the per-sample path's doubles, bit for bit.  A
+clone this CPU lacks is skipped with its reason.
 
 * test_01: known answers on a synthetic scene of edge cases (back faces, cancelling and zero normals, an
   eye on the surface, exponents 0, integers, a fraction and one past the squaring limit, lighting spaces
-  with and without a transform, a constant eye; for Lambert and normalised Phong, face tangents and
-  zero ones), against the per-sample ``classic_shade`` or ``physical_shade`` (``_core.shade_points``
-  at ``_core.normal_rows``' normals) and numpy for the Gouraud lanes and misses mixed in; test_01b
-  secondary-ray eyes against the reference clone;
+  with and without a transform, a constant eye; for the BRDF models, face tangents and zero ones, and
+  per model the parameters that switch its branches: Blinn-Phong's two normalisations, GGX's smallest
+  and largest roughness, Disney's variants, metallic 0 and 1, subsurface, sheen, clearcoat,
+  anisotropy, a black base, specular 0), against the per-sample ``classic_shade`` or
+  ``physical_shade`` (``_core.shade_points`` at ``_core.normal_rows``' normals) and numpy for the
+  Gouraud lanes and misses mixed in; test_01b secondary-ray eyes against the reference clone;
 * test_02: the golden cases of the scenes with such materials under each clone;
-* test_03: a clone the CPU does not run is refused in one line, from the call and from the variable.
+* test_03: a clone the CPU does not run is refused in one line, from the call and from the variable;
+* test_04: the benchmark's batch (``_core.phong_batch``) of each model's lanes.
 """
 
 import os
@@ -32,7 +37,52 @@ ALL_CLONES = ["reference", "sse2", "avx2", "avx512f"]
 SUPPORTED = _core.shading_clones()
 N_FACES = 160  # edge_case_scene's
 PHONG_SCENES = {"default", "filters", "shading-phong", "transparency", "two-rooms",  # classic Phong materials
-                "phong-blinn"}  # Lambert and normalised Phong ones
+                "phong-blinn",  # Lambert, normalised Phong and Blinn-Phong ones
+                "conductors", "disney-balls", "disney-rows"}  # GGX, Disney
+ROW = 16  # parameters.ROW_WIDTH
+
+
+def disney_row(base, variant, **values):
+    """A Disney parameter row (disney.h's columns) from ``base`` and the named values (the rest 0)."""
+    names = ["metallic", "subsurface", "specular", "specular_tint", "roughness", "anisotropic", "sheen",
+             "sheen_tint", "clearcoat", "clearcoat_gloss"]
+    row = np.zeros(ROW)
+    row[:3] = base
+    for name, value in values.items():
+        row[3 + names.index(name)] = value
+    row[13] = {"2014": 0.0, "2012": 1.0, "mitsuba": 2.0}[variant]
+    return row
+
+
+def brdf_row(*values):
+    row = np.zeros(ROW)
+    row[:len(values)] = values
+    return row
+
+
+# Objects 0, 1, 2 of edge_case_scene: (model id, parameter row) each; object 3 is Gouraud (classic).
+MODEL_SETS = {
+    "lambert-phong": [(1, None), (2, 7.0), (2, 32.5)],  # Lambert; normalised Phong of exponents 7 and 32.5
+    "blinn-ggx": [(3, brdf_row(0.3, 0.2, 0.1, 0.5, 0.6, 0.7, 7.0, 0.0)),      # kd, ks, n = 7, exact C(n)
+                  (3, brdf_row(0.1, 0.4, 0.2, 0.8, 0.3, 0.5, 32.5, 1.0)),     # n = 32.5 (pow), approximate C(n)
+                  (4, brdf_row(0.3, 0.143036, 0.375307, 1.44205, 3.983, 2.38556, 1.60336))],  # gold, alpha 0.3
+    "blinn0-ggx-edges": [(3, brdf_row(0.6, 0.5, 0.4, 0.3, 0.2, 0.1, 0.0, 0.0)),  # n = 0: the lobe is C(0)
+                         (4, brdf_row(1e-4, 0.2, 0.9, 1.1, 3.9, 2.4, 2.1)),    # alpha at its floor
+                         (4, brdf_row(1.0, 1.5, 1.5, 1.5, 0.0, 0.0, 0.0))],    # alpha 1, k = 0
+    "disney": [(6, disney_row([0.8, 0.3, 0.2], "2014", subsurface=0.6, specular=0.5, specular_tint=0.4,
+                              roughness=0.35, anisotropic=0.7, sheen=0.8, sheen_tint=0.5, clearcoat=0.8,
+                              clearcoat_gloss=0.6)),
+               (6, disney_row([0.2, 0.5, 0.9], "2012", metallic=0.5, specular=0.5, roughness=0.6,
+                              clearcoat=0.3, clearcoat_gloss=1.0)),
+               (6, disney_row([0.7, 0.6, 0.1], "mitsuba", metallic=0.3, subsurface=0.5, specular=0.6,
+                              specular_tint=0.7, roughness=0.4, anisotropic=0.5, sheen=1.0, sheen_tint=0.3,
+                              clearcoat=1.0, clearcoat_gloss=0.2))],
+    "disney-edges": [(6, disney_row([0.0, 0.0, 0.0], "mitsuba", specular=0.0, roughness=0.0, sheen=1.0,
+                                    sheen_tint=0.5, subsurface=0.3)),  # black: tint 1; specular 0: eta 1
+                     (6, disney_row([0.9, 0.6, 0.3], "2014", metallic=1.0, roughness=0.0, clearcoat=1.0)),
+                     (6, disney_row([0.4, 0.4, 0.9], "mitsuba", metallic=1.0, specular=1.0, specular_tint=1.0,
+                                    roughness=1.0, anisotropic=1.0, clearcoat=0.5, clearcoat_gloss=1.0))],
+}
 
 
 def clone_param(name):
@@ -59,10 +109,10 @@ def unit_rows(rng, n):
     return v / np.linalg.norm(v, axis=1, keepdims=True)
 
 
-def edge_case_scene(seed=5, physical=False):
+def edge_case_scene(seed=5, models=None):
     """Four objects (Phong x 3, Gouraud x 1) over random triangles, with the edge cases of the docstring;
-    ``physical``: objects 0, 1, 2 are Lambert, normalised Phong (exponent 7) and normalised Phong (32.5),
-    with face tangents (every fifth one zero: the basis of N), instead of classic."""
+    ``models``: a MODEL_SETS key, objects 0, 1, 2 of those models, with face tangents (every fifth one
+    zero: the basis of N), instead of classic."""
     rng = np.random.default_rng(seed)
     n_obj, faces_per, n_lights = 4, 40, 3
     n_faces = n_obj * faces_per  # N_FACES
@@ -72,6 +122,7 @@ def edge_case_scene(seed=5, physical=False):
     normals[9:12] = 0.0                                     # face 3: no vertex normal at all
     face_normals = unit_rows(rng, n_faces)
     face_normals[3] = 0.0                                   # face 3: degenerate (the ambient term only)
+    physical = models is not None
     frames = np.zeros((0, 6))
     if physical:
         frames = np.ascontiguousarray(rng.normal(size=(n_faces, 6)))
@@ -82,13 +133,17 @@ def edge_case_scene(seed=5, physical=False):
                      face_normals=face_normals, frames=frames, uvs=np.zeros((0, 2)),
                      w_vertex=np.ones(n_vert), screen=False)
     # classic rows ka, kd, ks, spec: exponents 7 (squaring), 0, 32.5 (pow), 1e6 (past the squaring limit: pow)
-    params = np.zeros((4, 10))
+    params = np.zeros((4, ROW))
     params[:, :9] = rng.uniform(0.1, 0.9, size=(4, 9))
     params[:, 9] = [7.0, 0.0, 32.5, 1e6]
     model = None
     if physical:
-        model = np.array([1, 2, 2, 0], np.int32)  # lambert, phong, phong, classic (the Gouraud object)
-        params[1, 6], params[2, 6] = 7.0, 32.5
+        model = np.array([m for m, _ in MODEL_SETS[models]] + [0], np.int32)  # + classic (the Gouraud object)
+        for o, (m, row) in enumerate(MODEL_SETS[models]):
+            if m == 2:
+                params[o, 6] = row  # normalised Phong: kd, ks random, this exponent
+            elif row is not None:
+                params[o] = row
     objects = np.zeros((n_obj, 8))
     objects[:, 0] = [0, 1, 2, 3]                    # material of each object
     objects[:, 1:4] = rng.normal(size=(n_obj, 3)) * 5.0  # eye point
@@ -129,10 +184,17 @@ def shade(mesh, lighting, obj, prim, bary, position, eye_points, background):
     return out, corner_colors
 
 
-@pytest.mark.parametrize("physical", [False, True], ids=["classic", "lambert-phong"])
+def diffuse_albedo(model, row):
+    """What each model's ambient term multiplies La by (models.h's diffuse_albedo), in its order."""
+    if model == 4:
+        return np.zeros(3)
+    return (1.0 - row[3]) * row[:3] if model == 6 else row[:3]
+
+
+@pytest.mark.parametrize("models", [None, *MODEL_SETS], ids=["classic", *MODEL_SETS])
 @pytest.mark.parametrize("clone", [clone_param(c) for c in ALL_CLONES])
-def test_01_every_clone_gives_the_per_sample_shade_point_bit_for_bit(clone, physical, use_clone):
-    rng, mesh_args, lighting_args = edge_case_scene(physical=physical)
+def test_01_every_clone_gives_the_per_sample_shade_point_bit_for_bit(clone, models, use_clone):
+    rng, mesh_args, lighting_args = edge_case_scene(models=models)
     mesh, lighting = _core.ShadingMesh(**mesh_args), _core.Lighting(*lighting_args)
     obj, prim, bary, position = edge_case_samples(rng, mesh_args, lighting_args)
     background = np.array([0.25, 0.5, 0.75])
@@ -156,7 +218,8 @@ def test_01_every_clone_gives_the_per_sample_shade_point_bit_for_bit(clone, phys
     params, ambient = lighting_args[1], lighting_args[-1]
     only_ambient = (obj == 0) & ((prim == 3) | np.all(position == lighting_args[3][0, 1:4], axis=1))
     assert only_ambient.sum() >= 3
-    ambient_only = params[0, :3] * ambient  # Ka La, or Lambert's albedo times La
+    model0 = 0 if models is None else MODEL_SETS[models][0][0]
+    ambient_only = diffuse_albedo(model0, params[0]) * ambient  # Ka La, or the model's albedo times La
     assert np.array_equal(out[only_ambient], np.broadcast_to(ambient_only, (int(only_ambient.sum()), 3)))
     assert (np.abs(normals).sum(axis=1) == 0).any()
 
@@ -202,17 +265,20 @@ def test_03_a_clone_the_cpu_does_not_run_is_refused_in_one_line():
     assert SUPPORTED[:2] == ["reference", "sse2"] and set(SUPPORTED) <= set(ALL_CLONES)
 
 
-def test_04_the_benchmarks_batch_holds_every_phong_hit_and_shades_them_alike_under_every_clone():
-    rng, mesh_args, lighting_args = edge_case_scene(seed=3)
+@pytest.mark.parametrize("models, model", [(None, 0), ("blinn-ggx", 3), ("blinn-ggx", 4), ("disney", 6)],
+                         ids=["classic", "blinn-phong", "ggx", "disney"])
+def test_04_the_benchmarks_batch_holds_every_hit_of_its_model_and_shades_them_alike_under_every_clone(models, model):
+    rng, mesh_args, lighting_args = edge_case_scene(seed=3, models=models)
     mesh, lighting = _core.ShadingMesh(**mesh_args), _core.Lighting(*lighting_args)
     obj, prim, bary, position = edge_case_samples(rng, mesh_args, lighting_args)
     out, _ = shade(mesh, lighting, obj, prim, bary, position, np.zeros((0, 3)), np.zeros(3))
-    batch = _core.phong_batch(mesh, lighting, obj, prim, bary, position)
-    phong = (obj >= 0) & (obj < 3)
-    assert batch.hits == phong.sum()
-    assert batch.calls >= 3 * (len(obj) // 64)  # three Phong objects in nearly every tile of 64
+    batch = _core.phong_batch(mesh, lighting, obj, prim, bary, position, model)
+    of_model = [o for o in range(3) if (0 if models is None else MODEL_SETS[models][o][0]) == model]
+    lanes = np.isin(obj, of_model)
+    assert batch.hits == lanes.sum()
+    assert batch.calls >= len(of_model) * (len(obj) // 64)  # each such object in nearly every tile of 64
     red = {c: batch.shade(mesh, lighting, c) for c in SUPPORTED}
     assert len(set(red.values())) == 1, red  # the same doubles summed in the same order
-    assert red["reference"] == pytest.approx(out[phong, 0].sum(), rel=1e-12)  # another order: rounding only
+    assert red["reference"] == pytest.approx(out[lanes, 0].sum(), rel=1e-12)  # another order: rounding only
     hot = {c: batch.shade(mesh, lighting, c, hot=True) for c in SUPPORTED}
     assert len(set(hot.values())) == 1 and batch.hot_hits <= batch.calls * 64

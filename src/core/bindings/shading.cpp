@@ -108,19 +108,20 @@ void normal_rows(const MeshTable& mesh, Vector<int64_t> face, In<double, nb::sha
 
 shading::simd::PhongBatch phong_batch(const MeshTable& mesh, const LightingTable& lighting, Vector<int32_t> object_id,
                                       Vector<int32_t> prim_id, In<double, nb::shape<-1, 3>> bary,
-                                      In<double, nb::shape<-1, 3>> world_position) {
+                                      In<double, nb::shape<-1, 3>> world_position, int32_t model) {
   const auto n = object_id.shape(0);
   require(prim_id.shape(0) == n && bary.shape(0) == n && world_position.shape(0) == n,
           "object_id, prim_id, bary, world_position: one row per sample");
   const shading::SampleRows rows{static_cast<int64_t>(n), object_id.data(), prim_id.data(), bary.data(),
                                  world_position.data(), nullptr, nullptr};
+  require(shading::simd::has_lanes(model), "model: a model with lanes (not the mirror)");
   nb::gil_scoped_release release;
-  return shading::simd::gather_phong_batch(rows, mesh.view, lighting.view);
+  return shading::simd::gather_phong_batch(rows, mesh.view, lighting.view, model);
 }
 
 double shade_phong_batch(const shading::simd::PhongBatch& batch, const MeshTable& mesh, const LightingTable& lighting,
                          const std::string& clone, bool hot) {
-  const shading::simd::PhongKernel kernel = shading::simd::phong_kernel_of(clone);
+  const shading::simd::PhongKernel kernel = shading::simd::kernel_of(clone, batch.model);
   nb::gil_scoped_release release;
   return shading::simd::shade_phong_batch(batch, mesh.view, lighting.view, kernel, hot);
 }
@@ -135,7 +136,7 @@ void bind_shading_clones(nb::module_& m) {
   m.def("set_shading_clone", &shading::simd::select_clone, "name"_a,
         "Shade with clone `name` from now on (ValueError when this CPU does not run it).");
   nb::class_<shading::simd::PhongBatch>(m, "PhongBatch",
-                                        "Every classic Phong hit of a call in the kernel's lanes (phong_batch.h).")
+                                        "Every hit of a call on one model's lanes, in the kernel's lanes (phong_batch.h).")
       .def_ro("hits", &shading::simd::PhongBatch::hits)
       .def_prop_ro("calls", [](const shading::simd::PhongBatch& b) { return b.lanes.size(); })
       .def_prop_ro("hot_hits", [](const shading::simd::PhongBatch& b) {
@@ -145,8 +146,8 @@ void bind_shading_clones(nb::module_& m) {
            "Shade every lane with clone `clone` (the colours are dropped); the sum of the red channel.  hot: "
            "as many calls, each on the fullest call's lanes (in cache: the arithmetic alone).");
   m.def("phong_batch", &phong_batch, "mesh"_a, "lighting"_a, "object_id"_a.noconvert(), "prim_id"_a.noconvert(),
-        "bary"_a.noconvert(), "world_position"_a.noconvert(),
-        "The lanes shade_samples gives the classic Phong kernel for these camera samples (no textures).");
+        "bary"_a.noconvert(), "world_position"_a.noconvert(), "model"_a = 0,
+        "The lanes shade_samples gives model `model`'s kernel (0: classic) for these camera samples (no textures).");
 }
 
 }  // namespace

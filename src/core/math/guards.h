@@ -49,15 +49,22 @@ inline double guarded_pow(double base, double n) {
   return result;
 }
 
+// result x^e by repeated squaring, one step per bit of e, unrolled at compile time (no loop: a loop over
+// lanes that calls it stays one loop, which GCC can vectorise).
+template <int e>
+inline double power_steps(double result, double square) {
+  if constexpr (e == 0) {
+    return result;
+  } else {
+    if constexpr ((e & 1) != 0) result *= square;
+    return power_steps<(e >> 1)>(result, square * square);
+  }
+}
+
 // x^k for a literal integer k >= 1 as numba unrolls `x ** k`: repeated squaring, x^5 = x (x^2 x^2).
 template <int k>
 inline double power(double x) {
-  double result = 1.0, square = x;
-  for (int e = k; e != 0; e >>= 1) {
-    if (e & 1) result *= square;
-    square *= square;
-  }
-  return result;
+  return power_steps<k>(1.0, x);
 }
 
 // a^b for an integer b as numba computes `float ** int`: repeated squaring, 1 / a^-b for b < 0.

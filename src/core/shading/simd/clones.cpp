@@ -12,15 +12,21 @@ namespace {
 
 struct Clone {
   const char* name;
-  PhongKernel phong, lambert, phong_brdf;  // classic Phong, Lambert, normalised Phong
+  LaneKernels (*kernels)();
 };
 
-constexpr Clone clones[] = {
-    {"reference", classic_phong_reference, lambert_lanes_reference, phong_lanes_reference},
-    {"sse2", classic_phong_sse2, lambert_lanes_sse2, phong_lanes_sse2},
-    {"avx2", classic_phong_avx2, lambert_lanes_avx2, phong_lanes_avx2},
-    {"avx512f", classic_phong_avx512, lambert_lanes_avx512, phong_lanes_avx512}};
+constexpr Clone clones[] = {{"reference", reference_kernels},
+                            {"sse2", sse2_kernels},
+                            {"avx2", avx2_kernels},
+                            {"avx512f", avx512_kernels}};
 constexpr int clone_count = sizeof(clones) / sizeof(clones[0]);
+
+// Each clone's kernels, filled once.
+const LaneKernels& kernels_of(int index) {
+  static const LaneKernels table[clone_count] = {clones[0].kernels(), clones[1].kernels(), clones[2].kernels(),
+                                                 clones[3].kernels()};
+  return table[index];
+}
 
 bool cpu_runs(int index) {
   __builtin_cpu_init();
@@ -72,13 +78,13 @@ void select_clone(const std::string& name) { choice() = index_of(name); }
 std::string selected_clone() { return clones[choice().load()].name; }
 
 PhongKernel lane_kernel(int32_t model) {
-  const Clone& c = clones[choice().load()];
-  if (model == classic) return c.phong;
-  if (model == lambert) return c.lambert;
-  if (model == phong) return c.phong_brdf;
-  return nullptr;
+  if (!has_lanes(model)) return nullptr;
+  return kernels_of(choice().load()).of[model];
 }
 
-PhongKernel phong_kernel_of(const std::string& name) { return clones[index_of(name)].phong; }
+PhongKernel kernel_of(const std::string& name, int32_t model) {
+  if (!has_lanes(model)) throw std::invalid_argument("shading model " + std::to_string(model) + " has no lanes");
+  return kernels_of(index_of(name)).of[model];
+}
 
 }  // namespace castline::shading::simd

@@ -23,7 +23,7 @@ std::string selected_clone();
 // The clone in use's kernel for the lanes of model `model` (models.h), or null: the model has no lanes.
 PhongKernel lane_kernel(int32_t model);
 
-// The classic Phong kernel of clone `name` (std::invalid_argument as select_clone).
-PhongKernel phong_kernel_of(const std::string& name);
+// Clone `name`'s kernel for model `model` (std::invalid_argument as select_clone, or: the model has no lanes).
+PhongKernel kernel_of(const std::string& name, int32_t model);
 
 }  // namespace castline::shading::simd

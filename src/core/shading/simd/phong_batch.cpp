@@ -3,14 +3,15 @@
 
 #include <algorithm>
 
-#include "shading/models.h"
 #include "shading/simd/phong_tile.h"
 #include "shading/tile_gather.h"
 
 namespace castline::shading::simd {
 
-PhongBatch gather_phong_batch(const SampleRows& rows, const ShadingMesh& mesh, const Lighting& lighting) {
+PhongBatch gather_phong_batch(const SampleRows& rows, const ShadingMesh& mesh, const Lighting& lighting,
+                              int32_t model) {
   PhongBatch batch;
+  batch.model = model;
   SampleTile tile;
   PhongLanes in;
   const SampleTextures none{nullptr, 1.0};
@@ -18,7 +19,7 @@ PhongBatch gather_phong_batch(const SampleRows& rows, const ShadingMesh& mesh, c
     gather_tile(rows, lo, std::min(rows.n, lo + tile_size), mesh, lighting, tile);
     bool vector[tile_size];
     for (int64_t k = 0; k < tile.count; ++k)
-      vector[k] = vector_lane(tile, k, lighting, none) && lighting.model_of(tile.material[k]) == classic;
+      vector[k] = vector_lane(tile, k, lighting, none) && lighting.model_of(tile.material[k]) == model;
     for_each_object(tile, vector, in, [&](int32_t obj, const PhongLanes& lanes, const int64_t*) {
       batch.object.push_back(obj);
       batch.lanes.push_back(lanes);

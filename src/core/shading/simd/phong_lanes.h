@@ -1,5 +1,5 @@
 // The lanes: one object's samples of a tile under Phong shading, structure of arrays, its constants
-// hoisted, no textures, for the classic model (phong_body.h) and for Lambert and normalised Phong
+// hoisted, no textures, for the classic model (phong_body.h) and for every BRDF model but the mirror
 // (physical_body.h).  The same arithmetic as classic_shade and physical_shade after shading_normal, lane
 // by lane, so every lane's colour is the same double as the per-sample path's.
 //
@@ -26,7 +26,8 @@ struct PhongObject {
   const double* light_dirs;        // (lights, 3) this object's, lighting space
   const double* light_colors;      // (lights, 3)
   int64_t lights;
-  const double* material;          // ka (3), kd (3), ks (3), spec
+  const double* material;          // ka (3), kd (3), ks (3), spec; or the BRDF model's parameter row
+  int64_t row_width;               // the row's columns
   const double* ambient;           // (3,), or null
 };
 
@@ -44,26 +45,22 @@ struct LaneColors {
   alignas(64) double r[tile_size], g[tile_size], b[tile_size];
 };
 
-// The models with lanes: classic (under Phong shading), Lambert, normalised Phong.
-inline bool has_lanes(int32_t model) { return model == classic || model == lambert || model == phong; }
+// The models with lanes: all but the mirror (a delta lobe: it shows the environment, per sample).
+inline bool has_lanes(int32_t model) { return model >= classic && model <= disney && model != mirror; }
 
 using PhongKernel = void (*)(const PhongObject&, const ShadingMesh&, const PhongLanes&, LaneColors&);
 
-// The instantiations of the one body: the scalar reference and the clones (phong_clones.cpp).
-void classic_phong_reference(const PhongObject& o, const ShadingMesh& mesh, const PhongLanes& in, LaneColors& out);
-void classic_phong_sse2(const PhongObject& o, const ShadingMesh& mesh, const PhongLanes& in, LaneColors& out);
-void classic_phong_avx2(const PhongObject& o, const ShadingMesh& mesh, const PhongLanes& in, LaneColors& out);
-void classic_phong_avx512(const PhongObject& o, const ShadingMesh& mesh, const PhongLanes& in, LaneColors& out);
+inline constexpr int32_t model_count = disney + 1;
 
-// The physically based lanes (physical_body.h), Lambert and normalised Phong, the same four ways; the
-// object's `material` is the model's parameter row.
-void lambert_lanes_reference(const PhongObject& o, const ShadingMesh& mesh, const PhongLanes& in, LaneColors& out);
-void lambert_lanes_sse2(const PhongObject& o, const ShadingMesh& mesh, const PhongLanes& in, LaneColors& out);
-void lambert_lanes_avx2(const PhongObject& o, const ShadingMesh& mesh, const PhongLanes& in, LaneColors& out);
-void lambert_lanes_avx512(const PhongObject& o, const ShadingMesh& mesh, const PhongLanes& in, LaneColors& out);
-void phong_lanes_reference(const PhongObject& o, const ShadingMesh& mesh, const PhongLanes& in, LaneColors& out);
-void phong_lanes_sse2(const PhongObject& o, const ShadingMesh& mesh, const PhongLanes& in, LaneColors& out);
-void phong_lanes_avx2(const PhongObject& o, const ShadingMesh& mesh, const PhongLanes& in, LaneColors& out);
-void phong_lanes_avx512(const PhongObject& o, const ShadingMesh& mesh, const PhongLanes& in, LaneColors& out);
+// One clone's kernel of each model id (models.h), null where the model has no lanes.
+struct LaneKernels {
+  PhongKernel of[model_count];
+};
+
+// Each clone's kernels: the scalar reference (phong_reference.cpp), SSE2, AVX2, AVX-512 (phong_clones.cpp).
+LaneKernels reference_kernels();
+LaneKernels sse2_kernels();
+LaneKernels avx2_kernels();
+LaneKernels avx512_kernels();
 
 }  // namespace castline::shading::simd

@@ -4,17 +4,15 @@
 #include "shading/simd/physical_body.h"
 
 namespace castline::shading::simd {
+namespace {
 
-void classic_phong_reference(const PhongObject& o, const ShadingMesh& mesh, const PhongLanes& in, LaneColors& out) {
-  classic_phong_body(o, mesh, in, out);
+template <int32_t M>
+void reference(const PhongObject& o, const ShadingMesh& mesh, const PhongLanes& in, LaneColors& out) {
+  lanes_body<M>(o, mesh, in, out);
 }
 
-void lambert_lanes_reference(const PhongObject& o, const ShadingMesh& mesh, const PhongLanes& in, LaneColors& out) {
-  physical_body<lambert>(o, mesh, in, out);
-}
+}  // namespace
 
-void phong_lanes_reference(const PhongObject& o, const ShadingMesh& mesh, const PhongLanes& in, LaneColors& out) {
-  physical_body<phong>(o, mesh, in, out);
-}
+LaneKernels reference_kernels() { return CASTLINE_LANE_KERNELS(reference); }
 
 }  // namespace castline::shading::simd

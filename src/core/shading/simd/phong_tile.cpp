@@ -12,7 +12,7 @@ PhongObject phong_object(const Lighting& t, int32_t obj) {
   const int64_t m = t.material(obj);
   return {row[in_world] != 0.0, t.space_from_world + 16 * obj, t.normal_matrix + 9 * obj, t.constant_eye[m] != 0.0,
           row + eye_direction,  t.light_dirs + 3 * (obj * t.lights), t.light_colors, t.lights,
-          t.params + t.row_width * m, t.ambient};
+          t.params + t.row_width * m, t.row_width, t.ambient};
 }
 
 void add_lane(const SampleTile& tile, int64_t k, int64_t j, PhongLanes& in) {

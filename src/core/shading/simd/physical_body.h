@@ -1,18 +1,26 @@
-// The body of the physically based lanes (physical_lanes.h): physical_shade over one object's lanes, for
-// the models with a lane form here (Lambert, normalised Phong), included by phong_reference.cpp and
-// phong_clones.cpp only, like phong_body.h (whose stages up to the eye vector it shares).
+// The body of the physically based lanes (phong_lanes.h): physical_shade over one object's lanes, for
+// every BRDF model but the mirror (Lambert, normalised Phong, Blinn-Phong, GGX, Disney), included by
+// phong_reference.cpp and phong_clones.cpp only, like phong_body.h (whose stages up to the eye vector it
+// shares).
 //
 // Each lane keeps physical_shade's operation order: two-sided flip, the tangent frame (Gram-Schmidt on
 // the face's dp/du, else Duff et al.'s basis: both computed, one selected), V and each L in the frame,
 // f(L, V) pi c N.L added where N.L > 0 and N.V > 0.  A degenerate face (no normal) gets N.L = N.V = 0,
 // so no light adds to it: the ambient term only, as physical_shade's early return.  Every choice is a
 // blend() into another array, and a value a division reads is chosen in an earlier loop (phong_body.h
-// says why).  The power of normalised Phong is guarded_pow's, lane by lane.
+// says why).  The powers of normalised Phong and Blinn-Phong are guarded_pow's, lane by lane.  GGX and
+// Disney call the per-sample code itself per lane (ggx.h, disney_reference.h, disney_mitsuba.h: inline,
+// their branches if-converted by GCC into selections) on a copy of the material row on the stack (a
+// load from the row under a lane's condition would be a masked load, which GCC does not vectorise; from
+// a local array it is an ordinary one).
 #pragma once
 
 #include <cmath>
 
+#include "shading/disney_mitsuba.h"
+#include "shading/disney_reference.h"
 #include "shading/frame.h"
+#include "shading/ggx.h"
 #include "shading/models.h"
 #include "shading/simd/phong_body.h"
 
@@ -30,7 +38,21 @@ struct FrameWork {
   alignas(64) double lx[tile_size], ly[tile_size], lz[tile_size];  // L in the frame
   alignas(64) double fr[tile_size], fg[tile_size], fb[tile_size];  // f(L, V)
   alignas(64) double base[tile_size], power[tile_size];
+  alignas(64) double exists[tile_size];  // 1 where L + V has a half vector (half_vector)
 };
+
+constexpr int64_t lane_row_width = 16;  // the widest model's parameter row fits (parameters.ROW_WIDTH)
+
+// The material row (the first lane_row_width columns, zeros past the row's end) on the stack.
+struct LaneRow {
+  alignas(64) double p[lane_row_width];
+};
+
+inline LaneRow lane_row(const PhongObject& o) {
+  LaneRow row{};
+  for (int64_t c = 0; c < lane_row_width && c < o.row_width; ++c) row.p[c] = o.material[c];
+  return row;
+}
 
 // The normal flipped where it faces away from the eye; the face's tangent guess in the lighting space.
 [[gnu::always_inline]] inline void lane_facing(const PhongObject& o, const ShadingMesh& mesh, const PhongLanes& in,
@@ -110,13 +132,58 @@ struct FrameWork {
   CASTLINE_LANE_LOOP(k, n) f.power[k] = blend(f.base[k] <= 0.0, 0.0, f.power[k]);
 }
 
-// f(L, V) of model M with parameter row p into f.fr, fg, fb (lambert.cpp, phong.cpp).
+// The models whose lanes call the per-sample code itself.
+enum class SharedBrdf { ggx, disney_reference, disney_mitsuba };
+
+template <SharedBrdf B>
+[[gnu::always_inline]] inline Rgb shared_value(const double* p, const Local& l, const Local& v) {
+  if constexpr (B == SharedBrdf::ggx) return ggx_value(p, l, v);
+  if constexpr (B == SharedBrdf::disney_reference) return disney_reference_value(p, lobe_all, l, v);
+  if constexpr (B == SharedBrdf::disney_mitsuba) return disney_mitsuba_value(p, lobe_all, l, v);
+}
+
+// f(L, V) of each lane by model B's per-sample code.
+template <SharedBrdf B>
+[[gnu::always_inline]] inline void lane_values(const double* p, FrameWork& f, int64_t n) {
+  CASTLINE_LANE_LOOP(k, n) {
+    const Rgb c = shared_value<B>(p, Local{f.lx[k], f.ly[k], f.lz[k]}, Local{f.vx[k], f.vy[k], f.vz[k]});
+    f.fr[k] = c.r, f.fg[k] = c.g, f.fb[k] = c.b;
+  }
+}
+
+// Blinn-Phong (blinn_phong.cpp): kd / pi + ks C(n) (N.H)^n where H exists, kd / pi where it does not.
+[[gnu::always_inline]] inline void lane_blinn_phong(const double* p, FrameWork& f, int64_t n) {
+  using namespace blinn_phong_columns;
+  CASTLINE_LANE_LOOP(k, n) {
+    const HalfVector h = half_vector(Local{f.lx[k], f.ly[k], f.lz[k]}, Local{f.vx[k], f.vy[k], f.vz[k]});
+    f.base[k] = h.z, f.exists[k] = h.exists ? 1.0 : 0.0;
+  }
+  lane_guarded_pow(p[exponent], f, n);
+  const double c = blinn_phong_normalization(p[exponent], p[normalization] != 0.0);
+  const double dr = p[kd] * inv_pi, dg = p[kd + 1] * inv_pi, db = p[kd + 2] * inv_pi;
+  CASTLINE_LANE_LOOP(k, n) {
+    const double lobe = blend(f.exists[k] != 0.0, c * f.power[k], 0.0);
+    f.fr[k] = dr + p[ks] * lobe, f.fg[k] = dg + p[ks + 1] * lobe, f.fb[k] = db + p[ks + 2] * lobe;
+  }
+}
+
+// f(L, V) of model M with parameter row p (on the stack: lane_row) into f.fr, fg, fb (lambert.cpp,
+// phong.cpp, blinn_phong.cpp, ggx.h, disney.h).
 template <int32_t M>
 [[gnu::always_inline]] inline void lane_model(const double* p, FrameWork& f, int64_t n) {
   if constexpr (M == lambert) {
     using namespace lambert_columns;
     const double r = p[albedo] * inv_pi, g = p[albedo + 1] * inv_pi, b = p[albedo + 2] * inv_pi;
     CASTLINE_LANE_LOOP(k, n) f.fr[k] = r, f.fg[k] = g, f.fb[k] = b;
+  } else if constexpr (M == blinn_phong) {
+    lane_blinn_phong(p, f, n);
+  } else if constexpr (M == ggx) {
+    lane_values<SharedBrdf::ggx>(p, f, n);
+  } else if constexpr (M == disney) {
+    if (p[disney_columns::variant] == variant_mitsuba)  // disney_lobe's choice, once for the object
+      lane_values<SharedBrdf::disney_mitsuba>(p, f, n);
+    else
+      lane_values<SharedBrdf::disney_reference>(p, f, n);
   } else {
     static_assert(M == phong);
     using namespace phong_columns;
@@ -136,7 +203,7 @@ template <int32_t M>
 // One light: L in the frame, f, and f pi c N.L added where N.L > 0 and N.V > 0 (from into to).
 template <int32_t M>
 [[gnu::always_inline]] inline void lane_light(const PhongObject& o, int64_t light, FrameWork& f, const LaneSums& from,
-                                              LaneSums& added, LaneSums& to, int64_t n) {
+                                              const LaneRow& row, LaneSums& added, LaneSums& to, int64_t n) {
   const double* d = o.light_dirs + 3 * light;
   const double* color = o.light_colors + 3 * light;
   CASTLINE_LANE_LOOP(k, n) {
@@ -144,7 +211,7 @@ template <int32_t M>
     f.lx[k] = d[0] * f.xx[k] + d[1] * f.xy[k] + d[2] * f.xz[k];
     f.ly[k] = d[0] * f.yx[k] + d[1] * f.yy[k] + d[2] * f.yz[k];
   }
-  lane_model<M>(o.material, f, n);
+  lane_model<M>(row.p, f, n);
   CASTLINE_LANE_LOOP(k, n) {
     const double w = std::numbers::pi * f.lz[k];
     added.sr[k] = from.sr[k] + f.fr[k] * w * color[0];
@@ -172,16 +239,33 @@ template <int32_t M>
   lane_facing(o, mesh, in, w, f, n);
   lane_frame(f, n);
   lane_view(w, f, n);
-  const Rgb a = diffuse_albedo(M, o.material);
+  const LaneRow row = lane_row(o);
+  const Rgb a = diffuse_albedo(M, row.p);
   const bool ambient = o.ambient != nullptr;
   const double r = ambient ? a.r * o.ambient[0] : 0.0, g = ambient ? a.g * o.ambient[1] : 0.0,
                b = ambient ? a.b * o.ambient[2] : 0.0;
   CASTLINE_LANE_LOOP(k, n) sums[0].sr[k] = r, sums[0].sg[k] = g, sums[0].sb[k] = b;
   for (int64_t light = 0; light < o.lights; ++light)
-    lane_light<M>(o, light, f, sums[light % 2], added, sums[(light + 1) % 2], n);
+    lane_light<M>(o, light, f, sums[light % 2], row, added, sums[(light + 1) % 2], n);
   const LaneSums& s = sums[o.lights % 2];
   CASTLINE_LANE_LOOP(k, n) out.r[k] = s.sr[k], out.g[k] = s.sg[k], out.b[k] = s.sb[k];
 }
+
+// Model M's lanes: the classic body (phong_body.h) or the BRDF one.
+template <int32_t M>
+[[gnu::always_inline]] inline void lanes_body(const PhongObject& o, const ShadingMesh& mesh, const PhongLanes& in,
+                                              LaneColors& out) {
+  if constexpr (M == classic)
+    classic_phong_body(o, mesh, in, out);
+  else
+    physical_body<M>(o, mesh, in, out);
+}
+
+// A clone's table from its instantiation K<M> of each model with lanes (in model id order, models.h).
+#define CASTLINE_LANE_KERNELS(K) \
+  LaneKernels { {K<classic>, K<lambert>, K<phong>, K<blinn_phong>, K<ggx>, nullptr, K<disney>} }
+static_assert(classic == 0 && lambert == 1 && phong == 2 && blinn_phong == 3 && ggx == 4 && mirror == 5 &&
+              disney == 6 && model_count == 7);
 
 #undef CASTLINE_LANE_LOOP
 
