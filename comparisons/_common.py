@@ -36,9 +36,13 @@ def machine_line():
             f"Python {platform.python_version()}")
 
 
-def icosphere_scene(directory, *, subdivisions, size, radius=4.2, pipeline="raycast", shading="phong"):
-    """A classic-Phong icosphere with two lights filling most of a size x size frame."""
+def icosphere_scene(directory, *, subdivisions, size, radius=4.2, pipeline="raycast", shading="phong", material=None):
+    """A classic-Phong icosphere with two lights filling most of a size x size frame.
+
+    ``material``: dict of key -> TOML value text for the material instead (a model and its parameters).
+    """
     path = Path(directory) / f"icosphere{subdivisions}_{size}.toml"
+    keys = "".join(f"\n        {key} = {value}" for key, value in (material or {}).items())
     path.write_text(textwrap.dedent(f"""
         [camera]
         position = [0, 0, -10]
@@ -61,7 +65,7 @@ def icosphere_scene(directory, *, subdivisions, size, radius=4.2, pipeline="rayc
         type = "ambient"
         color = [0.1, 0.1, 0.1]
         [materials.m]
-        shading = "{shading}"
+        shading = "{shading}"{keys}
         [[objects]]
         primitive = "sphere"
         radius = {radius}

@@ -31,7 +31,7 @@ struct LaneWork {
   alignas(64) double corner[3][3][tile_size];                      // the corners' normals (corner, axis, lane)
   alignas(64) double gx[tile_size], gy[tile_size], gz[tile_size];  // the face normal
   alignas(64) double nx[tile_size], ny[tile_size], nz[tile_size];  // the unit normal
-  alignas(64) double qx[tile_size], qy[tile_size], qz[tile_size];  // the point, lighting space
+  alignas(64) double qx[tile_size], qy[tile_size], qz[tile_size];  // the point, lighting space (moved)
   alignas(64) double ex[tile_size], ey[tile_size], ez[tile_size];  // the unit eye vector
   alignas(64) double ne[tile_size];                                // N.E
   alignas(64) double vx[tile_size], vy[tile_size], vz[tile_size];  // a vector before normalisation
@@ -89,16 +89,18 @@ inline double blend(bool on, double a, double b) {
   lane_divide(w.nx, w.ny, w.nz, w.divisor, n);
 }
 
-// safe_normalize(x, y, z, 0) of each lane of w.v into (x, y, z): zero where it has no length (0 / 1).
-// (A choice stored over one of its own arms, `a[k] = c ? a[k] : 0`, is a conditional store to GCC, which
-// it does not vectorise without masked stores: every choice here writes to another array.)
-[[gnu::always_inline]] inline void lane_unit(LaneWork& w, double* x, double* y, double* z, int64_t n) {
+// safe_normalize(x, y, z, 0) of each lane of (vx, vy, vz) into (x, y, z), which may be the same arrays: zero
+// where it has no length (0 / 1).  The lane's values are read into locals first, so every store is of a
+// selection (`a[k] = c ? a[k] : 0` with a[k] read in place would be a conditional store to GCC, which it
+// does not vectorise without masked stores).
+[[gnu::always_inline]] inline void lane_unit(LaneWork& w, const double* vx, const double* vy, const double* vz,
+                                             double* x, double* y, double* z, int64_t n) {
   CASTLINE_LANE_LOOP(k, n) {
-    const double vx = w.vx[k], vy = w.vy[k], vz = w.vz[k];
-    const double length = std::sqrt(vx * vx + vy * vy + vz * vz);
+    const double a = vx[k], b = vy[k], c = vz[k];
+    const double length = std::sqrt(a * a + b * b + c * c);
     const bool ok = length > 0.0;
     w.divisor[k] = ok ? length : 1.0;
-    x[k] = ok ? vx : 0.0, y[k] = ok ? vy : 0.0, z[k] = ok ? vz : 0.0;
+    x[k] = ok ? a : 0.0, y[k] = ok ? b : 0.0, z[k] = ok ? c : 0.0;
   }
   lane_divide(x, y, z, w.divisor, n);
 }
@@ -106,25 +108,24 @@ inline double blend(bool on, double a, double b) {
 // surface_in_lighting_space: the point and normal moved by the object's matrices (unless its lighting
 // space is the world), the normal made unit (zero when it has no length).
 [[gnu::always_inline]] inline void lane_space(const PhongObject& o, const PhongLanes& in, LaneWork& w, int64_t n) {
-  if (o.in_world) {
-    CASTLINE_LANE_LOOP(k, n) w.qx[k] = in.px[k], w.qy[k] = in.py[k], w.qz[k] = in.pz[k];
-    CASTLINE_LANE_LOOP(k, n) w.vx[k] = w.nx[k], w.vy[k] = w.ny[k], w.vz[k] = w.nz[k];
-  } else {
-    const double* m = o.space_from_world;
-    const double* a = o.normal_matrix;
-    const double t0 = 1.0 * m[3], t1 = 1.0 * m[7], t2 = 1.0 * m[11];  // affine4's w m[3] at w = 1
-    CASTLINE_LANE_LOOP(k, n) {
-      const double x = in.px[k], y = in.py[k], z = in.pz[k];
-      w.qx[k] = m[0] * x + m[1] * y + m[2] * z + t0;
-      w.qy[k] = m[4] * x + m[5] * y + m[6] * z + t1;
-      w.qz[k] = m[8] * x + m[9] * y + m[10] * z + t2;
-      const double nx = w.nx[k], ny = w.ny[k], nz = w.nz[k];
-      w.vx[k] = a[0] * nx + a[1] * ny + a[2] * nz + 0.0;
-      w.vy[k] = a[3] * nx + a[4] * ny + a[5] * nz + 0.0;
-      w.vz[k] = a[6] * nx + a[7] * ny + a[8] * nz + 0.0;
-    }
+  if (o.in_world) {  // the point stays in (lane_eye reads in.px), the normal is made unit again in place
+    lane_unit(w, w.nx, w.ny, w.nz, w.nx, w.ny, w.nz, n);
+    return;
   }
-  lane_unit(w, w.nx, w.ny, w.nz, n);
+  const double* m = o.space_from_world;
+  const double* a = o.normal_matrix;
+  const double t0 = 1.0 * m[3], t1 = 1.0 * m[7], t2 = 1.0 * m[11];  // affine4's w m[3] at w = 1
+  CASTLINE_LANE_LOOP(k, n) {
+    const double x = in.px[k], y = in.py[k], z = in.pz[k];
+    w.qx[k] = m[0] * x + m[1] * y + m[2] * z + t0;
+    w.qy[k] = m[4] * x + m[5] * y + m[6] * z + t1;
+    w.qz[k] = m[8] * x + m[9] * y + m[10] * z + t2;
+    const double nx = w.nx[k], ny = w.ny[k], nz = w.nz[k];
+    w.vx[k] = a[0] * nx + a[1] * ny + a[2] * nz + 0.0;
+    w.vy[k] = a[3] * nx + a[4] * ny + a[5] * nz + 0.0;
+    w.vz[k] = a[6] * nx + a[7] * ny + a[8] * nz + 0.0;
+  }
+  lane_unit(w, w.vx, w.vy, w.vz, w.nx, w.ny, w.nz, n);
 }
 
 // The unit eye vector (the constant one, or towards the lane's eye point; zero on the eye) and N.E.
@@ -133,8 +134,9 @@ inline double blend(bool on, double a, double b) {
     const double* d = o.eye_direction;
     CASTLINE_LANE_LOOP(k, n) w.ex[k] = d[0], w.ey[k] = d[1], w.ez[k] = d[2];
   } else {
-    CASTLINE_LANE_LOOP(k, n) w.vx[k] = in.ex[k] - w.qx[k], w.vy[k] = in.ey[k] - w.qy[k], w.vz[k] = in.ez[k] - w.qz[k];
-    lane_unit(w, w.ex, w.ey, w.ez, n);
+    const double *qx = o.in_world ? in.px : w.qx, *qy = o.in_world ? in.py : w.qy, *qz = o.in_world ? in.pz : w.qz;
+    CASTLINE_LANE_LOOP(k, n) w.vx[k] = in.ex[k] - qx[k], w.vy[k] = in.ey[k] - qy[k], w.vz[k] = in.ez[k] - qz[k];
+    lane_unit(w, w.vx, w.vy, w.vz, w.ex, w.ey, w.ez, n);
   }
   CASTLINE_LANE_LOOP(k, n) w.ne[k] = w.nx[k] * w.ex[k] + w.ny[k] * w.ey[k] + w.nz[k] * w.ez[k];
 }
@@ -171,22 +173,15 @@ inline double blend(bool on, double a, double b) {
   CASTLINE_LANE_LOOP(k, n) w.power[k] = blend(w.re[k] > 0.0, w.power[k], 0.0);
 }
 
-// The facing lanes add the light's colour times the power and times N.L: `from` plus this light into
-// `added`, then `to` chooses per lane (three arrays: lane_unit says why; a sum under its lane's
-// condition would not be vectorised either).
-[[gnu::always_inline]] inline void lane_accumulate(const double* color, const LaneWork& w, const LaneSums& from,
-                                                   LaneSums& added, LaneSums& to, int64_t n) {
+// The facing lanes add the light's colour times the power and times N.L to the sums, in place: every lane
+// stores blend() of its sum with and without the light (a store of its bits, not a conditional store).
+[[gnu::always_inline]] inline void lane_accumulate(const double* color, const LaneWork& w, LaneSums& s, int64_t n) {
   CASTLINE_LANE_LOOP(k, n) {
     const double p = w.power[k], d = w.nl[k];
-    added.sr[k] = from.sr[k] + color[0] * p, added.sg[k] = from.sg[k] + color[1] * p;
-    added.sb[k] = from.sb[k] + color[2] * p, added.dr[k] = from.dr[k] + color[0] * d;
-    added.dg[k] = from.dg[k] + color[1] * d, added.db[k] = from.db[k] + color[2] * d;
-  }
-  CASTLINE_LANE_LOOP(k, n) {
     const bool on = w.facing[k] != 0.0;
-    to.sr[k] = blend(on, added.sr[k], from.sr[k]), to.sg[k] = blend(on, added.sg[k], from.sg[k]);
-    to.sb[k] = blend(on, added.sb[k], from.sb[k]), to.dr[k] = blend(on, added.dr[k], from.dr[k]);
-    to.dg[k] = blend(on, added.dg[k], from.dg[k]), to.db[k] = blend(on, added.db[k], from.db[k]);
+    s.sr[k] = blend(on, s.sr[k] + color[0] * p, s.sr[k]), s.sg[k] = blend(on, s.sg[k] + color[1] * p, s.sg[k]);
+    s.sb[k] = blend(on, s.sb[k] + color[2] * p, s.sb[k]), s.dr[k] = blend(on, s.dr[k] + color[0] * d, s.dr[k]);
+    s.dg[k] = blend(on, s.dg[k] + color[1] * d, s.dg[k]), s.db[k] = blend(on, s.db[k] + color[2] * d, s.db[k]);
   }
 }
 
@@ -212,19 +207,18 @@ inline double blend(bool on, double a, double b) {
                                                       const PhongLanes& in, LaneColors& out) {
   const int64_t n = (in.count + lane_block - 1) / lane_block * lane_block;
   LaneWork w;
-  LaneSums sums[2], added;
+  LaneSums sums;
   lane_gather(mesh, in, w, n);
   lane_normals(in, w, n);
   lane_space(o, in, w, n);
   lane_eye(o, in, w, n);
-  LaneSums& zero = sums[0];
-  CASTLINE_LANE_LOOP(k, n) zero.sr[k] = zero.sg[k] = zero.sb[k] = zero.dr[k] = zero.dg[k] = zero.db[k] = 0.0;
+  CASTLINE_LANE_LOOP(k, n) sums.sr[k] = sums.sg[k] = sums.sb[k] = sums.dr[k] = sums.dg[k] = sums.db[k] = 0.0;
   for (int64_t light = 0; light < o.lights; ++light) {
     lane_reflection(o.light_dirs + 3 * light, w, n);
     lane_power(o.material[classic_columns::spec], w, n);
-    lane_accumulate(o.light_colors + 3 * light, w, sums[light % 2], added, sums[(light + 1) % 2], n);
+    lane_accumulate(o.light_colors + 3 * light, w, sums, n);
   }
-  lane_colors(o, sums[o.lights % 2], out, n);
+  lane_colors(o, sums, out, n);
 }
 
 }  // namespace

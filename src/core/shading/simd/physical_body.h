@@ -200,10 +200,11 @@ template <int32_t M>
   }
 }
 
-// One light: L in the frame, f, and f pi c N.L added where N.L > 0 and N.V > 0 (from into to).
+// One light: L in the frame, f, and f pi c N.L added to the sums where N.L > 0 and N.V > 0 (in place, as
+// lane_accumulate).
 template <int32_t M>
-[[gnu::always_inline]] inline void lane_light(const PhongObject& o, int64_t light, FrameWork& f, const LaneSums& from,
-                                              const LaneRow& row, LaneSums& added, LaneSums& to, int64_t n) {
+[[gnu::always_inline]] inline void lane_light(const PhongObject& o, int64_t light, FrameWork& f, const LaneRow& row,
+                                              LaneSums& s, int64_t n) {
   const double* d = o.light_dirs + 3 * light;
   const double* color = o.light_colors + 3 * light;
   CASTLINE_LANE_LOOP(k, n) {
@@ -214,14 +215,10 @@ template <int32_t M>
   lane_model<M>(row.p, f, n);
   CASTLINE_LANE_LOOP(k, n) {
     const double w = std::numbers::pi * f.lz[k];
-    added.sr[k] = from.sr[k] + f.fr[k] * w * color[0];
-    added.sg[k] = from.sg[k] + f.fg[k] * w * color[1];
-    added.sb[k] = from.sb[k] + f.fb[k] * w * color[2];
-  }
-  CASTLINE_LANE_LOOP(k, n) {
     const bool on = both(f.lz[k] > 0.0, f.vz[k] > 0.0);
-    to.sr[k] = blend(on, added.sr[k], from.sr[k]), to.sg[k] = blend(on, added.sg[k], from.sg[k]);
-    to.sb[k] = blend(on, added.sb[k], from.sb[k]);
+    s.sr[k] = blend(on, s.sr[k] + f.fr[k] * w * color[0], s.sr[k]);
+    s.sg[k] = blend(on, s.sg[k] + f.fg[k] * w * color[1], s.sg[k]);
+    s.sb[k] = blend(on, s.sb[k] + f.fb[k] * w * color[2], s.sb[k]);
   }
 }
 
@@ -231,7 +228,7 @@ template <int32_t M>
   const int64_t n = (in.count + lane_block - 1) / lane_block * lane_block;
   LaneWork w;
   FrameWork f;
-  LaneSums sums[2], added;
+  LaneSums sums;
   lane_gather(mesh, in, w, n);
   lane_normals(in, w, n);
   lane_space(o, in, w, n);
@@ -244,11 +241,9 @@ template <int32_t M>
   const bool ambient = o.ambient != nullptr;
   const double r = ambient ? a.r * o.ambient[0] : 0.0, g = ambient ? a.g * o.ambient[1] : 0.0,
                b = ambient ? a.b * o.ambient[2] : 0.0;
-  CASTLINE_LANE_LOOP(k, n) sums[0].sr[k] = r, sums[0].sg[k] = g, sums[0].sb[k] = b;
-  for (int64_t light = 0; light < o.lights; ++light)
-    lane_light<M>(o, light, f, sums[light % 2], row, added, sums[(light + 1) % 2], n);
-  const LaneSums& s = sums[o.lights % 2];
-  CASTLINE_LANE_LOOP(k, n) out.r[k] = s.sr[k], out.g[k] = s.sg[k], out.b[k] = s.sb[k];
+  CASTLINE_LANE_LOOP(k, n) sums.sr[k] = r, sums.sg[k] = g, sums.sb[k] = b;
+  for (int64_t light = 0; light < o.lights; ++light) lane_light<M>(o, light, f, row, sums, n);
+  CASTLINE_LANE_LOOP(k, n) out.r[k] = sums.sr[k], out.g[k] = sums.sg[k], out.b[k] = sums.sb[k];
 }
 
 // Model M's lanes: the classic body (phong_body.h) or the BRDF one.
