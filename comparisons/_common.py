@@ -18,13 +18,16 @@ from castline.allocator import keep_freed_memory
 ALLOCATOR = keep_freed_memory()  # as castline.cli.main: a frame's fresh arrays reuse freed heap, not new pages
 
 
-def interleaved_medians(functions, repeats):
+def interleaved_medians(functions, repeats, clock=time.perf_counter):
     """Median seconds of each named callable, timed round-robin so all see the same machine load.
 
     Parameters
     ----------
     functions : dict of str -> callable
     repeats : int
+    clock : callable
+        Seconds now: wall time by default; ``time.thread_time`` for single-threaded work on a shared
+        machine (the calling thread's CPU time: the time it is descheduled does not count).
 
     Returns
     -------
@@ -33,9 +36,9 @@ def interleaved_medians(functions, repeats):
     times = {name: [] for name in functions}
     for _ in range(repeats):
         for name, function in functions.items():
-            start = time.perf_counter()
+            start = clock()
             function()
-            times[name].append(time.perf_counter() - start)
+            times[name].append(clock() - start)
     return {name: statistics.median(values) for name, values in times.items()}
 
 

@@ -10,8 +10,9 @@ shading clone this CPU runs (``castline._core.shading_clones()``):
 * ``sse2``, ``avx2``, ``avx512f``: the same body auto-vectorised for 2, 4 or
   8 doubles (src/core/shading/simd/).
 
-Two stages are timed per clone, all round-robin in one run, medians of
-``--repeats``:
+Three stages are timed per clone, all round-robin in one run, medians of
+``--repeats``, in the calling thread's CPU time (``time.thread_time``: on a
+shared machine the time the thread waits for a core does not count):
 
 * ``pass``: the whole of ``_core.shade_samples`` (the tile gather, the
   lanes, the scatter into the output; scalar code outside the lanes, the
@@ -136,9 +137,9 @@ def main():
             functions[f"hot {name} {clone}"] = lanes_only(model_batch, model_shader, clone, hot=True)
             counted.update({f"lanes {name} {clone}": hits, f"hot {name} {clone}": model_batch.hot_hits})
     start = time.perf_counter()
-    medians = interleaved_medians(functions, args.repeats)
+    medians = interleaved_medians(functions, args.repeats, clock=time.thread_time)
     _core.set_shading_clone(before)
-    print(f"medians of {args.repeats}, round-robin, one core ({time.perf_counter() - start:.1f} s); "
+    print(f"medians of {args.repeats}, round-robin, one core, thread CPU time ({time.perf_counter() - start:.1f} s); "
           f"load average {', '.join(f'{x:.1f}' for x in os.getloadavg())}:")
     ns = {name: seconds / counted[name] * 1e9 for name, seconds in medians.items()}
     stages = list(dict.fromkeys(name.rsplit(" ", 1)[0] for name in medians))

@@ -32,6 +32,8 @@ import numpy as np
 import pytest
 
 from castline import _core
+from castline.shading.disney import VARIANTS
+from castline.shading.models import BLINN_PHONG, CLASSIC, DISNEY, GGX, LAMBERT, PHONG
 
 ALL_CLONES = ["reference", "sse2", "avx2", "avx512f"]
 SUPPORTED = _core.shading_clones()
@@ -43,14 +45,13 @@ ROW = 16  # parameters.ROW_WIDTH
 
 
 def disney_row(base, variant, **values):
-    """A Disney parameter row (disney.h's columns) from ``base`` and the named values (the rest 0)."""
-    names = ["metallic", "subsurface", "specular", "specular_tint", "roughness", "anisotropic", "sheen",
-             "sheen_tint", "clearcoat", "clearcoat_gloss"]
+    """A Disney parameter row (the core's columns) from ``base`` and the named values (the rest 0)."""
+    column = _core.table_layouts()["disney"]
     row = np.zeros(ROW)
-    row[:3] = base
+    row[column["base_color"]:column["base_color"] + 3] = base
     for name, value in values.items():
-        row[3 + names.index(name)] = value
-    row[13] = {"2014": 0.0, "2012": 1.0, "mitsuba": 2.0}[variant]
+        row[column[name]] = value
+    row[column["variant"]] = VARIANTS.index(variant)
     return row
 
 
@@ -62,26 +63,30 @@ def brdf_row(*values):
 
 # Objects 0, 1, 2 of edge_case_scene: (model id, parameter row) each; object 3 is Gouraud (classic).
 MODEL_SETS = {
-    "lambert-phong": [(1, None), (2, 7.0), (2, 32.5)],  # Lambert; normalised Phong of exponents 7 and 32.5
-    "blinn-ggx": [(3, brdf_row(0.3, 0.2, 0.1, 0.5, 0.6, 0.7, 7.0, 0.0)),      # kd, ks, n = 7, exact C(n)
-                  (3, brdf_row(0.1, 0.4, 0.2, 0.8, 0.3, 0.5, 32.5, 1.0)),     # n = 32.5 (pow), approximate C(n)
-                  (4, brdf_row(0.3, 0.143036, 0.375307, 1.44205, 3.983, 2.38556, 1.60336))],  # gold, alpha 0.3
-    "blinn0-ggx-edges": [(3, brdf_row(0.6, 0.5, 0.4, 0.3, 0.2, 0.1, 0.0, 0.0)),  # n = 0: the lobe is C(0)
-                         (4, brdf_row(1e-4, 0.2, 0.9, 1.1, 3.9, 2.4, 2.1)),    # alpha at its floor
-                         (4, brdf_row(1.0, 1.5, 1.5, 1.5, 0.0, 0.0, 0.0))],    # alpha 1, k = 0
-    "disney": [(6, disney_row([0.8, 0.3, 0.2], "2014", subsurface=0.6, specular=0.5, specular_tint=0.4,
-                              roughness=0.35, anisotropic=0.7, sheen=0.8, sheen_tint=0.5, clearcoat=0.8,
-                              clearcoat_gloss=0.6)),
-               (6, disney_row([0.2, 0.5, 0.9], "2012", metallic=0.5, specular=0.5, roughness=0.6,
-                              clearcoat=0.3, clearcoat_gloss=1.0)),
-               (6, disney_row([0.7, 0.6, 0.1], "mitsuba", metallic=0.3, subsurface=0.5, specular=0.6,
-                              specular_tint=0.7, roughness=0.4, anisotropic=0.5, sheen=1.0, sheen_tint=0.3,
-                              clearcoat=1.0, clearcoat_gloss=0.2))],
-    "disney-edges": [(6, disney_row([0.0, 0.0, 0.0], "mitsuba", specular=0.0, roughness=0.0, sheen=1.0,
-                                    sheen_tint=0.5, subsurface=0.3)),  # black: tint 1; specular 0: eta 1
-                     (6, disney_row([0.9, 0.6, 0.3], "2014", metallic=1.0, roughness=0.0, clearcoat=1.0)),
-                     (6, disney_row([0.4, 0.4, 0.9], "mitsuba", metallic=1.0, specular=1.0, specular_tint=1.0,
-                                    roughness=1.0, anisotropic=1.0, clearcoat=0.5, clearcoat_gloss=1.0))],
+    "lambert-phong": [(LAMBERT, None), (PHONG, 7.0), (PHONG, 32.5)],  # normalised Phong of exponents 7, 32.5
+    "blinn-ggx": [
+        (BLINN_PHONG, brdf_row(0.3, 0.2, 0.1, 0.5, 0.6, 0.7, 7.0, 0.0)),   # kd, ks, n = 7, exact C(n)
+        (BLINN_PHONG, brdf_row(0.1, 0.4, 0.2, 0.8, 0.3, 0.5, 32.5, 1.0)),  # n = 32.5 (pow), approximate C(n)
+        (GGX, brdf_row(0.3, 0.143036, 0.375307, 1.44205, 3.983, 2.38556, 1.60336))],  # gold, alpha 0.3
+    "blinn0-ggx-edges": [
+        (BLINN_PHONG, brdf_row(0.6, 0.5, 0.4, 0.3, 0.2, 0.1, 0.0, 0.0)),  # n = 0: the lobe is C(0)
+        (GGX, brdf_row(1e-4, 0.2, 0.9, 1.1, 3.9, 2.4, 2.1)),              # alpha at its floor
+        (GGX, brdf_row(1.0, 1.5, 1.5, 1.5, 0.0, 0.0, 0.0))],              # alpha 1, k = 0
+    "disney": [
+        (DISNEY, disney_row([0.8, 0.3, 0.2], "2014", subsurface=0.6, specular=0.5, specular_tint=0.4,
+                            roughness=0.35, anisotropic=0.7, sheen=0.8, sheen_tint=0.5, clearcoat=0.8,
+                            clearcoat_gloss=0.6)),
+        (DISNEY, disney_row([0.2, 0.5, 0.9], "2012", metallic=0.5, specular=0.5, roughness=0.6, clearcoat=0.3,
+                            clearcoat_gloss=1.0)),
+        (DISNEY, disney_row([0.7, 0.6, 0.1], "mitsuba", metallic=0.3, subsurface=0.5, specular=0.6,
+                            specular_tint=0.7, roughness=0.4, anisotropic=0.5, sheen=1.0, sheen_tint=0.3,
+                            clearcoat=1.0, clearcoat_gloss=0.2))],
+    "disney-edges": [
+        (DISNEY, disney_row([0.0, 0.0, 0.0], "mitsuba", specular=0.0, roughness=0.0, sheen=1.0, sheen_tint=0.5,
+                            subsurface=0.3)),  # a black base: tint 1; specular 0: eta 1
+        (DISNEY, disney_row([0.9, 0.6, 0.3], "2014", metallic=1.0, roughness=0.0, clearcoat=1.0)),
+        (DISNEY, disney_row([0.4, 0.4, 0.9], "mitsuba", metallic=1.0, specular=1.0, specular_tint=1.0,
+                            roughness=1.0, anisotropic=1.0, clearcoat=0.5, clearcoat_gloss=1.0))],
 }
 
 
@@ -138,9 +143,9 @@ def edge_case_scene(seed=5, models=None):
     params[:, 9] = [7.0, 0.0, 32.5, 1e6]
     model = None
     if physical:
-        model = np.array([m for m, _ in MODEL_SETS[models]] + [0], np.int32)  # + classic (the Gouraud object)
+        model = np.array([m for m, _ in MODEL_SETS[models]] + [CLASSIC], np.int32)  # + classic (the Gouraud object)
         for o, (m, row) in enumerate(MODEL_SETS[models]):
-            if m == 2:
+            if m == PHONG:
                 params[o, 6] = row  # normalised Phong: kd, ks random, this exponent
             elif row is not None:
                 params[o] = row
@@ -186,9 +191,10 @@ def shade(mesh, lighting, obj, prim, bary, position, eye_points, background):
 
 def diffuse_albedo(model, row):
     """What each model's ambient term multiplies La by (models.h's diffuse_albedo), in its order."""
-    if model == 4:
+    if model == GGX:
         return np.zeros(3)
-    return (1.0 - row[3]) * row[:3] if model == 6 else row[:3]
+    metallic = _core.table_layouts()["disney"]["metallic"]
+    return (1.0 - row[metallic]) * row[:3] if model == DISNEY else row[:3]
 
 
 @pytest.mark.parametrize("models", [None, *MODEL_SETS], ids=["classic", *MODEL_SETS])
@@ -218,7 +224,7 @@ def test_01_every_clone_gives_the_per_sample_shade_point_bit_for_bit(clone, mode
     params, ambient = lighting_args[1], lighting_args[-1]
     only_ambient = (obj == 0) & ((prim == 3) | np.all(position == lighting_args[3][0, 1:4], axis=1))
     assert only_ambient.sum() >= 3
-    model0 = 0 if models is None else MODEL_SETS[models][0][0]
+    model0 = CLASSIC if models is None else MODEL_SETS[models][0][0]
     ambient_only = diffuse_albedo(model0, params[0]) * ambient  # Ka La, or the model's albedo times La
     assert np.array_equal(out[only_ambient], np.broadcast_to(ambient_only, (int(only_ambient.sum()), 3)))
     assert (np.abs(normals).sum(axis=1) == 0).any()
@@ -265,7 +271,8 @@ def test_03_a_clone_the_cpu_does_not_run_is_refused_in_one_line():
     assert SUPPORTED[:2] == ["reference", "sse2"] and set(SUPPORTED) <= set(ALL_CLONES)
 
 
-@pytest.mark.parametrize("models, model", [(None, 0), ("blinn-ggx", 3), ("blinn-ggx", 4), ("disney", 6)],
+@pytest.mark.parametrize("models, model", [(None, CLASSIC), ("blinn-ggx", BLINN_PHONG), ("blinn-ggx", GGX),
+                                           ("disney", DISNEY)],
                          ids=["classic", "blinn-phong", "ggx", "disney"])
 def test_04_the_benchmarks_batch_holds_every_hit_of_its_model_and_shades_them_alike_under_every_clone(models, model):
     rng, mesh_args, lighting_args = edge_case_scene(seed=3, models=models)
@@ -273,7 +280,7 @@ def test_04_the_benchmarks_batch_holds_every_hit_of_its_model_and_shades_them_al
     obj, prim, bary, position = edge_case_samples(rng, mesh_args, lighting_args)
     out, _ = shade(mesh, lighting, obj, prim, bary, position, np.zeros((0, 3)), np.zeros(3))
     batch = _core.phong_batch(mesh, lighting, obj, prim, bary, position, model)
-    of_model = [o for o in range(3) if (0 if models is None else MODEL_SETS[models][o][0]) == model]
+    of_model = [o for o in range(3) if (CLASSIC if models is None else MODEL_SETS[models][o][0]) == model]
     lanes = np.isin(obj, of_model)
     assert batch.hits == lanes.sum()
     assert batch.calls >= len(of_model) * (len(obj) // 64)  # each such object in nearly every tile of 64
