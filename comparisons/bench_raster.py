@@ -12,6 +12,11 @@ classic Phong (per-sample normals, two directional lights + ambient).
   triangle's bounding box instead of the scan-line walk);
 * castline raycast: the whole ray-cast frame (BVH built once, outside).
 
+Then, per row, the scan-line frame's stages timed one by one in the same rounds (the frame streams
+the rebuild and the shading chunk by chunk; here each runs whole): vertex stage, binning, traversal,
+sample rebuild, shading, resolve, in ms and in ns per sample.  The machine's load average is printed
+before and after: the ratios within one run are what to compare.
+
 Set-up for llvmpipe (Debian)::
 
     apt-get install -y libegl1 libegl-mesa0 libgl1-mesa-dri
@@ -38,8 +43,12 @@ os.environ.setdefault("GALLIUM_DRIVER", "llvmpipe")
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _common import icosphere_scene, interleaved_medians, machine_line  # noqa: E402
 
-from castline import render  # noqa: E402
+from castline import _core, render  # noqa: E402
+from castline.film import resolve  # noqa: E402
+from castline.raster.pipeline import surface_samples  # noqa: E402
+from castline.raster.traverse import tile_bins, traverse  # noqa: E402
 from castline.render import Prepared  # noqa: E402
+from castline.shading.shader import Shader  # noqa: E402
 
 VERTEX_SHADER = """
 #version 330
@@ -126,13 +135,53 @@ class Llvmpipe:
         return draw
 
 
+STAGES = ("vertex", "binning", "traversal", "rebuild", "shading", "resolve")
+
+
+def scanline_stages(scene, world):
+    """The scan-line frame's stages one after another, each a callable timed by the caller: a dict of
+    stage -> callable (run in STAGES order, each using the results of the ones before)."""
+    camera, pattern = scene.camera, scene.render.pattern
+    state = {}
+
+    def vertex():
+        state["prepared"] = prepared = Prepared(scene, world=world)
+        state["tris"] = prepared.drawn
+
+    def binning():
+        state["bins"] = tile_bins(state["tris"], camera, pattern)
+
+    def traversal():
+        state["ids"] = traverse(state["tris"], camera, pattern, algorithm=scene.render.raster, bins=state["bins"])
+
+    def rebuild():
+        state["samples"] = surface_samples(*state["ids"], state["tris"], world, camera, pattern)
+
+    def shading():
+        state["colors"] = colors = np.empty((state["samples"].count, 3), np.float32)
+        Shader(scene, world, state["prepared"].textures(scene), None).shade(state["samples"], colors)
+
+    def film():
+        resolve(state["colors"], pattern, state["samples"].shape, scene.render.reconstruction)
+
+    return dict(zip(STAGES, (vertex, binning, traversal, rebuild, shading, film)))
+
+
+def load_line():
+    return "load average (1, 5, 15 min): " + ", ".join(f"{v:.2f}" for v in os.getloadavg())
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=7)
     parser.add_argument("--json", metavar="FILE", help="also write the rows (medians and ratios) as JSON")
     args = parser.parse_args()
     print(machine_line())
+    print(load_line())
+    print(f"raster clone: {_core.raster_clone()} (of {', '.join(_core.raster_clones())}); "
+          f"shading clone: {_core.shading_clone()}")
     rows = []
+    stage_lines = []
     try:
         gl = Llvmpipe()
         print(f"llvmpipe: {gl.renderer}")
@@ -176,6 +225,8 @@ def main():
                 if gl is not None:
                     frames["llvmpipe"] = gl.frame(scene, world)
                     frames["llvmpipe"]()
+                stages = scanline_stages(scene, world)
+                frames.update({f"stage {name}": stage for name, stage in stages.items()})
                 medians = interleaved_medians(frames, args.repeats)  # round-robin: the same load for all
                 t_scan, t_lee, t_ray = medians["scanline"], medians["lee"], medians["raycast"]
                 if gl is not None:
@@ -186,12 +237,21 @@ def main():
                 print(f"{len(prepared.world.faces):>9,} {f'{size}x{size}':>9} | {t_scan * 1e3:11.1f} "
                       f"{t_lee * 1e3:8.1f} {gl_cols[0]} {t_ray * 1e3:10.1f} | {gl_cols[1]} {t_scan / t_ray:12.2f} "
                       f"{t_lee / t_scan:8.2f}")
+                samples = scene.render.pattern.count * size * size
+                stage_ms = {name: medians[f"stage {name}"] * 1e3 for name in STAGES}
+                stage_lines.append(f"{len(prepared.world.faces):>9,} {f'{size}x{size}':>9} | " + " ".join(
+                    f"{stage_ms[name]:6.2f} {stage_ms[name] * 1e6 / samples:5.1f}" for name in STAGES)
+                    + f" | {sum(stage_ms.values()):6.2f}")
                 rows.append({"triangles": int(len(prepared.world.faces)), "size": size, "medians_s": medians,
                              "ratios": {"scanline/llvmpipe": t_scan / medians["llvmpipe"] if gl else None,
                                         "scanline/raycast": t_scan / t_ray, "lee/scanline": t_lee / t_scan}})
-    print("goal: scan/llvmpipe <= 1 and scan/raycast < 1 on every row")
+    print("goal: scan/llvmpipe <= 0.7 and scan/raycast < 1 on every row")
+    print("\nthe scan-line frame's stages, each run whole (medians: ms, then ns per sample; 2 threads):")
+    print(f"{'triangles':>9} {'size':>9} | " + " ".join(f"{name:>12}" for name in STAGES) + f" | {'sum ms':>6}")
+    print("\n".join(stage_lines))
+    print(load_line())
     if args.json:
-        Path(args.json).write_text(json.dumps({"machine": machine_line(), "repeats": args.repeats,
+        Path(args.json).write_text(json.dumps({"machine": machine_line(), "load": os.getloadavg(), "repeats": args.repeats,
                                                "llvmpipe": gl.renderer if gl else None, "rows": rows}, indent=2))
         print(f"wrote {args.json}")
 

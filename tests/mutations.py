@@ -53,8 +53,8 @@ from package_copy import copy_core, importing_from
 MUTATIONS = [
     # --- the nine mistakes issue 6 found surviving the suite -------------------------------------
     dict(name='z-ties-keep-last', file='core/raster/depth.h',
-         old='if (nearer(zi, b.z_int[n], maxint, rule.mode))',
-         new='if (nearer(zi, b.z_int[n], maxint, Mode::depth_test_last))',
+         old='return nearer(zi, stored, maxint, mode);',
+         new='return nearer(zi, stored, maxint, Mode::depth_test_last);',
          killer="tests/test_conventions.py::test_01_z_ties_keep_the_first_submitted_triangle",
          why="a sample is written only if Z_pix < Z_buffer: ties keep the first"),
     dict(name="gz6-offset-sign", file="sampling.py",
@@ -153,13 +153,13 @@ MUTATIONS = [
          old="facing <= 0.0)", new="facing > 0.0)",
          killer="tests/test_raster.py::test_03_closed_mesh_covers_each_sample_once_with_culling_and_twice_without",
          why="back-face culling drops the faces whose back the eye sees, never the front"),
-    dict(name='raster-bary-screen-linear', file='core/raster/rebuild.cpp',
-         old="  const double l0 = std::min(std::max(e0 / area, 0.0), 1.0) * inv_w[0];\n"
-             "  const double l1 = std::min(std::max(e1 / area, 0.0), 1.0) * inv_w[1];\n"
-             "  const double l2 = std::min(std::max(e2 / area, 0.0), 1.0) * inv_w[2];\n",
-         new="  const double l0 = std::min(std::max(e0 / area, 0.0), 1.0);\n"
-             "  const double l1 = std::min(std::max(e1 / area, 0.0), 1.0);\n"
-             "  const double l2 = std::min(std::max(e2 / area, 0.0), 1.0);\n",
+    dict(name='raster-bary-screen-linear', file='core/raster/simd/rebuild_body.h',
+         old="    const double l0 = clamp01(e0 / area) * r.w0;\n"
+             "    const double l1 = clamp01(e1 / area) * r.w1;\n"
+             "    const double l2 = clamp01(e2 / area) * r.w2;\n",
+         new="    const double l0 = clamp01(e0 / area);\n"
+             "    const double l1 = clamp01(e1 / area);\n"
+             "    const double l2 = clamp01(e2 / area);\n",
          killer="tests/test_raster.py::test_08_perspective_correct_barycentrics_are_the_ray_plane_intersection",
          why="the rasterizer's barycentrics are perspective-correct (weights l_i / w_i)"),
     dict(name="float-depth-far-test-in-float64", file="core/raycast/hits.cpp",
@@ -189,9 +189,9 @@ MUTATIONS = [
          old="degenerate = ~(length[:, 0] > DEGENERATE_AREA * longest)", new="degenerate = ~(length[:, 0] > 0.0)",
          killer="tests/test_agreement.py::test_04_collinear_triangles_are_dropped_by_both_pipelines",
          why="faces whose corners are collinear up to rounding have no area and are drawn by neither pipeline"),
-    dict(name='raster-bary-unclamped', file='core/raster/rebuild.cpp',
-         old='const double l0 = std::min(std::max(e0 / area, 0.0), 1.0) * inv_w[0];',
-         new='const double l0 = (e0 / area) * inv_w[0];',
+    dict(name='raster-bary-unclamped', file='core/raster/simd/rebuild_body.h',
+         old='const double l0 = clamp01(e0 / area) * r.w0;',
+         new='const double l0 = (e0 / area) * r.w0;',
          killer="tests/test_agreement.py::test_05_raster_barycentrics_of_slivers_are_finite_and_on_the_triangle",
          why="a sample covered thanks to snapping gets weights clamped onto the triangle"),
     dict(name='fill-rule-tie-off-edge', file='core/raster/edge_tests.cpp',
@@ -819,9 +819,9 @@ MUTATIONS = [
          new='    key = json.dumps([FORMAT, BUILDER, name, version("trimesh")], sort_keys=True)\n',
          killer='tests/test_mesh_cache.py::test_02_parameters_key_the_cache',
          why='a sphere of another subdivision is another mesh'),
-    dict(name='rebuild-clip-bary-transposed', file='core/raster/rebuild.cpp',
-         old='w.b0 * q[0] + w.b1 * q[3] + w.b2 * q[6]',
-         new='w.b0 * q[0] + w.b1 * q[1] + w.b2 * q[2]',
+    dict(name='rebuild-clip-bary-transposed', file='core/raster/simd/rebuild_body.h',
+         old='b0 * r.q[0] + b1 * r.q[3] + b2 * r.q[6]',
+         new='b0 * r.q[0] + b1 * r.q[1] + b2 * r.q[2]',
          killer='tests/test_agreement.py::test_01_eye_inside_a_closed_sphere_both_pipelines_cull_the_same_faces',
          why="a clipped piece's corners carry the source face's barycentrics, corner by corner"),
     dict(name='streamed-raster-chunk-in-rows', file='raster/pipeline.py',
@@ -1039,8 +1039,8 @@ MUTATIONS = [
          killer="tests/test_orders.py::test_02_painter_ties_on_the_farthest_corner_keep_submission_order_so_the_last_submitted_is_on_top",
          why="equal painter keys keep submission order (a stable sort): the later submitted is drawn last"),
     dict(name='zbuffer-float-ties-keep-last', file='core/raster/depth.h',
-         old='if (nearer(zf, b.z_float[n], static_cast<float>(maxint_z), rule.mode))',
-         new='if (nearer(zf, b.z_float[n], static_cast<float>(maxint_z), Mode::depth_test_last))',
+         old='return nearer(zf, stored, static_cast<float>(maxint_z), mode);',
+         new='return nearer(zf, stored, static_cast<float>(maxint_z), Mode::depth_test_last);',
          killer="tests/test_orders.py::test_03_zbuffer_ties_are_judged_on_the_stored_depth_and_keep_the_first_drawn",
          why="the float z-buffer writes only if the float32 depth is less: equal stored depths keep the first drawn"),
     dict(name="float64-ties-to-higher-face", file="raycast/exact.py",
@@ -1330,6 +1330,24 @@ MUTATIONS = [
          old="width * 2**step < SHOWN_WIDTH", new="width * 2**step <= SHOWN_WIDTH",
          killer="tests/test_report_html.py::test_03_a_section_opens_at_the_least_zoom_that_shows_256_pixels",
          why="a section opens at the least zoom that draws its images SHOWN_WIDTH pixels wide"),
+    # --- issue 25: the rasterizer's vectorised kernels and binning on the pool ------------------------
+    dict(name="scanline-stepped-bound-misses-exact-multiples", file="core/raster/simd/cover_body.h",
+         old="    if (r >= d) r -= d, q += 1;\n", new="    if (r > d) r -= d, q += 1;\n",
+         killer="tests/test_raster_kernels.py::test_01_every_clone_covers_and_depth_tests_as_the_brute_force_edge_test",
+         why="a span's end is floor(rest / d) at every row: a remainder reaching d carries into the quotient"),
+    dict(name="lee-row-drops-the-third-edge", file="core/raster/simd/cover_body.h",
+         old="return !Masked || (v0 | v1 | v2) >= 0;", new="return !Masked || (v0 | v1) >= 0;",
+         killer="tests/test_raster_kernels.py::test_01_every_clone_covers_and_depth_tests_as_the_brute_force_edge_test",
+         why="LEE covers a sample inside all three edge functions"),
+    dict(name="bin-chunks-share-their-cursors", file="core/raster/bin.cpp",
+         old="next += counts[c * tiles + b], ++c)", new="++c)",
+         killer="tests/test_raster_kernels.py::test_03_the_bins_on_one_and_two_threads_are_one_pass_in_submission_order",
+         why="each chunk of triangles fills its own slots of a tile's list, after the earlier chunks' ones"),
+    dict(name="rebuild-run-spans-two-triangles", file="core/raster/simd/rebuild_body.h",
+         old="while (i1 < end && ids.tri[row + i1] == t) ++i1;",
+         new="while (i1 < end && (ids.tri[row + i1] < 0) == (t < 0)) ++i1;",
+         killer="tests/test_raster_kernels.py::test_02_every_clone_rebuilds_the_samples_as_numpy_evaluates_the_formulas",
+         why="a run of lanes shares one triangle: the samples of the next one are rebuilt from their own"),
 ]
 
 REPO = Path(__file__).resolve().parents[1]

@@ -48,6 +48,11 @@ add_library(castline_kernels STATIC
   raster/project.cpp
   raster/rebuild.cpp
   raster/scanline.cpp
+  raster/simd/clones.cpp
+  raster/simd/cover_clones.cpp
+  raster/simd/cover_reference.cpp
+  raster/simd/rebuild_clones.cpp
+  raster/simd/rebuild_reference.cpp
   raster/traverse.cpp
   raster/warnock.cpp
   raycast/bare_rate.cpp
@@ -87,7 +92,8 @@ add_library(castline_kernels STATIC
 target_include_directories(castline_kernels PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(castline_kernels PRIVATE -Wall -Wextra)
 # The vectorised shading's scalar reference (shading/simd/): its lanes compiled one at a time.
-set_source_files_properties(shading/simd/phong_reference.cpp
+set_source_files_properties(shading/simd/phong_reference.cpp raster/simd/cover_reference.cpp
+                            raster/simd/rebuild_reference.cpp
                             PROPERTIES COMPILE_OPTIONS "-fno-tree-vectorize;-fno-tree-slp-vectorize")
 find_package(Threads REQUIRED)
 target_link_libraries(castline_kernels PUBLIC Threads::Threads ${CMAKE_DL_LIBS})  # dlopen: the Embree library

@@ -44,21 +44,28 @@ class TileBins:
     order: np.ndarray
 
 
-def tile_bins(tris, camera, pattern):
-    """Bin ``tris`` (ScreenTriangles) to tiles, each triangle to every tile its widened box touches."""
+def tile_bins(tris, camera, pattern, *, threads=0):
+    """Bin ``tris`` (ScreenTriangles) to tiles, each triangle to every tile its widened box touches.
+
+    The core counts and fills the bins in chunks of ``_core.BIN_CHUNK`` triangles on ``threads`` threads
+    (0: :func:`castline.threads.thread_count`), each chunk into its own slots: the bins are the same,
+    in the same order, for any thread count.
+    """
     arguments = pattern.kernel_arguments(camera.pixel_center)
     offsets, first, steps = arguments[:3]
     # the extreme offsets of the samples from their grid points
     extremes = np.concatenate([first, first + steps - 1]) / POSITION_STEPS if pattern.jittered else offsets
     height, width = camera.height, camera.width
     tiles_x, tiles_y = -(-width // TILE), -(-height // TILE)
-    counts = np.zeros(tiles_x * tiles_y, np.int64)
+    chunk_counts = np.empty((-(-len(tris.xy) // _core.BIN_CHUNK), tiles_x * tiles_y), np.int64)
     lo, hi = extremes.min(axis=0), extremes.max(axis=0)
     reach = (float(lo[0]), float(hi[0]), float(lo[1]), float(hi[1]))  # the offsets' range in x, then in y
-    _core.count_bins(tris.xy, *reach, width, height, TILE, tiles_x, counts)
+    threads = thread_count(threads)
+    _core.count_bins(tris.xy, *reach, width, height, TILE, tiles_x, chunk_counts, threads)
+    counts = chunk_counts.sum(axis=0)
     start = np.concatenate([[0], np.cumsum(counts)])
     items = np.empty(start[-1], np.int64)
-    _core.fill_bins(tris.xy, *reach, width, height, TILE, tiles_x, start, items)
+    _core.fill_bins(tris.xy, *reach, width, height, TILE, tiles_x, start, chunk_counts, items, threads)
     # the threads take one tile at a time as they free up: the busiest first, so none is left with a big one last
     order = np.argsort(-counts, kind="stable").astype(np.int64)
     return TileBins(arguments, start, items, tiles_x, order)

@@ -1,5 +1,7 @@
 // castline._core's rasterizer functions (src/core/raster/).
 #include <nanobind/nanobind.h>
+#include <nanobind/stl/string.h>
+#include <nanobind/stl/vector.h>
 
 #include <array>
 #include <vector>
@@ -13,6 +15,7 @@
 #include "raster/painter.h"
 #include "raster/project.h"
 #include "raster/rebuild.h"
+#include "raster/simd/clones.h"
 #include "raster/traverse.h"
 #include "raster/warnock.h"
 
@@ -40,21 +43,28 @@ raster::TileGrid tile_grid(int64_t tile, int64_t tiles_x, int64_t width, int64_t
 
 int64_t tile_count(const raster::TileGrid& grid) { return grid.tiles_x * ((grid.height + grid.tile - 1) / grid.tile); }
 
+using ChunkCounts = Out<int64_t, nb::shape<-1, -1>>;  // (chunks, tiles)
+
 void count_bins(Corners xy, double lo_x, double hi_x, double lo_y, double hi_y, int64_t width, int64_t height,
-                int64_t tile, int64_t tiles_x, Out<int64_t, nb::shape<-1>> counts) {
+                int64_t tile, int64_t tiles_x, ChunkCounts counts, int threads) {
   const auto grid = tile_grid(tile, tiles_x, width, height);
-  require(rows(counts) == tile_count(grid), "counts: one per tile");
+  require(rows(counts) == raster::bin_chunks(rows(xy)) && static_cast<int64_t>(counts.shape(1)) == tile_count(grid),
+          "counts: one row per chunk of BIN_CHUNK triangles, one column per tile");
   nb::gil_scoped_release release;
-  raster::count_bins(xy.data(), rows(xy), {lo_x, hi_x, lo_y, hi_y}, grid, counts.data());
+  raster::count_bins(xy.data(), rows(xy), {lo_x, hi_x, lo_y, hi_y}, grid, counts.data(), threads);
 }
 
 void fill_bins(Corners xy, double lo_x, double hi_x, double lo_y, double hi_y, int64_t width, int64_t height,
-               int64_t tile, int64_t tiles_x, Indices start, Out<int64_t, nb::shape<-1>> items) {
+               int64_t tile, int64_t tiles_x, Indices start, In<int64_t, nb::shape<-1, -1>> counts,
+               Out<int64_t, nb::shape<-1>> items, int threads) {
   const auto grid = tile_grid(tile, tiles_x, width, height);
   require(rows(start) == tile_count(grid) + 1, "start: one per tile and the end");
+  require(rows(counts) == raster::bin_chunks(rows(xy)) && static_cast<int64_t>(counts.shape(1)) == tile_count(grid),
+          "counts: count_bins' (chunks, tiles)");
   require(rows(items) == start.data()[rows(start) - 1], "items: start[-1] entries");
   nb::gil_scoped_release release;
-  raster::fill_bins(xy.data(), rows(xy), {lo_x, hi_x, lo_y, hi_y}, grid, start.data(), items.data());
+  raster::fill_bins(xy.data(), rows(xy), {lo_x, hi_x, lo_y, hi_y}, grid, start.data(), counts.data(), items.data(),
+                    threads);
 }
 
 // The sample buffers of a traversal: tri (k, height, width), and the depth buffer in the camera's format.
@@ -266,14 +276,27 @@ void pair_relations(In<int64_t, nb::shape<-1, 2>> pairs, Corners xy, CornerZ z, 
 
 }  // namespace
 
+// The rasterizer's vectorised kernels' clones (src/core/raster/simd/clones.h); CASTLINE_RASTER_CLONE is
+// read here, at import, so a bad value fails the import with its one line.
+void bind_raster_clones(nb::module_& m) {
+  raster::simd::selected_clone();
+  m.def("raster_clones", &raster::simd::supported_clones,
+        "The rasterizer clones this CPU runs, narrowest first: 'reference' (scalar), 'sse2', 'avx2', 'avx512f'.");
+  m.def("raster_clone", &raster::simd::selected_clone, "The rasterizer clone in use.");
+  m.def("set_raster_clone", &raster::simd::select_clone, "name"_a,
+        "Cover and rebuild with clone `name` from now on (ValueError when this CPU does not run it).");
+}
+
 void bind_raster(nb::module_& m) {
+  bind_raster_clones(m);
   m.def("count_bins", &count_bins, "xy"_a.noconvert(), "lo_x"_a, "hi_x"_a, "lo_y"_a, "hi_y"_a, "width"_a, "height"_a,
-        "tile"_a, "tiles_x"_a, "counts"_a.noconvert(),
-        "counts[b] += the screen triangles xy (T, 3, 2) tile b receives; lo_x .. hi_y bound the sample offsets "
-        "(src/core/raster/bin.h).");
+        "tile"_a, "tiles_x"_a, "counts"_a.noconvert(), "threads"_a,
+        "counts[c, b] = the screen triangles of chunk c (BIN_CHUNK triangles) of xy (T, 3, 2) that tile b receives; "
+        "lo_x .. hi_y bound the sample offsets (src/core/raster/bin.h).");
   m.def("fill_bins", &fill_bins, "xy"_a.noconvert(), "lo_x"_a, "hi_x"_a, "lo_y"_a, "hi_y"_a, "width"_a, "height"_a,
-        "tile"_a, "tiles_x"_a, "start"_a.noconvert(), "items"_a.noconvert(),
-        "items[start[b]:start[b + 1]] = the triangles of tile b in submission order.");
+        "tile"_a, "tiles_x"_a, "start"_a.noconvert(), "counts"_a.noconvert(), "items"_a.noconvert(), "threads"_a,
+        "items[start[b]:start[b + 1]] = the triangles of tile b in submission order, chunk by chunk on the pool.");
+  m.attr("BIN_CHUNK") = raster::bin_chunk;
   m.def("traverse_tiles", &traverse_tiles, "order"_a.noconvert(), "xy"_a.noconvert(), "z"_a.noconvert(),
         "offsets"_a.noconvert(), "jitter_first"_a.noconvert(), "jitter_count"_a.noconvert(), "seed"_a,
         "bin_start"_a.noconvert(), "bin_items"_a.noconvert(), "tiles_x"_a, "tile"_a, "scanline"_a, "int_depth"_a,

@@ -1,9 +1,12 @@
-// Binning: each triangle's widened screen box, clamped to the viewport, as a range of tiles.
+// Binning: each triangle's widened screen box, clamped to the viewport, as a range of tiles; the
+// triangles in chunks on the pool (bin.h).
 #include "raster/bin.h"
 
 #include <algorithm>
 #include <cmath>
 #include <vector>
+
+#include "threads.h"
 
 namespace castline::raster {
 namespace {
@@ -29,9 +32,11 @@ TileRange tiles_touched(const double* xy, int64_t t, const OffsetReach& reach, c
   return {i0 / grid.tile, i1 / grid.tile, j0 / grid.tile, j1 / grid.tile, false};
 }
 
+// visit(tile, t) for triangles lo .. hi - 1 and each tile they touch, in order.
 template <typename Visit>
-void for_each_bin(const double* xy, int64_t triangles, const OffsetReach& reach, const TileGrid& grid, Visit visit) {
-  for (int64_t t = 0; t < triangles; ++t) {
+void for_each_bin(const double* xy, int64_t lo, int64_t hi, const OffsetReach& reach, const TileGrid& grid,
+                  Visit visit) {
+  for (int64_t t = lo; t < hi; ++t) {
     const TileRange r = tiles_touched(xy, t, reach, grid);
     if (r.empty) continue;
     for (int64_t ty = r.y0; ty <= r.y1; ++ty)
@@ -39,18 +44,32 @@ void for_each_bin(const double* xy, int64_t triangles, const OffsetReach& reach,
   }
 }
 
+int64_t tile_count(const TileGrid& grid) { return grid.tiles_x * ((grid.height + grid.tile - 1) / grid.tile); }
+
 }  // namespace
 
 void count_bins(const double* xy, int64_t triangles, const OffsetReach& reach, const TileGrid& grid,
-                int64_t* counts) {
-  for_each_bin(xy, triangles, reach, grid, [&](int64_t b, int64_t) { counts[b] += 1; });
+                int64_t* counts, int threads) {
+  const int64_t tiles = tile_count(grid);
+  run_tiles(bin_chunks(triangles), 1, threads, [&](int64_t c, int64_t) {
+    int64_t* chunk = counts + c * tiles;
+    std::fill_n(chunk, tiles, 0);
+    for_each_bin(xy, c * bin_chunk, std::min(triangles, (c + 1) * bin_chunk), reach, grid,
+                 [&](int64_t b, int64_t) { chunk[b] += 1; });
+  });
 }
 
 void fill_bins(const double* xy, int64_t triangles, const OffsetReach& reach, const TileGrid& grid,
-               const int64_t* start, int64_t* items) {
-  const int64_t tiles = grid.tiles_x * ((grid.height + grid.tile - 1) / grid.tile);
-  std::vector<int64_t> cursor(start, start + tiles);
-  for_each_bin(xy, triangles, reach, grid, [&](int64_t b, int64_t t) { items[cursor[b]++] = t; });
+               const int64_t* start, const int64_t* counts, int64_t* items, int threads) {
+  const int64_t tiles = tile_count(grid), chunks = bin_chunks(triangles);
+  std::vector<int64_t> cursors(chunks * tiles);  // chunk c's first slot in tile b: after the earlier chunks'
+  for (int64_t b = 0; b < tiles; ++b)
+    for (int64_t c = 0, next = start[b]; c < chunks; next += counts[c * tiles + b], ++c) cursors[c * tiles + b] = next;
+  run_tiles(chunks, 1, threads, [&](int64_t c, int64_t) {
+    int64_t* cursor = cursors.data() + c * tiles;
+    for_each_bin(xy, c * bin_chunk, std::min(triangles, (c + 1) * bin_chunk), reach, grid,
+                 [&](int64_t b, int64_t t) { items[cursor[b]++] = t; });
+  });
 }
 
 }  // namespace castline::raster

@@ -19,12 +19,20 @@ struct OffsetReach {
   double lo_x, hi_x, lo_y, hi_y;
 };
 
-// counts[b] += the triangles of xy (T, 3, 2) tile b receives.
-void count_bins(const double* xy, int64_t triangles, const OffsetReach& reach, const TileGrid& grid,
-                int64_t* counts);
+// Binning runs in chunks of bin_chunk triangles, one task of the pool each: chunk c counts its triangles
+// per tile, and then fills its own slots of each tile's list (after the earlier chunks' ones), so the
+// bins are those of one pass in submission order, whatever the thread count.
+inline constexpr int64_t bin_chunk = 8192;
 
-// items[start[b] ...] = the triangles of tile b in submission order (start: (tiles + 1,), the counts' prefix sum).
+inline int64_t bin_chunks(int64_t triangles) { return (triangles + bin_chunk - 1) / bin_chunk; }
+
+// counts[c * tiles + b] = the triangles of chunk c of xy (T, 3, 2) that tile b receives.
+void count_bins(const double* xy, int64_t triangles, const OffsetReach& reach, const TileGrid& grid,
+                int64_t* counts, int threads);
+
+// items[start[b] ...] = the triangles of tile b in submission order (start: (tiles + 1,), the prefix sum of
+// the counts' column sums; counts: count_bins').
 void fill_bins(const double* xy, int64_t triangles, const OffsetReach& reach, const TileGrid& grid,
-               const int64_t* start, int64_t* items);
+               const int64_t* start, const int64_t* counts, int64_t* items, int threads);
 
 }  // namespace castline::raster

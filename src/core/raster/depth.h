@@ -6,6 +6,7 @@
 // triangles submitted front to back).  Nothing is drawn at or beyond MAXINT (past a pinhole's far plane).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 
@@ -71,6 +72,14 @@ inline bool nearer(Z z, Z stored, Z beyond, Mode mode) {
   return z < stored || (mode == Mode::depth_test_last && z == stored && z < beyond);
 }
 
+// The z-buffer's test in its two formats (mode DEPTH_TEST or DEPTH_TEST_LAST): whether a new stored
+// depth takes the sample from the stored one.  The traversal's vectorised rows test through these too.
+inline bool int_depth_wins(int32_t zi, int32_t stored, Mode mode) { return nearer(zi, stored, maxint, mode); }
+
+inline bool float_depth_wins(float zf, float stored, Mode mode) {
+  return nearer(zf, stored, static_cast<float>(maxint_z), mode);
+}
+
 // The z-buffer's own test: write only if the new z is nearer; or another mode.
 inline void depth_test(const SampleBuffers& b, int64_t n, double z, int32_t t, const DepthRule& rule) {
   if (rule.mode == Mode::count) {
@@ -79,10 +88,10 @@ inline void depth_test(const SampleBuffers& b, int64_t n, double z, int32_t t, c
     draw_in_order(b, n, z, t, rule);
   } else if (b.int_depth) {
     const int32_t zi = stored_int_depth(z);
-    if (nearer(zi, b.z_int[n], maxint, rule.mode)) b.z_int[n] = zi, b.tri[n] = t;
+    if (int_depth_wins(zi, b.z_int[n], rule.mode)) b.z_int[n] = zi, b.tri[n] = t;
   } else {
     const float zf = static_cast<float>(z);
-    if (nearer(zf, b.z_float[n], static_cast<float>(maxint_z), rule.mode)) b.z_float[n] = zf, b.tri[n] = t;
+    if (float_depth_wins(zf, b.z_float[n], rule.mode)) b.z_float[n] = zf, b.tri[n] = t;
   }
 }
 
@@ -94,6 +103,17 @@ inline void clear_sample(const SampleBuffers& b, int64_t n, Mode mode) {
     b.z_int[n] = maxint;
   else
     b.z_float[n] = static_cast<float>(maxint_z);
+}
+
+// clear_sample over the count samples from n of one row, a buffer at a time (each a fill the compiler
+// vectorises; the buffers are distinct arrays, which it cannot know of a loop storing to two of them).
+inline void clear_row(const SampleBuffers& b, int64_t n, int64_t count, Mode mode) {
+  std::fill_n(b.tri + n, count, mode == Mode::count ? 0 : -1);
+  if (mode == Mode::layer) std::fill_n(b.seen + n, count, 0);
+  if (b.int_depth)
+    std::fill_n(b.z_int + n, count, maxint);
+  else
+    std::fill_n(b.z_float + n, count, static_cast<float>(maxint_z));
 }
 
 }  // namespace castline::raster

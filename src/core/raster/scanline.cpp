@@ -2,11 +2,13 @@
 // the short edge switches at the middle corner's row.
 //
 // Each span end is the exact integer ceiling (or floor) of where an edge function plus its bias turns
-// non-negative, so the spans hold exactly the samples LEE covers.  Jittered, a row's span holds every
-// step its samples can take (a superset) and each sample is then tested on its own.
+// non-negative, so the spans hold exactly the samples LEE covers.  A fixed pattern's spans are drawn
+// by the vectorised kernels (simd/cover_body.h).  Jittered, a row's span holds every step its samples
+// can take (a superset) and each sample is then tested on its own, here.
 #include <algorithm>
 
 #include "raster/coverage.h"
+#include "raster/simd/clones.h"
 
 namespace castline::raster {
 namespace {
@@ -55,17 +57,14 @@ Span row_span(const Coverage& c, const Corners& corners, int64_t py) {
 }  // namespace
 
 void cover_scanline(const Coverage& c, const Canvas& canvas) {
+  if (!canvas.pattern.jittered()) return simd::kernels().scanline(c, canvas);
   const Corners corners = sorted_by_y(c.corners);
-  const bool jittered = canvas.pattern.jittered();
   for (int64_t j = c.j0; j <= c.j1; ++j) {
     const int64_t py = subpixel * j;
     const Span span = row_span(c, corners, py);
     for (int64_t i = span.lo; i <= span.hi; ++i) {
-      sampling::Steps q{0, 0};
-      if (jittered) {
-        q = sampling::jitter_steps(canvas.pattern, c.s, i, j, canvas.buffers.width);
-        if (!c.edges.covers(subpixel * i + q.x, py + q.y)) continue;
-      }
+      const sampling::Steps q = sampling::jitter_steps(canvas.pattern, c.s, i, j, canvas.buffers.width);
+      if (!c.edges.covers(subpixel * i + q.x, py + q.y)) continue;
       const double z = c.z0 + c.plane.gx * (static_cast<double>(i) + c.cx + step_pixels(q.x) - c.plane.x0) +
                        c.plane.gy * (static_cast<double>(j) + c.cy + step_pixels(q.y) - c.plane.y0);
       depth_test(canvas.buffers, canvas.buffers.index(c.s, j, i), z, c.t, canvas.rule);

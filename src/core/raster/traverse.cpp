@@ -21,7 +21,7 @@ TileBox tile_box(int64_t b, const TileGrid& grid) {
 void clear_tile(const TileBox& box, int64_t k, const SampleBuffers& buffers, Mode mode) {
   for (int64_t s = 0; s < k; ++s)
     for (int64_t j = box.y0; j <= box.y1; ++j)
-      for (int64_t i = box.x0; i <= box.x1; ++i) clear_sample(buffers, buffers.index(s, j, i), mode);
+      clear_row(buffers, buffers.index(s, j, box.x0), box.x1 - box.x0 + 1, mode);
 }
 
 // Triangle t for sample s inside the tile, or false when its fixed-point box covers none of the tile's
