@@ -251,7 +251,8 @@ def main():
     print("\n".join(stage_lines))
     print(load_line())
     if args.json:
-        Path(args.json).write_text(json.dumps({"machine": machine_line(), "load": os.getloadavg(), "repeats": args.repeats,
+        Path(args.json).write_text(json.dumps({"machine": machine_line(), "load": os.getloadavg(),
+                                               "repeats": args.repeats,
                                                "llvmpipe": gl.renderer if gl else None, "rows": rows}, indent=2))
         print(f"wrote {args.json}")
 

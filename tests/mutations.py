@@ -1333,7 +1333,7 @@ MUTATIONS = [
     # --- issue 25: the rasterizer's vectorised kernels and binning on the pool ------------------------
     dict(name="scanline-stepped-bound-misses-exact-multiples", file="core/raster/simd/cover_body.h",
          old="    if (r >= d) r -= d, q += 1;\n", new="    if (r > d) r -= d, q += 1;\n",
-         killer="tests/test_raster_kernels.py::test_01_every_clone_covers_and_depth_tests_as_the_brute_force_edge_test",
+         killer="tests/test_raster.py::test_01_lattice_edges_through_samples_cover_each_interior_sample_exactly_once",
          why="a span's end is floor(rest / d) at every row: a remainder reaching d carries into the quotient"),
     dict(name="lee-row-drops-the-third-edge", file="core/raster/simd/cover_body.h",
          old="return !Masked || (v0 | v1 | v2) >= 0;", new="return !Masked || (v0 | v1) >= 0;",
@@ -1348,6 +1348,10 @@ MUTATIONS = [
          new="while (i1 < end && (ids.tri[row + i1] < 0) == (t < 0)) ++i1;",
          killer="tests/test_raster_kernels.py::test_02_every_clone_rebuilds_the_samples_as_numpy_evaluates_the_formulas",
          why="a run of lanes shares one triangle: the samples of the next one are rebuilt from their own"),
+    dict(name="raster-buffer-reused-while-held", file="raster/buffers.py",
+         old="_references(_kept, index) <= _IDLE:", new="_references(_kept, index) <= _IDLE + 1:",
+         killer="tests/test_raster_kernels.py::test_05_a_frame_s_buffers_are_reused_only_once_nothing_holds_them",
+         why="a buffer goes to the next frame only when no array, view or record outside the pool holds it"),
 ]
 
 REPO = Path(__file__).resolve().parents[1]

@@ -18,7 +18,9 @@ its reason.
 * test_03: the bins are the same arrays on 1 and 2 threads and are a per-triangle Python binning's, over
   several chunks of ``_core.BIN_CHUNK`` triangles;
 * test_04: a clone the CPU does not run is refused in one line, from the call and from the variable, and
-  the variable picks the clone.
+  the variable picks the clone;
+* test_05: the per-frame buffers (castline.raster.buffers) are reused only once nothing holds them: a frame's
+  samples and depth buffer stay what they were while the next frames are drawn into reused buffers.
 """
 
 import os
@@ -30,6 +32,7 @@ import numpy as np
 import pytest
 
 from castline import _core, load_scene
+from castline.raster import buffers
 from castline.raster.pipeline import surface_samples
 from castline.raster.traverse import TILE, tile_bins, traverse
 from castline.render import Prepared
@@ -287,3 +290,32 @@ def test_04_a_clone_the_cpu_does_not_run_is_refused_in_one_line():
                           capture_output=True, text=True)
     assert done.stdout.strip() == "reference"
     assert SUPPORTED[:2] == ["reference", "sse2"] and set(SUPPORTED) <= set(ALL_CLONES)
+
+
+def test_05_a_frame_s_buffers_are_reused_only_once_nothing_holds_them(frame):
+    scene, prepared = frame
+    tris, camera, pattern, world = prepared.triangles, scene.camera, scene.render.pattern, prepared.world
+    first = traverse(tris, camera, pattern)
+    kept = surface_samples(*first, tris, world, camera, pattern)
+    expected = {name: getattr(kept, name).copy() for name in ("hit", "object_id", "bary", "world_position", "screen_z")}
+    drawn = reordered_front(tris)
+    for algorithm in ("lee", "scanline"):  # more frames of the same size, other triangles in front
+        ids, z = traverse(drawn, camera, pattern, algorithm=algorithm, overwrite=True)
+        again = surface_samples(ids, z, drawn, world, camera, pattern)
+        assert not np.array_equal(again.object_id, kept.object_id)  # another frame, in other buffers
+    for name, value in expected.items():
+        assert getattr(kept, name).tobytes() == value.tobytes(), name
+    del again, ids, z
+    view = buffers.empty((3, 7), np.int32)[1:]  # a view holds its buffer
+    assert buffers.empty((3, 7), np.int32) is not view.base
+    released = buffers.empty((5, 2), np.float32)
+    base = id(released)
+    del released
+    assert id(buffers.empty((5, 2), np.float32)) == base  # nothing holds it: reused
+
+
+def reordered_front(tris):
+    """tris drawn back to front (submission order reversed): the painter shows other faces than the z-buffer."""
+    from castline.raster.painter import reordered
+
+    return reordered(tris, np.arange(len(tris.face))[::-1].copy())

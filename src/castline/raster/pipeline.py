@@ -3,6 +3,7 @@
 import numpy as np
 
 from castline import _core
+from castline.raster import buffers
 from castline.raster.clip import vertex_stage
 from castline.raster.visibility import resolve_visibility
 from castline.surface import SurfaceSamples
@@ -80,12 +81,13 @@ def surface_samples(tri_buf, zbuf, tris, world, camera, pattern, *, derivatives=
         raise ValueError("derivatives need every sample first: they cannot be streamed")
     k, height, width = tri_buf.shape
     n = k * height * width
-    object_id = np.empty(n, np.int32)
-    prim_id = np.empty(n, np.int32)
-    bary = np.empty((n, 3))
-    world_position = np.empty((n, 3))
+    # every row is written: buffers of an earlier frame that nothing holds serve (castline.raster.buffers)
+    object_id = buffers.empty(n, np.int32)
+    prim_id = buffers.empty(n, np.int32)
+    bary = buffers.empty((n, 3), np.float64)
+    world_position = buffers.empty((n, 3), np.float64)
     samples = SurfaceSamples(
-        shape=(k, height, width), hit=np.empty(n, np.bool_), object_id=object_id, prim_id=prim_id, bary=bary,
+        shape=(k, height, width), hit=buffers.empty(n, np.bool_), object_id=object_id, prim_id=prim_id, bary=bary,
         screen_z=zbuf.reshape(-1), world_position=world_position)
     arguments = (tri_buf, tris.xy, tris.inv_w, tris.clip_slot, tris.clip_bary, tris.face, world.face_object,
                  world.face_offset, *pattern.kernel_arguments(camera.pixel_center), world.faces, world.positions,

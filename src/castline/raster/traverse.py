@@ -10,6 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from castline import _core
+from castline.raster import buffers
 from castline.sampling import POSITION_STEPS
 from castline.threads import thread_count
 
@@ -74,13 +75,14 @@ def tile_bins(tris, camera, pattern, *, threads=0):
 def depth_buffers(camera, k):
     """Uninitialised (k, height, width) buffers: int depth, float depth (one of them (1, 1, 1)), triangle ids.
 
-    The tile kernels clear their own tiles, so nothing is filled here.
+    The tile kernels clear their own tiles, so nothing is filled here, and the buffers may be an earlier
+    frame's that nothing holds any more (:mod:`castline.raster.buffers`).
     """
     int_depth = camera.depth == "int"
     shape = (k, camera.height, camera.width)
-    zbuf_i = np.empty(shape if int_depth else (1, 1, 1), np.int32)
-    zbuf_f = np.empty((1, 1, 1) if int_depth else shape, np.float32)
-    return zbuf_i, zbuf_f, np.empty(shape, np.int32)
+    zbuf_i = buffers.empty(shape, np.int32) if int_depth else np.empty((1, 1, 1), np.int32)
+    zbuf_f = np.empty((1, 1, 1), np.float32) if int_depth else buffers.empty(shape, np.float32)
+    return zbuf_i, zbuf_f, buffers.empty(shape, np.int32)
 
 
 def traverse(tris, camera, pattern, *, algorithm="lee", count=False, fill_rule="top-left", overwrite=False,
