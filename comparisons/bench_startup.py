@@ -47,7 +47,12 @@ def timed_run(command, env, cwd):
 
 
 def render_command(scene, output):
-    return [sys.executable, "-m", "castline.cli", "render", str(scene), "-o", str(output), "--no-progress"]
+    """``castline render`` as a user runs it: the console script installed beside this interpreter (``python -m
+    castline.cli`` would run the module twice, as ``__main__`` and as imported, and time runpy too)."""
+    script = Path(sys.executable).with_name("castline")
+    if not script.is_file():
+        raise SystemExit(f"{script}: no castline console script beside this Python; install castline into it first")
+    return [str(script), "render", str(scene), "-o", str(output), "--no-progress"]
 
 
 def empty_caches(env, folder):
