@@ -81,7 +81,7 @@ def main():
     share = castline / bare
     print(f"memory bandwidth (numpy copy, read + write): {bandwidth:.1f} GB/s")
     print(f"bare Embree rate: {bare / 1e6:.2f} M rays/s; castline visibility: {castline / 1e6:.2f} M rays/s")
-    print(f"castline visibility: {share:.0%} of the bare Embree rate (goal: at least 85 %)")
+    print(f"castline visibility: {share:.1%} of the bare Embree rate (goal: at least 85 %)")
     if args.json:
         Path(args.json).write_text(json.dumps({
             "machine": machine_line(), "repeats": args.repeats, "threads": threads, "rays": rays,

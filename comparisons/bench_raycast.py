@@ -104,7 +104,7 @@ def main():
             stages = "; last: " + ", ".join(f"{k} {v * 1e3:.1f} ms" for k, v in results[name].timings.items())
         print(f"  {name:<26} {seconds * 1e3:8.1f} ms  ({n_rays / seconds / 1e6:5.1f} Mrays/s{stages})")
     ratios = {
-        "castline / mitsuba direct (goal <= 1.0)": medians["castline"] / medians["mitsuba direct"],
+        "castline / mitsuba direct (goal <= 0.8)": medians["castline"] / medians["mitsuba direct"],
         "castline / embreex run 1T (goal <= 0.5)": medians["castline"] / medians["embreex run 1T"],
         "visibility / mitsuba aov (goal <= 1.0)": medians["visibility"] / medians["mitsuba aov"],
         "castline direct / embreex path": medians["castline"] / medians["castline (embreex path)"],
