@@ -18,7 +18,8 @@ clone this CPU lacks is skipped with its reason.
   and largest roughness, Disney's variants, metallic 0 and 1, subsurface, sheen, clearcoat,
   anisotropy, a black base, specular 0), against the per-sample ``classic_shade`` or
   ``physical_shade`` (``_core.shade_points`` at ``_core.normal_rows``' normals) and numpy for the
-  Gouraud lanes and misses mixed in; test_01b secondary-ray eyes against the reference clone;
+  Gouraud lanes and misses mixed in; test_01b secondary-ray eyes against the reference clone; test_01c tiles
+  of one object's lanes (shaded in place), of two objects, and a partial block, against shade_point;
 * test_02: the golden cases of the scenes with such materials under each clone;
 * test_03: a clone the CPU does not run is refused in one line, from the call and from the variable;
 * test_04: the benchmark's batch (``_core.phong_batch``) of each model's lanes.
@@ -228,6 +229,31 @@ def test_01_every_clone_gives_the_per_sample_shade_point_bit_for_bit(clone, mode
     ambient_only = diffuse_albedo(model0, params[0]) * ambient  # Ka La, or the model's albedo times La
     assert np.array_equal(out[only_ambient], np.broadcast_to(ambient_only, (int(only_ambient.sum()), 3)))
     assert (np.abs(normals).sum(axis=1) == 0).any()
+
+
+@pytest.mark.parametrize("clone", [clone_param(c) for c in ALL_CLONES])
+def test_01c_tiles_of_one_object_shaded_in_place_and_tiles_of_two_give_shade_point_bit_for_bit(clone, use_clone):
+    rng, mesh_args, lighting_args = edge_case_scene(seed=13)
+    mesh, lighting = _core.ShadingMesh(**mesh_args), _core.Lighting(*lighting_args)
+    tile = 64  # tile.h's tile_size
+    obj = np.full(4 * tile, -1, np.int32)
+    obj[:tile] = 0                          # one object, every lane (shaded from the tile's own lanes)
+    obj[tile:2 * tile] = 1                  # another object, a lighting space with a transform
+    obj[2 * tile:3 * tile] = [0, 1] * (tile // 2)  # two objects: each gathered apart, its own constants
+    obj[3 * tile:3 * tile + 37] = 2         # 37 hits, then misses: lanes padded past a partial block
+    prim = rng.integers(4, 40, size=len(obj)).astype(np.int32)
+    bary = rng.dirichlet([1, 1, 1], size=len(obj))
+    position = rng.normal(size=(len(obj), 3)) * 3.0
+    out, _ = shade(mesh, lighting, obj, prim, bary, position, np.zeros((0, 3)), np.zeros(3))
+    hit = np.flatnonzero(obj >= 0)
+    face = (mesh_args["face_offset"][obj[hit]] + prim[hit]).astype(np.int64)
+    normals = np.empty((len(hit), 3))
+    _core.normal_rows(mesh, face, np.ascontiguousarray(bary[hit]), np.zeros(len(hit), bool), normals)
+    want = np.empty((len(hit), 3))
+    _core.shade_points(lighting, np.ascontiguousarray(position[hit]), normals, np.zeros((len(hit), 3)), obj[hit],
+                       want)
+    assert np.array_equal(bits(out[hit]), bits(want)), f"{clone}: a lane of a one- or two-object tile differs"
+    assert np.all(out[obj < 0] == 0.0)
 
 
 @pytest.mark.parametrize("clone", [clone_param(c) for c in ALL_CLONES])

@@ -34,10 +34,11 @@ Rgb corner_blend(const FaceColors& faces, int64_t f, int32_t mode, double w0, do
 // others need per-sample normals), Phong through the dispatch with its textured material row.
 Rgb shade_one(const SampleTile& tile, int64_t k, const SampleRows& rows, const ShadingMesh& mesh,
               const FaceColors& faces, const Lighting& lighting, const SampleTextures& textures, double* scratch) {
-  const int64_t s = tile.row[k], f = tile.face[k], m = tile.material[k];
+  const LaneInputs& in = tile.lanes;
+  const int64_t s = tile.row[k], f = in.face[k], m = tile.material[k];
   const int32_t obj = tile.obj[k], mode = tile.mode[k];
-  const Weights w{tile.w0[k], tile.w1[k], tile.w2[k]};
-  const double p[3] = {tile.px[k], tile.py[k], tile.pz[k]};
+  const Weights w{in.w0[k], in.w1[k], in.w2[k]};
+  const double p[3] = {in.px[k], in.py[k], in.pz[k]};
   const double* b = rows.bary + 3 * s;
   const double* d = rows.bary_derivatives ? rows.bary_derivatives + 4 * s : nullptr;
   const int64_t* slot = textures.table ? textures.table->slot(m) : nullptr;
@@ -60,7 +61,8 @@ Rgb shade_one(const SampleTile& tile, int64_t k, const SampleRows& rows, const S
     n = textured_sample(*textures.table, m, f, obj, uv, p, n, mesh, scratch);
     row = scratch;
   }
-  return shade_point(lighting, {p[0], p[1], p[2]}, n, tangent, obj, m, row, tile.eye[k]);
+  const double eye[3] = {in.ex[k], in.ey[k], in.ez[k]};
+  return shade_point(lighting, {p[0], p[1], p[2]}, n, tangent, obj, m, row, eye);
 }
 
 }  // namespace

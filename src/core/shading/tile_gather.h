@@ -7,6 +7,7 @@
 #include "shading/context.h"
 #include "shading/interpolation.h"
 #include "shading/samples.h"
+#include "shading/simd/phong_lanes.h"
 #include "shading/tile.h"
 
 namespace castline::shading {
@@ -17,9 +18,17 @@ void gather_tile(const SampleRows& rows, int64_t lo, int64_t hi, const ShadingMe
                  SampleTile& tile);
 
 // Whether a material's texture slots (textures::slot_columns) hold any texture.
-bool any_texture(const int64_t* slot);
+inline bool any_texture(const int64_t* slot) {
+  using namespace textures::slot_columns;
+  return slot[color] >= 0 || slot[roughness] >= 0 || slot[bump] >= 0 || slot[normal_map] >= 0;
+}
 
-// Lane k goes to the vectorised lanes (shading/simd/): Phong mode, a model with lanes, no texture.
-bool vector_lane(const SampleTile& tile, int64_t k, const Lighting& lighting, const SampleTextures& textures);
+// Lane k goes to the vectorised lanes (shading/simd/): Phong mode, a model with lanes, no texture
+// (inline: it runs once per lane).
+inline bool vector_lane(const SampleTile& tile, int64_t k, const Lighting& lighting, const SampleTextures& textures) {
+  const int64_t m = tile.material[k];
+  if (tile.mode[k] != 2 || !simd::has_lanes(lighting.model_of(m))) return false;
+  return !(textures.table && any_texture(textures.table->slot(m)));
+}
 
 }  // namespace castline::shading

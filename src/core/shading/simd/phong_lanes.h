@@ -31,15 +31,8 @@ struct PhongObject {
   const double* ambient;           // (3,), or null
 };
 
-// The lanes' inputs, gathered from the tile.  Lanes past `count` up to the next multiple of 8 hold a
-// copy of lane 0 (so the loops run whole vectors); their results are never read.
-struct PhongLanes {
-  int64_t count = 0;
-  alignas(64) int64_t face[tile_size];
-  alignas(64) double w0[tile_size], w1[tile_size], w2[tile_size];  // attribute weights
-  alignas(64) double px[tile_size], py[tile_size], pz[tile_size];  // world position
-  alignas(64) double ex[tile_size], ey[tile_size], ez[tile_size];  // eye point, lighting space
-};
+// The lanes' inputs (tile.h): one object's lanes of a tile, gathered, or the tile's own.
+using PhongLanes = LaneInputs;
 
 struct LaneColors {
   alignas(64) double r[tile_size], g[tile_size], b[tile_size];

@@ -15,16 +15,9 @@ PhongObject phong_object(const Lighting& t, int32_t obj) {
           t.params + t.row_width * m, t.row_width, t.ambient};
 }
 
-void add_lane(const SampleTile& tile, int64_t k, int64_t j, PhongLanes& in) {
-  in.face[j] = tile.face[k];
-  in.w0[j] = tile.w0[k], in.w1[j] = tile.w1[k], in.w2[j] = tile.w2[k];
-  in.px[j] = tile.px[k], in.py[j] = tile.py[k], in.pz[j] = tile.pz[k];
-  in.ex[j] = tile.eye[k][0], in.ey[j] = tile.eye[k][1], in.ez[j] = tile.eye[k][2];
-}
-
 template <typename T>
-void shade_classic_phong(const SampleTile& tile, const bool* vector, const ShadingMesh& mesh,
-                         const Lighting& lighting, T* out) {
+void shade_classic_phong(SampleTile& tile, const bool* vector, const ShadingMesh& mesh, const Lighting& lighting,
+                         T* out) {
   PhongLanes in;
   LaneColors colors;
   for_each_object(tile, vector, in, [&](int32_t obj, const PhongLanes& lanes, const int64_t* lane_of) {
@@ -36,8 +29,8 @@ void shade_classic_phong(const SampleTile& tile, const bool* vector, const Shadi
   });
 }
 
-template void shade_classic_phong<float>(const SampleTile&, const bool*, const ShadingMesh&, const Lighting&, float*);
-template void shade_classic_phong<double>(const SampleTile&, const bool*, const ShadingMesh&, const Lighting&,
+template void shade_classic_phong<float>(SampleTile&, const bool*, const ShadingMesh&, const Lighting&, float*);
+template void shade_classic_phong<double>(SampleTile&, const bool*, const ShadingMesh&, const Lighting&,
                                           double*);
 
 }  // namespace castline::shading::simd
