@@ -3,31 +3,53 @@
 
 namespace castline::shading {
 
+namespace {
+
+// What a tile's hits of one object share, looked up once per run of that object's hits.
+struct ObjectLookups {
+  int32_t obj = -1;
+  int64_t first_face = 0, material = 0;
+  int32_t mode = 0;
+  const double* eye = nullptr;              // the object's eye point, lighting space
+  const double* space_from_world = nullptr;  // null where the lighting space is the world
+
+  ObjectLookups() = default;  // none yet: obj -1 matches no hit
+  ObjectLookups(int32_t o, const ShadingMesh& mesh, const Lighting& lighting)
+      : obj(o), first_face(mesh.face_offset[o]), material(lighting.material(o)), mode(mesh.object_mode[o]),
+        eye(lighting.object(o) + object_columns::eye_point),
+        space_from_world(lighting.object(o)[object_columns::in_world] == 0.0 ? lighting.space_from_world + 16 * o
+                                                                             : nullptr) {}
+};
+
+}  // namespace
+
 void gather_tile(const SampleRows& rows, int64_t lo, int64_t hi, const ShadingMesh& mesh, const Lighting& lighting,
                  SampleTile& tile) {
-  tile.count = 0;
+  int64_t count = 0;
+  ObjectLookups of;
   for (int64_t s = lo; s < hi; ++s) {
     const int32_t obj = rows.object_id[s];
     if (obj < 0) continue;
-    const int64_t k = tile.count++;
-    const int64_t f = mesh.face_offset[obj] + rows.prim_id[s];
+    if (obj != of.obj) of = ObjectLookups(obj, mesh, lighting);
+    const int64_t k = count++;
+    const int64_t f = of.first_face + rows.prim_id[s];
     const double* b = rows.bary + 3 * s;
     const double* p = rows.world_position + 3 * s;
     const Weights w = vertex_weights(b[0], b[1], b[2], f, mesh);
-    tile.row[k] = s, tile.obj[k] = obj, tile.lanes.face[k] = f, tile.mode[k] = mesh.object_mode[obj];
-    tile.material[k] = lighting.material(obj);
+    tile.row[k] = s, tile.obj[k] = obj, tile.lanes.face[k] = f, tile.mode[k] = of.mode;
+    tile.material[k] = of.material;
     tile.lanes.w0[k] = w.w0, tile.lanes.w1[k] = w.w1, tile.lanes.w2[k] = w.w2;
     tile.lanes.px[k] = p[0], tile.lanes.py[k] = p[1], tile.lanes.pz[k] = p[2];
-    const double* eye = lighting.object(obj) + object_columns::eye_point;
     if (rows.eye_points) {
       const double* e = rows.eye_points + 3 * s;
       Vec3 q{e[0], e[1], e[2]};
-      if (lighting.object(obj)[object_columns::in_world] == 0.0) q = affine4(lighting.space_from_world + 16 * obj, q.x, q.y, q.z, 1.0);
+      if (of.space_from_world) q = affine4(of.space_from_world, q.x, q.y, q.z, 1.0);
       tile.lanes.ex[k] = q.x, tile.lanes.ey[k] = q.y, tile.lanes.ez[k] = q.z;
     } else {
-      tile.lanes.ex[k] = eye[0], tile.lanes.ey[k] = eye[1], tile.lanes.ez[k] = eye[2];
+      tile.lanes.ex[k] = of.eye[0], tile.lanes.ey[k] = of.eye[1], tile.lanes.ez[k] = of.eye[2];
     }
   }
+  tile.count = count;
 }
 
 }  // namespace castline::shading
