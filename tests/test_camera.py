@@ -228,3 +228,32 @@ def test_15_matrices_equal_the_hand_formulas_for_any_camera(position, look_at, u
     np.testing.assert_allclose(got[:, 2], want[:, 2], rtol=1e-12, atol=1e-3)
     np.testing.assert_allclose(camera.eye_world, hand.eye, atol=1e-9 * (1 + np.abs(hand.eye).max()))
     np.testing.assert_allclose(camera.image_from_world.matrix[:3, :3], hand.axes, atol=1e-12)
+
+
+def test_16_a_float32_hit_just_past_an_edge_is_rebuilt_onto_its_face():
+    """Embree reports a hit whose float64 ray crosses the plane just outside the face (r1 + r2 > 1): the
+    weights are scaled back onto the face, r_i / (r1 + r2), so b0 = 0 up to rounding and p is on the edge."""
+    from types import SimpleNamespace
+
+    from castline.raycast.trace import rebuild_hits
+
+    corners = np.array([[0.0, 0.0, 5.0], [1.0, 0.0, 5.0], [0.0, 1.0, 5.0]])
+    world = SimpleNamespace(face_offset=np.array([0, 1], np.int64), faces=np.array([[0, 1, 2]], np.int32),
+                            positions=corners)
+    x, y = 0.7, 0.3 + 2e-7  # r1 = x, r2 = y for this face and a ray along +z
+    inside = 0.2, 0.3       # and a ray well inside, left as it is
+    origins = np.array([[x, y, 0.0], [*inside, 0.0]])
+    directions = np.array([[0.0, 0.0, 1.0], [0.0, 0.0, 1.0]])
+    n = len(origins)
+    out = [np.empty(n, np.int32), np.empty(n, np.int32), np.empty((n, 3)), np.empty((n, 3)),
+           np.empty(n, np.float32), np.empty(0, np.int32)]
+    rebuild_hits(np.zeros(n, np.int32), np.zeros(n, np.int32), np.full(n, 0.5, np.float32), np.full(n, 0.5, np.float32),
+                 origins, directions, np.zeros(3), world, np.eye(4), False, *out)
+    object_id, prim_id, bary, position, z = out[:5]
+    total = x + y
+    b1, b2 = x / total, y / total
+    assert np.array_equal(bary[0], [1.0 - b1 - b2, b1, b2])
+    assert abs(bary[0, 0]) <= 2 * np.finfo(float).eps and b1 + b2 <= 1.0 + np.finfo(float).eps
+    np.testing.assert_allclose(position[0], b1 * corners[1] + b2 * corners[2], rtol=0, atol=1e-15)
+    assert np.array_equal(bary[1], [1.0 - inside[0] - inside[1], *inside])
+    assert np.array_equal(object_id, [0, 0]) and np.array_equal(prim_id, [0, 0]) and np.array_equal(z, [5.0, 5.0])

@@ -38,6 +38,7 @@ void gather_corners(int64_t m, const embree::FirstHit* hits, const WorldView& wo
 // What each lane rebuilds: barycentrics b0, b1, b2 of the float64 ray, the world point p, the screen depth.
 struct Rebuilt {
   double b0[RAY_BATCH], b1[RAY_BATCH], b2[RAY_BATCH], p[3][RAY_BATCH], zs[RAY_BATCH];
+  double over[RAY_BATCH];  // r1 + r2 of the float64 ray's weights where they are its own (1 where Embree's)
 };
 
 // The float64 ray's barycentrics on its face, for Embree's float32 (u, v) of the same hit.
@@ -61,14 +62,13 @@ void refine(int64_t m, const RayBatch& r, const double frame[3], const Corners& 
     const double r1 = at_least_zero((sx * px + sy * py + sz * pz) * inverse);
     const double r2 = at_least_zero((dx * qx + dy * qy + dz * qz) * inverse);
     const double total = r1 + r2;
-    const double scaled1 = r1 / total, scaled2 = r2 / total;  // for sums over 1: every lane divides, then selects
     const bool embree = (det == 0.0) | !(total <= 1e300);
-    const bool inside = total <= 1.0;
-    const double u = k.u[l], v = k.v[l];
-    const double b1 = inside ? r1 : scaled1, b2 = inside ? r2 : scaled2;
-    out.b1[l] = embree ? u : b1;
-    out.b2[l] = embree ? v : b2;
+    out.b1[l] = embree ? k.u[l] : r1;
+    out.b2[l] = embree ? k.v[l] : r2;
+    out.over[l] = embree ? 1.0 : total;  // a sum over 1 is scaled back onto the face below
   }
+  for (int64_t l = 0; l < m; ++l)  // rare (float32 hits just outside): a pass of its own keeps the loop above lean
+    if (out.over[l] > 1.0) out.b1[l] /= out.over[l], out.b2[l] /= out.over[l];
 }
 
 // The world point of each lane's barycentrics and its screen depth (screen_from_world row-major).
