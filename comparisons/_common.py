@@ -18,20 +18,22 @@ from castline.allocator import keep_freed_memory
 ALLOCATOR = keep_freed_memory()  # as castline.cli.main: a frame's fresh arrays reuse freed heap, not new pages
 
 
-def interleaved_medians(functions, repeats, clock=time.perf_counter):
-    """Median seconds of each named callable, timed round-robin so all see the same machine load.
+def interleaved_times(functions, repeats, clock=time.perf_counter):
+    """Seconds of each named callable in each round, timed round-robin so all see the same machine load.
 
     Parameters
     ----------
     functions : dict of str -> callable
     repeats : int
+        Rounds; each calls every function once, in order.
     clock : callable
         Seconds now: wall time by default; ``time.thread_time`` for single-threaded work on a shared
         machine (the calling thread's CPU time: the time it is descheduled does not count).
 
     Returns
     -------
-    dict of str -> float
+    dict of str -> list of float
+        ``repeats`` times per name, round by round.
     """
     times = {name: [] for name in functions}
     for _ in range(repeats):
@@ -39,7 +41,23 @@ def interleaved_medians(functions, repeats, clock=time.perf_counter):
             start = clock()
             function()
             times[name].append(clock() - start)
-    return {name: statistics.median(values) for name, values in times.items()}
+    return times
+
+
+def interleaved_medians(functions, repeats, clock=time.perf_counter):
+    """Median seconds of each named callable over :func:`interleaved_times`' rounds (same arguments).
+
+    Returns
+    -------
+    dict of str -> float
+    """
+    return {name: statistics.median(values) for name, values in interleaved_times(functions, repeats, clock).items()}
+
+
+def paired_ratio(times, numerator, denominator):
+    """The median over rounds of times[numerator] / times[denominator]: each round's two times were taken back
+    to back, so a machine whose speed drifts between rounds (a shared host) moves both alike."""
+    return statistics.median(a / b for a, b in zip(times[numerator], times[denominator]))
 
 
 def machine_line():

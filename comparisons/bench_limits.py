@@ -13,12 +13,15 @@ In the same run, round-robin, medians:
   intersected, hits rebuilt in float64), as ``render`` runs it.
 
 Prints each median, the rates in rays per second, and castline's visibility
-rate as "N % of the bare Embree rate" (goal, issue 25: at least 85 %).
+rate as "N % of the bare Embree rate" (goal, issue 25: at least 85 %): the
+median over rounds of bare time / castline time, each round timing the two
+back to back, so that a host whose speed drifts between rounds moves both.
 Run: ``python comparisons/bench_limits.py [--repeats 7] [--size 1024] [--json FILE]``.
 """
 
 import argparse
 import json
+import statistics
 import sys
 import tempfile
 from pathlib import Path
@@ -26,7 +29,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _common import frame_rays, icosphere_scene, interleaved_medians, machine_line  # noqa: E402
+from _common import frame_rays, icosphere_scene, interleaved_times, machine_line, paired_ratio  # noqa: E402
 
 from castline import _core  # noqa: E402
 from castline.render import Prepared, visibility  # noqa: E402
@@ -67,21 +70,23 @@ def main():
                          "same rays")
     print(f"scene: icosphere({args.subdivisions}), {len(prepared.world.faces):,} triangles, {args.size}x{args.size}, "
           f"{rays:,} primary rays, {hits / rays:.0%} hit; {threads} threads; Embree robust mode")
-    medians = interleaved_medians({
+    times = interleaved_times({
         "memory copy": copy,
         "bare Embree (rtcIntersect1)": lambda: _core.count_hits(embree.direct.scene, origins, directions, threads),
         "castline visibility": lambda: visibility(scene, prepared, "raycast"),
     }, args.repeats)
+    medians = {name: statistics.median(values) for name, values in times.items()}
     print(f"medians of {args.repeats}, round-robin:")
     for name, seconds in medians.items():
         print(f"  {name:<28} {seconds * 1e3:8.1f} ms")
     bandwidth = moved / medians["memory copy"] / 1e9
     bare = rays / medians["bare Embree (rtcIntersect1)"]
     castline = rays / medians["castline visibility"]
-    share = castline / bare
+    share = paired_ratio(times, "bare Embree (rtcIntersect1)", "castline visibility")
     print(f"memory bandwidth (numpy copy, read + write): {bandwidth:.1f} GB/s")
     print(f"bare Embree rate: {bare / 1e6:.2f} M rays/s; castline visibility: {castline / 1e6:.2f} M rays/s")
-    print(f"castline visibility: {share:.1%} of the bare Embree rate (goal: at least 85 %)")
+    print(f"castline visibility: {share:.1%} of the bare Embree rate (goal: at least 85 %; the median of the "
+          f"{args.repeats} rounds' ratios, each round timing both back to back)")
     if args.json:
         Path(args.json).write_text(json.dumps({
             "machine": machine_line(), "repeats": args.repeats, "threads": threads, "rays": rays,
