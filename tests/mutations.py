@@ -153,6 +153,11 @@ MUTATIONS = [
          new="    if (out.over[l] > 2.0) out.b1[l] /= out.over[l], out.b2[l] /= out.over[l];\n",
          killer="tests/test_camera.py::test_16_a_float32_hit_just_past_an_edge_is_rebuilt_onto_its_face",
          why="a float32 hit just outside its face has float64 weights summing past 1: scaled back onto the face"),
+    dict(name="overrides-rebuild-the-camera", file="scene/reader.py",
+         old="camera = self.camera if width is None and height is None else _camera_from_settings(settings, self.source)",
+         new="camera = _camera_from_settings(settings, self.source)",
+         killer="tests/test_scene.py::test_16b_overrides_of_anything_but_the_size_keep_the_scene_s_camera",
+         why="an override of the pipeline or the sample count keeps the scene's camera, moved ones included"),
     # --- mistakes only the repaired tests catch --------------------------------------------------
     dict(name="culls-front-faces", file="core/world/dropped_faces.cpp",
          old="facing <= 0.0)", new="facing > 0.0)",

@@ -242,7 +242,8 @@ class Scene:
             if value is not None:
                 check(_size_problem(value), self.source, f"--{flag}")
                 settings[flag] = value
-        camera = _camera_from_settings(settings, self.source)
+        # the same settings make the same camera: it is built again only for another size
+        camera = self.camera if width is None and height is None else _camera_from_settings(settings, self.source)
         render = self.render
         if spp is not None:
             check(_count_problem(spp, MAX_SPP, "samples per pixel"), self.source, "--spp")
