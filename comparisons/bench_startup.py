@@ -16,7 +16,11 @@ with castline's cache (meshes, references) empty, as the
 first render after an install; warm right after.  Goal: cold at most 2 s
 more than warm for every scene.
 
-Run: ``python comparisons/bench_startup.py [--repeats 5] [--all-scenes] [--json FILE]``.
+``--stress`` runs ``castline stress`` cold (castline's cache and the home
+folder, where Dr.Jit keeps its compiled kernels, new and empty) and warm
+right after, each a fresh process.  Goal: cold at most 20 s more than warm.
+
+Run: ``python comparisons/bench_startup.py [--repeats 5] [--all-scenes] [--stress] [--json FILE]``.
 """
 
 import argparse
@@ -88,11 +92,27 @@ def scene_pairs(folder, env, repeats):
     return pairs
 
 
+def stress_pair(folder, env, repeats):
+    """Medians of a cold ``castline stress`` (castline's cache and the home folder, where Dr.Jit keeps its
+    kernels, both new and empty) and of the warm one right after, each a fresh process: (cold, warm) seconds."""
+    script = Path(sys.executable).with_name("castline")
+    cold, warm = [], []
+    for k in range(repeats):
+        run = folder / f"stress-{k}"
+        (run / "home").mkdir(parents=True)
+        run_env = dict(empty_caches(env, run / "caches"), HOME=str(run / "home"))
+        for times, name in ((cold, "cold"), (warm, "warm")):
+            times.append(timed_run([str(script), "stress", "--no-progress", "-o", str(run / name)], run_env, run))
+    return statistics.median(cold), statistics.median(warm)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--all-scenes", action="store_true",
                         help="also render every scene of scenes/ cold (castline's cache empty) and warm")
+    parser.add_argument("--stress", action="store_true",
+                        help="also run castline stress cold (castline's and Dr.Jit's caches empty) and warm")
     parser.add_argument("--json", metavar="FILE", help="also write the medians as JSON")
     args = parser.parse_args()
     print(machine_line())
@@ -116,6 +136,11 @@ def main():
             worst = max(pairs, key=lambda name: pairs[name][0] - pairs[name][1])
             print(f"largest cold - warm: {worst}, {pairs[worst][0] - pairs[worst][1]:.2f} s (goal: at most 2 s)")
             results["scenes_cold_warm_s"] = pairs
+        if args.stress:
+            cold, warm = stress_pair(folder / "stress", env, args.repeats)
+            print(f"castline stress, medians of {args.repeats}: cold {cold:.1f} s (castline's and Dr.Jit's caches "
+                  f"empty), warm {warm:.1f} s; cold - warm {cold - warm:.1f} s (goal: at most 20 s)")
+            results["stress_cold_warm_s"] = (cold, warm)
     if args.json:
         Path(args.json).write_text(json.dumps({"machine": machine_line(), "repeats": args.repeats, **results},
                                               indent=2))
