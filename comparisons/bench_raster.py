@@ -31,6 +31,7 @@ first-call times are kept out of the rows.
 import argparse
 import json
 import os
+import statistics
 import sys
 import tempfile
 import time
@@ -41,7 +42,7 @@ import numpy as np
 os.environ.setdefault("EGL_PLATFORM", "surfaceless")
 os.environ.setdefault("GALLIUM_DRIVER", "llvmpipe")
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _common import icosphere_scene, interleaved_medians, machine_line  # noqa: E402
+from _common import icosphere_scene, interleaved_times, machine_line, paired_ratio  # noqa: E402
 
 from castline import _core, render  # noqa: E402
 from castline.film import resolve  # noqa: E402
@@ -227,24 +228,28 @@ def main():
                     frames["llvmpipe"]()
                 stages = scanline_stages(scene, world)
                 frames.update({f"stage {name}": stage for name, stage in stages.items()})
-                medians = interleaved_medians(frames, args.repeats)  # round-robin: the same load for all
+                times = interleaved_times(frames, args.repeats)  # round-robin: the same load for all
+                medians = {name: statistics.median(values) for name, values in times.items()}
                 t_scan, t_lee, t_ray = medians["scanline"], medians["lee"], medians["raycast"]
+                # the ratios: medians over rounds of each round's own ratio (a drifting host moves both)
+                ratio = {"scanline/raycast": paired_ratio(times, "scanline", "raycast"),
+                         "lee/scanline": paired_ratio(times, "lee", "scanline"),
+                         "scanline/llvmpipe": paired_ratio(times, "scanline", "llvmpipe") if gl else None}
                 if gl is not None:
-                    t_gl = medians["llvmpipe"]
-                    gl_cols = f"{t_gl * 1e3:11.1f}", f"{t_scan / t_gl:13.2f}"
+                    gl_cols = f"{medians['llvmpipe'] * 1e3:11.1f}", f"{ratio['scanline/llvmpipe']:13.2f}"
                 else:
                     gl_cols = f"{'n/a':>11}", f"{'n/a':>13}"
                 print(f"{len(prepared.world.faces):>9,} {f'{size}x{size}':>9} | {t_scan * 1e3:11.1f} "
-                      f"{t_lee * 1e3:8.1f} {gl_cols[0]} {t_ray * 1e3:10.1f} | {gl_cols[1]} {t_scan / t_ray:12.2f} "
-                      f"{t_lee / t_scan:8.2f}")
+                      f"{t_lee * 1e3:8.1f} {gl_cols[0]} {t_ray * 1e3:10.1f} | {gl_cols[1]} "
+                      f"{ratio['scanline/raycast']:12.2f} {ratio['lee/scanline']:8.2f}")
                 samples = scene.render.pattern.count * size * size
                 stage_ms = {name: medians[f"stage {name}"] * 1e3 for name in STAGES}
                 stage_lines.append(f"{len(prepared.world.faces):>9,} {f'{size}x{size}':>9} | " + " ".join(
                     f"{stage_ms[name]:6.2f} {stage_ms[name] * 1e6 / samples:5.1f}" for name in STAGES)
                     + f" | {sum(stage_ms.values()):6.2f}")
                 rows.append({"triangles": int(len(prepared.world.faces)), "size": size, "medians_s": medians,
-                             "ratios": {"scanline/llvmpipe": t_scan / medians["llvmpipe"] if gl else None,
-                                        "scanline/raycast": t_scan / t_ray, "lee/scanline": t_lee / t_scan}})
+                             "ratios": ratio})
+    print("times: medians of the rounds; ratios: medians of the rounds' own ratios")
     print("goal: scan/llvmpipe <= 0.7 and scan/raycast < 1 on every row")
     print("\nthe scan-line frame's stages, each run whole (medians: ms, then ns per sample; 2 threads):")
     print(f"{'triangles':>9} {'size':>9} | " + " ".join(f"{name:>12}" for name in STAGES) + f" | {'sum ms':>6}")

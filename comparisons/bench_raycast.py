@@ -20,13 +20,14 @@ Run: ``python comparisons/bench_raycast.py [--repeats 7] [--size 1024] [--json F
 import argparse
 import dataclasses
 import json
+import statistics
 import sys
 import tempfile
 import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _common import frame_rays, icosphere_scene, interleaved_medians, machine_line  # noqa: E402
+from _common import frame_rays, icosphere_scene, interleaved_times, machine_line, paired_ratio  # noqa: E402
 
 from castline import render  # noqa: E402
 from castline.render import Prepared, visibility  # noqa: E402
@@ -88,7 +89,7 @@ def main():
     def castline_frame(p, key):
         results[key] = render(scene, prepared=p)
 
-    medians = interleaved_medians({
+    times = interleaved_times({
         "castline": lambda: castline_frame(prepared, "castline"),
         "castline (embreex path)": lambda: castline_frame(embreex_prepared, "castline (embreex path)"),
         "visibility": lambda: visibility(scene, prepared, "raycast"),
@@ -97,21 +98,23 @@ def main():
         "mitsuba direct": frame,
         "mitsuba aov": aov,
     }, args.repeats)
+    medians = {name: statistics.median(values) for name, values in times.items()}
     print(f"timed round-robin, {args.repeats} repeats each; medians:")
     for name, seconds in medians.items():
         stages = ""
         if name in results:
             stages = "; last: " + ", ".join(f"{k} {v * 1e3:.1f} ms" for k, v in results[name].timings.items())
         print(f"  {name:<26} {seconds * 1e3:8.1f} ms  ({n_rays / seconds / 1e6:5.1f} Mrays/s{stages})")
+    # each ratio: the median over rounds of the two times taken in the same round (a drifting host moves both)
     ratios = {
-        "castline / mitsuba direct (goal <= 0.8)": medians["castline"] / medians["mitsuba direct"],
-        "castline / embreex run 1T (goal <= 0.5)": medians["castline"] / medians["embreex run 1T"],
-        "visibility / mitsuba aov (goal <= 1.0)": medians["visibility"] / medians["mitsuba aov"],
-        "castline direct / embreex path": medians["castline"] / medians["castline (embreex path)"],
-        "visibility direct / embreex path": medians["visibility"] / medians["visibility (embreex path)"],
+        "castline / mitsuba direct (goal <= 0.8)": paired_ratio(times, "castline", "mitsuba direct"),
+        "castline / embreex run 1T (goal <= 0.5)": paired_ratio(times, "castline", "embreex run 1T"),
+        "visibility / mitsuba aov (goal <= 1.0)": paired_ratio(times, "visibility", "mitsuba aov"),
+        "castline direct / embreex path": paired_ratio(times, "castline", "castline (embreex path)"),
+        "visibility direct / embreex path": paired_ratio(times, "visibility", "visibility (embreex path)"),
     }
     for name, ratio in ratios.items():
-        print(f"ratio {name}: {ratio:.2f}")
+        print(f"ratio {name}: {ratio:.2f} (median of the rounds' ratios)")
     if args.json:
         Path(args.json).write_text(json.dumps({"machine": machine_line(), "variant": variant, "size": args.size,
                                                "triangles": int(len(world.faces)), "repeats": args.repeats,
