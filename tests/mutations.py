@@ -158,6 +158,11 @@ MUTATIONS = [
          new="camera = _camera_from_settings(settings, self.source)",
          killer="tests/test_scene.py::test_16b_overrides_of_anything_but_the_size_keep_the_scene_s_camera",
          why="an override of the pipeline or the sample count keeps the scene's camera, moved ones included"),
+    dict(name="plan-runs-skipped-stages", file="plan/build.py",
+         old="return frozenset(stage.name for stage in self.stages if stage.runs)",
+         new="return frozenset(stage.name for stage in self.stages)",
+         killer="tests/test_cli_plan.py::test_05_plan_prints_stages_and_frame_buffer_sizes",
+         why="a stage the plan leaves out is not run: runs() answers for the stages that run only"),
     # --- mistakes only the repaired tests catch --------------------------------------------------
     dict(name="culls-front-faces", file="core/world/dropped_faces.cpp",
          old="facing <= 0.0)", new="facing > 0.0)",

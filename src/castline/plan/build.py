@@ -4,6 +4,7 @@
 """
 
 from dataclasses import dataclass
+from functools import cached_property
 
 from castline.film import FRAME_BUFFER_FORMATS
 from castline.shading import classic
@@ -38,8 +39,13 @@ class Plan:
         """The :class:`MaterialLobes` of the material named ``material``."""
         return next(m for m in self.materials if m.name == material)
 
+    @cached_property
+    def _running(self):
+        """The names of the stages that run (a render asks :meth:`runs` a dozen times)."""
+        return frozenset(stage.name for stage in self.stages if stage.runs)
+
     def runs(self, name):
-        return any(stage.name == name and stage.runs for stage in self.stages)
+        return name in self._running
 
     def format(self):
         """Human-readable plan, as ``castline plan`` prints it."""
