@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from castline import SceneError, load_scene
+from castline.hw6 import shifted_geometry
 from castline.meshes import read_asc
 from conftest import camera_toml
 
@@ -213,17 +214,15 @@ def test_16_overrides_give_the_same_scene_as_the_file(write_scene):
     assert over.render.pattern.name == "jitter" and over.render.seed == 3
 
 
-
 def test_16b_overrides_of_anything_but_the_size_keep_the_scene_s_camera(write_scene):
     # a camera moved after loading (castline.hw6's shifted geometry) is not rebuilt from the file's settings
-    from castline.hw6 import shifted_geometry
-
     base = load_scene(write_scene(camera_toml() + BODY))
     moved = shifted_geometry(base, 0.25, -0.5)
     for over in (moved.with_overrides(pipeline="raycast"), moved.with_overrides(spp=4, visibility="painter")):
         assert over.camera is moved.camera
     resized = moved.with_overrides(width=48)
     assert resized.camera.width == 48 and resized.camera.height == base.camera.height
+
 
 def test_matrix_transforms_are_judged_singular_by_condition_not_by_size(scene_from):
     from castline.errors import SceneError

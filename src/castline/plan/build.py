@@ -45,6 +45,7 @@ class Plan:
         return frozenset(stage.name for stage in self.stages if stage.runs)
 
     def runs(self, name):
+        """Whether the stage ``name`` runs (False for a stage the plan leaves out or does not know)."""
         return name in self._running
 
     def format(self):

@@ -230,7 +230,14 @@ class Scene:
         flag (``--width``, ...).  ``spp`` keeps the scene's pattern where it
         fits: grid and jitter (with the scene's seed) take the new square
         count, ``centre`` becomes ``grid`` above one sample, ``gz6`` accepts
-        only 6.
+        only 6.  The copy keeps the scene's camera object unless ``width`` or
+        ``height`` is given: a new size builds the camera again from
+        ``camera_settings``, so a camera replaced after loading (such as
+        :func:`castline.hw6.shifted_geometry`'s) does not survive a resize.
+
+        Returns
+        -------
+        Scene
 
         Raises
         ------

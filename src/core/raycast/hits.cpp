@@ -1,7 +1,7 @@
 // Hit reconstruction, a batch at a time: Moller-Trumbore in float64 on the world corners, then the
 // far-plane test.  The corners are gathered lane by lane, the arithmetic runs over all lanes at once
-// (branch-free, so it vectorises; each lane's operations and their order are the scalar ones), and
-// the rows are written lane by lane.
+// (branch-free, so it vectorises; each lane's operations and their order are the scalar ones), the few
+// lanes whose weights sum past 1 are scaled in a pass of their own, and the rows are written lane by lane.
 #include "raycast/hits.h"
 
 #include <algorithm>
@@ -38,7 +38,7 @@ void gather_corners(int64_t m, const embree::FirstHit* hits, const WorldView& wo
 // What each lane rebuilds: barycentrics b0, b1, b2 of the float64 ray, the world point p, the screen depth.
 struct Rebuilt {
   double b0[RAY_BATCH], b1[RAY_BATCH], b2[RAY_BATCH], p[3][RAY_BATCH], zs[RAY_BATCH];
-  double over[RAY_BATCH];  // r1 + r2 of the float64 ray's weights where they are its own (1 where Embree's)
+  double weight_sum[RAY_BATCH];  // r1 + r2 of the float64 ray's weights (1 where Embree's u, v stand)
 };
 
 // The float64 ray's barycentrics on its face, for Embree's float32 (u, v) of the same hit.
@@ -65,10 +65,11 @@ void refine(int64_t m, const RayBatch& r, const double frame[3], const Corners& 
     const bool embree = (det == 0.0) | !(total <= 1e300);
     out.b1[l] = embree ? k.u[l] : r1;
     out.b2[l] = embree ? k.v[l] : r2;
-    out.over[l] = embree ? 1.0 : total;  // a sum over 1 is scaled back onto the face below
+    out.weight_sum[l] = embree ? 1.0 : total;
   }
-  for (int64_t l = 0; l < m; ++l)  // rare (float32 hits just outside): a pass of its own keeps the loop above lean
-    if (out.over[l] > 1.0) out.b1[l] /= out.over[l], out.b2[l] /= out.over[l];
+  // a float64 ray crossing the plane just outside the face (r1 + r2 > 1): its weights scaled back onto the edge
+  for (int64_t l = 0; l < m; ++l)
+    if (out.weight_sum[l] > 1.0) out.b1[l] /= out.weight_sum[l], out.b2[l] /= out.weight_sum[l];
 }
 
 // The world point of each lane's barycentrics and its screen depth (screen_from_world row-major).

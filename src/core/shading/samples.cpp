@@ -79,7 +79,7 @@ void shade_samples(const SampleRows& rows, const ShadingMesh& mesh, const FaceCo
       if (rows.object_id[s] < 0) write(out, s, background);
     gather_tile(rows, lo, hi, mesh, lighting, tile);
     bool vector[tile_size];
-    for (int64_t k = 0; k < tile.count; ++k) vector[k] = vector_lane(tile, k, lighting, textures);
+    for (int64_t k = 0; k < tile.count; ++k) vector[k] = simd::vector_lane(tile, k, lighting, textures);
     simd::shade_classic_phong(tile, vector, mesh, lighting, out);
     for (int64_t k = 0; k < tile.count; ++k)
       if (!vector[k]) write(out, tile.row[k], shade_one(tile, k, rows, mesh, faces, lighting, textures, scratch.data()));

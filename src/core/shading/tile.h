@@ -8,8 +8,9 @@ namespace castline::shading {
 inline constexpr int64_t tile_size = 64;
 
 // What the vectorised lanes read of each sample (shading/simd/phong_lanes.h's PhongLanes): face, attribute
-// weights, world position, eye point in lighting space.  Lanes past `count` up to the next multiple of 8
-// hold a copy of lane 0 (so the loops run whole vectors); their results are never read.
+// weights, world position, eye point in lighting space.  As a kernel's input, lanes past `count` up to
+// the next multiple of 8 hold a copy of lane 0 (so the loops run whole vectors); their results are
+// never read.  A tile's own lanes past its count hold an earlier tile's until it is padded in place.
 struct LaneInputs {
   int64_t count = 0;
   alignas(64) int64_t face[tile_size];

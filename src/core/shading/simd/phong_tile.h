@@ -7,8 +7,17 @@
 #include "shading/interpolation.h"
 #include "shading/simd/phong_lanes.h"
 #include "shading/tile.h"
+#include "shading/tile_gather.h"
 
 namespace castline::shading::simd {
+
+// Lane k goes to the vectorised lanes: Phong mode, a model with lanes, no texture (inline: it runs once
+// per lane).
+inline bool vector_lane(const SampleTile& tile, int64_t k, const Lighting& lighting, const SampleTextures& textures) {
+  const int64_t m = tile.material[k];
+  if (tile.mode[k] != 2 || !has_lanes(lighting.model_of(m))) return false;
+  return !(textures.table && any_texture(textures.table->slot(m)));
+}
 
 // The constants of object obj's lanes.
 PhongObject phong_object(const Lighting& t, int32_t obj);
