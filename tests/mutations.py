@@ -163,6 +163,10 @@ MUTATIONS = [
          new="return frozenset(stage.name for stage in self.stages)",
          killer="tests/test_cli_plan.py::test_05_plan_prints_stages_and_frame_buffer_sizes",
          why="a stage the plan leaves out is not run: runs() answers for the stages that run only"),
+    dict(name="clone-choice-starts-narrowest", file="core/clone_choice.cpp",
+         old="    if (cpu_runs(i)) best = i;\n", new="    if (cpu_runs(i) && best < 1) best = i;\n",
+         killer="tests/test_raster_kernels.py::test_04_a_clone_the_cpu_does_not_run_is_refused_in_one_line",
+         why="unless a variable names one, the kernels run the widest clone the CPU runs"),
     # --- mistakes only the repaired tests catch --------------------------------------------------
     dict(name="culls-front-faces", file="core/world/dropped_faces.cpp",
          old="facing <= 0.0)", new="facing > 0.0)",

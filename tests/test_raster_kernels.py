@@ -18,7 +18,7 @@ its reason.
 * test_03: the bins are the same arrays on 1 and 2 threads and are a per-triangle Python binning's, over
   several chunks of ``_core.BIN_CHUNK`` triangles;
 * test_04: a clone the CPU does not run is refused in one line, from the call and from the variable, and
-  the variable picks the clone.
+  the variable picks the clone, and without it both families start on the widest clone the CPU runs.
 """
 
 import os
@@ -287,4 +287,10 @@ def test_04_a_clone_the_cpu_does_not_run_is_refused_in_one_line():
                           capture_output=True, text=True)
     assert done.stdout.strip() == "reference"
     assert SUPPORTED[:2] == ["reference", "sse2"] and set(SUPPORTED) <= set(ALL_CLONES)
+    # unset, both families start on the widest clone this CPU runs
+    del env["CASTLINE_RASTER_CLONE"]
+    env.pop("CASTLINE_SHADING_CLONE", None)
+    script = "import castline._core as c; print(c.raster_clone(), c.shading_clone())"
+    done = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True, text=True)
+    assert done.stdout.split() == [SUPPORTED[-1], SUPPORTED[-1]]
 

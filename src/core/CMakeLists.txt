@@ -29,6 +29,7 @@ find_package(nanobind CONFIG REQUIRED)
 
 # The kernels: plain C++ that never sees Python, compiled -O3 (nanobind builds its bindings for size).
 add_library(castline_kernels STATIC
+  clone_choice.cpp
   film/filters.cpp
   film/resolve.cpp
   raster/bsp/boxes.cpp
