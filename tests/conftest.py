@@ -53,3 +53,29 @@ def smooth_sky(directions):
     """
     d = directions
     return 0.5 + 0.3 * d + 0.1 * d[..., [1, 2, 0]] ** 2
+
+
+ALL_CLONES = ["reference", "sse2", "avx2", "avx512f"]
+"""Every instruction-set clone of the core's vectorised kernels (src/core/clone_choice.h), narrowest first."""
+
+
+def clone_params(supported):
+    """A pytest parameter per clone of ALL_CLONES, skipped with the reason where ``supported`` lacks it."""
+    return [pytest.param(name, id=name, marks=pytest.mark.skipif(
+        name not in supported, reason=f"this CPU does not run the {name} clone (it runs {', '.join(supported)})"))
+        for name in ALL_CLONES]
+
+
+def clone_switch(selected, select):
+    """A fixture that runs a test under the clone its ``clone`` parameter names, restoring the previous one
+    after: ``selected()`` names the clone in use, ``select(name)`` switches (``_core.raster_clone`` and
+    ``_core.set_raster_clone``, or the shading pair)."""
+
+    @pytest.fixture
+    def use_clone(request):
+        before = selected()
+        select(request.node.callspec.params["clone"])
+        yield
+        select(before)
+
+    return use_clone

@@ -34,31 +34,14 @@ from castline.raster.pipeline import surface_samples
 from castline.raster.traverse import TILE, tile_bins, traverse
 from castline.render import Prepared
 from castline.sampling import make_pattern, offsets_at
-from conftest import camera_toml
+from conftest import ALL_CLONES, camera_toml, clone_params, clone_switch
 from test_core_raster import OBJECTS
 
-ALL_CLONES = ["reference", "sse2", "avx2", "avx512f"]
 SUPPORTED = _core.raster_clones()
 MAXINT = 2147483647
 SCENES = Path(__file__).resolve().parents[1] / "scenes"
-
-
-def clone_param(name):
-    missing = name not in SUPPORTED
-    return pytest.param(name, id=name, marks=pytest.mark.skipif(
-        missing, reason=f"this CPU does not run the {name} clone (it runs {', '.join(SUPPORTED)})"))
-
-
-CLONES = [clone_param(name) for name in ALL_CLONES]
-
-
-@pytest.fixture
-def use_clone(request):
-    """Switch to the clone named by the test's ``clone`` parameter; restore the previous one after."""
-    before = _core.raster_clone()
-    _core.set_raster_clone(request.node.callspec.params["clone"])
-    yield
-    _core.set_raster_clone(before)
+CLONES = clone_params(SUPPORTED)
+use_clone = clone_switch(_core.raster_clone, _core.set_raster_clone)
 
 
 # Two coplanar quads over the objects of test_core_raster: equal depths where they overlap.

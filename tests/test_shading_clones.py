@@ -35,8 +35,8 @@ import pytest
 from castline import _core
 from castline.shading.disney import VARIANTS
 from castline.shading.models import BLINN_PHONG, CLASSIC, DISNEY, GGX, LAMBERT, PHONG
+from conftest import ALL_CLONES, clone_params, clone_switch
 
-ALL_CLONES = ["reference", "sse2", "avx2", "avx512f"]
 SUPPORTED = _core.shading_clones()
 N_FACES = 160  # edge_case_scene's
 PHONG_SCENES = {"default", "filters", "shading-phong", "transparency", "two-rooms",  # classic Phong materials
@@ -91,19 +91,8 @@ MODEL_SETS = {
 }
 
 
-def clone_param(name):
-    missing = name not in SUPPORTED
-    return pytest.param(name, id=name, marks=pytest.mark.skipif(
-        missing, reason=f"this CPU does not run the {name} clone (it runs {', '.join(SUPPORTED)})"))
-
-
-@pytest.fixture
-def use_clone(request):
-    """Switch to the clone named by the test's ``clone`` parameter; restore the previous one after."""
-    before = _core.shading_clone()
-    _core.set_shading_clone(request.node.callspec.params["clone"])
-    yield
-    _core.set_shading_clone(before)
+CLONES = clone_params(SUPPORTED)
+use_clone = clone_switch(_core.shading_clone, _core.set_shading_clone)
 
 
 def bits(a):
@@ -199,7 +188,7 @@ def diffuse_albedo(model, row):
 
 
 @pytest.mark.parametrize("models", [None, *MODEL_SETS], ids=["classic", *MODEL_SETS])
-@pytest.mark.parametrize("clone", [clone_param(c) for c in ALL_CLONES])
+@pytest.mark.parametrize("clone", CLONES)
 def test_01_every_clone_gives_the_per_sample_shade_point_bit_for_bit(clone, models, use_clone):
     rng, mesh_args, lighting_args = edge_case_scene(models=models)
     mesh, lighting = _core.ShadingMesh(**mesh_args), _core.Lighting(*lighting_args)
@@ -231,7 +220,7 @@ def test_01_every_clone_gives_the_per_sample_shade_point_bit_for_bit(clone, mode
     assert (np.abs(normals).sum(axis=1) == 0).any()
 
 
-@pytest.mark.parametrize("clone", [clone_param(c) for c in ALL_CLONES])
+@pytest.mark.parametrize("clone", CLONES)
 def test_01c_tiles_of_one_object_shaded_in_place_and_tiles_of_two_give_shade_point_bit_for_bit(clone, use_clone):
     rng, mesh_args, lighting_args = edge_case_scene(seed=13)
     mesh, lighting = _core.ShadingMesh(**mesh_args), _core.Lighting(*lighting_args)
@@ -256,7 +245,7 @@ def test_01c_tiles_of_one_object_shaded_in_place_and_tiles_of_two_give_shade_poi
     assert np.all(out[obj < 0] == 0.0)
 
 
-@pytest.mark.parametrize("clone", [clone_param(c) for c in ALL_CLONES])
+@pytest.mark.parametrize("clone", CLONES)
 def test_01b_secondary_ray_eyes_give_the_reference_clones_doubles(clone, use_clone):
     rng, mesh_args, lighting_args = edge_case_scene(seed=11)
     mesh, lighting = _core.ShadingMesh(**mesh_args), _core.Lighting(*lighting_args)
@@ -275,7 +264,7 @@ def golden_cases():
     return [(s, p) for s, p in golden.case_ids() if s in PHONG_SCENES]
 
 
-@pytest.mark.parametrize("clone", [clone_param(c) for c in ALL_CLONES])
+@pytest.mark.parametrize("clone", CLONES)
 def test_02_the_phong_golden_cases_render_bit_for_bit_under_every_clone(clone, use_clone):
     from test_golden import MANIFEST, golden
 
