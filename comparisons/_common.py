@@ -51,7 +51,12 @@ def interleaved_medians(functions, repeats, clock=time.perf_counter):
     -------
     dict of str -> float
     """
-    return {name: statistics.median(values) for name, values in interleaved_times(functions, repeats, clock).items()}
+    return medians_of(interleaved_times(functions, repeats, clock))
+
+
+def medians_of(times):
+    """The median of each name's times (dict of str -> list of float, as :func:`interleaved_times` returns)."""
+    return {name: statistics.median(values) for name, values in times.items()}
 
 
 def paired_ratio(times, numerator, denominator):

@@ -21,7 +21,6 @@ Run: ``python comparisons/bench_limits.py [--repeats 7] [--size 1024] [--json FI
 
 import argparse
 import json
-import statistics
 import sys
 import tempfile
 from pathlib import Path
@@ -29,7 +28,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _common import frame_rays, icosphere_scene, interleaved_times, machine_line, paired_ratio  # noqa: E402
+from _common import frame_rays, icosphere_scene, interleaved_times, machine_line, medians_of, paired_ratio  # noqa: E402
 
 from castline import _core  # noqa: E402
 from castline.render import Prepared, visibility  # noqa: E402
@@ -75,7 +74,7 @@ def main():
         "bare Embree (rtcIntersect1)": lambda: _core.count_hits(embree.direct.scene, origins, directions, threads),
         "castline visibility": lambda: visibility(scene, prepared, "raycast"),
     }, args.repeats)
-    medians = {name: statistics.median(values) for name, values in times.items()}
+    medians = medians_of(times)
     print(f"medians of {args.repeats}, round-robin:")
     for name, seconds in medians.items():
         print(f"  {name:<28} {seconds * 1e3:8.1f} ms")

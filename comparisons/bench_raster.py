@@ -31,7 +31,6 @@ first-call times are kept out of the rows.
 import argparse
 import json
 import os
-import statistics
 import sys
 import tempfile
 import time
@@ -42,7 +41,7 @@ import numpy as np
 os.environ.setdefault("EGL_PLATFORM", "surfaceless")
 os.environ.setdefault("GALLIUM_DRIVER", "llvmpipe")
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _common import icosphere_scene, interleaved_times, machine_line, paired_ratio  # noqa: E402
+from _common import icosphere_scene, interleaved_times, machine_line, medians_of, paired_ratio  # noqa: E402
 
 from castline import _core, render  # noqa: E402
 from castline.film import resolve  # noqa: E402
@@ -229,7 +228,7 @@ def main():
                 stages = scanline_stages(scene, world)
                 frames.update({f"stage {name}": stage for name, stage in stages.items()})
                 times = interleaved_times(frames, args.repeats)  # round-robin: the same load for all
-                medians = {name: statistics.median(values) for name, values in times.items()}
+                medians = medians_of(times)
                 t_scan, t_lee, t_ray = medians["scanline"], medians["lee"], medians["raycast"]
                 # the ratios: medians over rounds of each round's own ratio (a drifting host moves both)
                 ratio = {"scanline/raycast": paired_ratio(times, "scanline", "raycast"),

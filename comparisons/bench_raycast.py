@@ -20,14 +20,13 @@ Run: ``python comparisons/bench_raycast.py [--repeats 7] [--size 1024] [--json F
 import argparse
 import dataclasses
 import json
-import statistics
 import sys
 import tempfile
 import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _common import frame_rays, icosphere_scene, interleaved_times, machine_line, paired_ratio  # noqa: E402
+from _common import frame_rays, icosphere_scene, interleaved_times, machine_line, medians_of, paired_ratio  # noqa: E402
 
 from castline import render  # noqa: E402
 from castline.render import Prepared, visibility  # noqa: E402
@@ -98,7 +97,7 @@ def main():
         "mitsuba direct": frame,
         "mitsuba aov": aov,
     }, args.repeats)
-    medians = {name: statistics.median(values) for name, values in times.items()}
+    medians = medians_of(times)
     print(f"timed round-robin, {args.repeats} repeats each; medians:")
     for name, seconds in medians.items():
         stages = ""

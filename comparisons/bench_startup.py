@@ -50,13 +50,17 @@ def timed_run(command, env, cwd):
     return seconds
 
 
-def render_command(scene, output):
-    """``castline render`` as a user runs it: the console script installed beside this interpreter (``python -m
+def castline_script():
+    """The ``castline`` console script installed beside this interpreter, as a user runs it (``python -m
     castline.cli`` would run the module twice, as ``__main__`` and as imported, and time runpy too)."""
     script = Path(sys.executable).with_name("castline")
     if not script.is_file():
         raise SystemExit(f"{script}: no castline console script beside this Python; install castline into it first")
-    return [str(script), "render", str(scene), "-o", str(output), "--no-progress"]
+    return str(script)
+
+
+def render_command(scene, output):
+    return [castline_script(), "render", str(scene), "-o", str(output), "--no-progress"]
 
 
 def empty_caches(env, folder):
@@ -95,14 +99,14 @@ def scene_pairs(folder, env, repeats):
 def stress_pair(folder, env, repeats):
     """Medians of a cold ``castline stress`` (castline's cache and the home folder, where Dr.Jit keeps its
     kernels, both new and empty) and of the warm one right after, each a fresh process: (cold, warm) seconds."""
-    script = Path(sys.executable).with_name("castline")
+    script = castline_script()
     cold, warm = [], []
     for k in range(repeats):
         run = folder / f"stress-{k}"
         (run / "home").mkdir(parents=True)
         run_env = dict(empty_caches(env, run / "caches"), HOME=str(run / "home"))
         for times, name in ((cold, "cold"), (warm, "warm")):
-            times.append(timed_run([str(script), "stress", "--no-progress", "-o", str(run / name)], run_env, run))
+            times.append(timed_run([script, "stress", "--no-progress", "-o", str(run / name)], run_env, run))
     return statistics.median(cold), statistics.median(warm)
 
 
