@@ -52,9 +52,12 @@ def assert_same_render(whole, banded):
 def test_01_each_pipeline_in_bands_renders_the_whole_frame_bit_for_bit(case, pipeline):
     scene = CASES[case]()
     plan_reason = bands.whole_frame_reason(scene, build_plan(scene.with_overrides(pipeline=pipeline)), pipeline)
-    if plan_reason is not None:
-        pytest.skip(f"{case} / {pipeline} draws whole frames: {plan_reason}")
-    assert_same_render(render(scene, pipeline=pipeline), render(scene, pipeline=pipeline, band_samples=FORCED))
+    whole, forced = render(scene, pipeline=pipeline), render(scene, pipeline=pipeline, band_samples=FORCED)
+    if plan_reason is not None:  # the plan keeps this frame whole (the rasterizer's texture footprints): so it is
+        assert isinstance(forced.samples, SurfaceSamples), f"{case} / {pipeline}: {plan_reason}"
+        assert np.array_equal(forced.image, whole.image)
+        return
+    assert_same_render(whole, forced)
 
 
 @pytest.mark.parametrize("case", ["default 4 spp (flat floor, Phong)", "filters (4 jittered, Gaussian radius 2)"])
