@@ -18,12 +18,12 @@ frame buffer) keeps the whole-frame path: :func:`whole_frame_reason` names it.
 
 import threading
 import time
-from dataclasses import dataclass
 
 import numpy as np
 
 from castline import _core
 from castline.film import resolve_rows
+from castline.records import record
 from castline.surface import SampleTally, SurfaceSamples
 from castline.threads import run_chunks, thread_count
 
@@ -61,7 +61,7 @@ def banded(scene, plans, band_samples=BAND_SAMPLES):
         whole_frame_reason(scene, plan, pipeline) is None for pipeline, plan in plans.items())
 
 
-@dataclass(frozen=True)
+@record
 class Band:
     """Output rows ``y0 .. y1 - 1``; samples of rows ``w0 .. w1 - 1`` (the filter's margin added, inside the
     frame); the rasterizer's buffers hold rows ``t0 .. t1 - 1`` (the whole tiles over them)."""
@@ -176,7 +176,7 @@ class BandPipeline:
             self.shader.shade_range(samples, colors, 0, samples.count, first=first)
 
 
-@dataclass
+@record(frozen=False)
 class BandedFrame:
     """What :func:`draw_bands` produced: per pipeline its image, hits and timings, and (two pipelines) the
     samples whose visibility differs.

@@ -31,14 +31,14 @@ Choices written down here (the conventions leave them open):
   camera's far plane.  Both pipelines' kernels apply exactly this rule.
 """
 
-from dataclasses import dataclass
-
 import numpy as np
+
+from castline.records import record
 
 MAXINT = 2**31 - 1
 
 
-@dataclass(frozen=True)
+@record
 class Transform:
     """A 4x4 homogeneous transform stored with its inverse.
 
@@ -199,7 +199,7 @@ def screen_from_ndc(width, height):
     return Transform.from_matrix(m)
 
 
-@dataclass(frozen=True)
+@record
 class CameraModel:
     """All camera matrices of one view, shared by both pipelines.
 

@@ -5,13 +5,13 @@ clamp(c, 0, 1))`` with no transfer curve, as GzRender writes its frame
 buffer; EXR stores the linear floats.
 """
 
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from castline import _core
 from castline.errors import CastlineError
+from castline.records import record
 from castline.threads import thread_count
 
 
@@ -103,7 +103,7 @@ class BoxSum:
         return self.total.astype(np.float32, copy=False)
 
 
-@dataclass(frozen=True)
+@record
 class FrameBufferFormat:
     """A frame-buffer layout: per-pixel colour storage plus a 32-bit z-buffer."""
 

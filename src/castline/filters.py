@@ -20,11 +20,10 @@ Pixels at the image border are normalised by the weights that exist.
 The wider filters share samples between neighbouring pixels.
 """
 
-from dataclasses import dataclass
-
 import numpy as np
 
 from castline import _core
+from castline.records import record
 from castline.sampling import POSITION_STEPS
 
 FILTERS = ("box", "tent", "gaussian")
@@ -33,7 +32,7 @@ DEFAULT_RADIUS = {"box": 0.5, "tent": 1.0, "gaussian": 2.0}
 MAX_RADIUS = 8.0
 
 
-@dataclass(frozen=True)
+@record
 class ReconstructionFilter:
     """A separable filter of ``radius`` pixels (``box``: the pixel itself)."""
 

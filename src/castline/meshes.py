@@ -6,12 +6,13 @@ Every unreadable, empty, truncated or non-finite file ends in a one-line
 """
 
 import logging
-from dataclasses import dataclass, replace
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 
 from castline.errors import SceneError
+from castline.records import record
 
 MAX_COORDINATE = 1e12
 """Largest coordinate magnitude castline accepts (model and world space, camera vectors, sizes, scales).
@@ -28,7 +29,7 @@ primitive vertices on an int64 grid of 1e-8 units, which overflows beyond 9.2e10
 logging.getLogger("trimesh").addHandler(logging.NullHandler())
 
 
-@dataclass(frozen=True)
+@record
 class Mesh:
     """An indexed triangle mesh in model space.
 

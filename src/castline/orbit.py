@@ -9,18 +9,19 @@ through ``center`` along ``axis``, counter-clockwise seen from the axis' tip
 their place in image space, world-space lights stay put.
 """
 
-from dataclasses import dataclass, replace
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 
 from castline.camera import Transform, translation
+from castline.records import record
 
 TARGETS = ("camera", "model")
 MAX_FRAMES = 3600
 
 
-@dataclass(frozen=True)
+@record
 class Orbit:
     """``[orbit]``: centre (3,), unit axis (3,), number of frames, what turns."""
 

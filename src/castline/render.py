@@ -1,7 +1,7 @@
 """One render: plan -> visibility (either pipeline) -> shared shading -> film."""
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import field
 
 import numpy as np
 
@@ -9,11 +9,12 @@ from castline import bands
 from castline.errors import CastlineError
 from castline.film import resolve
 from castline.plan import build_plan
+from castline.records import record
 from castline.shading.shader import Shader
 from castline.world import build_world
 
 
-@dataclass
+@record(frozen=False)
 class RenderResult:
     """What a render produced.
 

@@ -17,11 +17,12 @@ positions run from -128/256 to +127/256, so a jittered sample lies on average
 half a step (1/512 pixel) up and left of its stratum's centre.
 """
 
-from dataclasses import dataclass, field, replace
+from dataclasses import field, replace
 
 import numpy as np
 
 from castline import _core
+from castline.records import record
 
 POSITION_STEPS = 256  # a pixel side holds 256 jitter steps: the rasterizer's 8 sub-pixel bits
 
@@ -37,7 +38,7 @@ GZ6_TABLE = np.array([
 ])
 
 
-@dataclass(frozen=True)
+@record
 class SamplePattern:
     """Sub-pixel sample offsets and weights.
 

@@ -4,12 +4,14 @@ Everything after this record (shading, film, output) is shared, so a difference
 between the two pipelines' images is a difference in these arrays.
 """
 
-from dataclasses import dataclass, field
+from dataclasses import field
 
 import numpy as np
 
+from castline.records import record
 
-@dataclass
+
+@record(frozen=False)
 class SurfaceSamples:
     """Per-sample visibility results for ``n = k * height * width`` samples.
 
@@ -52,7 +54,7 @@ class SurfaceSamples:
         return int(np.prod(self.shape))
 
 
-@dataclass(frozen=True)
+@record
 class SampleTally:
     """What a render drawn in bands (:mod:`castline.bands`) keeps of its samples: their shape and hits.
 

@@ -19,11 +19,10 @@ Two conventions both pipelines take from here, so they cannot drift apart:
   object, both pipelines therefore see none of its faces.
 """
 
-from dataclasses import dataclass
-
 import numpy as np
 
 from castline import _core
+from castline.records import record
 from castline.threads import thread_count
 
 # A face whose doubled area is below this fraction of its longest edge squared has no area: its
@@ -31,7 +30,7 @@ from castline.threads import thread_count
 DEGENERATE_AREA = 1e-12
 
 
-@dataclass(frozen=True)
+@record
 class WorldMesh:
     """Concatenated world-space geometry of a scene.
 

@@ -26,14 +26,13 @@ cause, the first that applies, each decided exactly rather than by a band:
     farther one (beyond a depth tie) is always unexplained, whatever the edges say.
 """
 
-from dataclasses import dataclass
-
 import numpy as np
 
 from castline import _core
 from castline import bands
 from castline.metrics import HALF_STEP, largest_channel
 from castline.plan import build_plan
+from castline.records import record
 from castline.render import RenderResult, render, set_up, shader_of, visibility
 from castline.sampling import offsets_at
 
@@ -48,7 +47,7 @@ EMBREE_ROUNDOFFS = 32
 FLOAT32_ROUNDOFF = 2.0**-24
 
 
-@dataclass
+@record(frozen=False)
 class Comparison:
     """Two renders of one scene and their differences.
 

@@ -8,18 +8,19 @@ reported on their own lines.
 import csv
 import json
 import time
-from dataclasses import dataclass, field
+from dataclasses import field
 from itertools import combinations
 
 from castline.gzpixel import QUANTIZATION_COLUMNS, quantization_errors
 from castline.metrics import METRICS, image_metrics, share_text
+from castline.records import record
 from castline.render import Prepared, render, warm_up
 
 RENDERERS = ("raycast", "scanline", "mitsuba")
 STEPS = 6  # the steps compare_with_reference tells its progress
 
 
-@dataclass
+@record(frozen=False)
 class ReferenceComparison:
     """Three renders of one scene and the metrics of every pair.
 

@@ -13,17 +13,17 @@ sample positions moves the picture by ``(-dx, -dy)``.
 """
 
 import dataclasses
-from dataclasses import dataclass
 from typing import Callable
 
 import numpy as np
 
 from castline.colour import srgb_decode, srgb_encode
+from castline.records import record
 
 SHIFTS = (-1.0, -0.5, 0.0, 0.5, 1.0)  # sample offsets tried on each axis, in pixels
 
 
-@dataclass(frozen=True)
+@record
 class Mistake:
     """One convention mistake.
 

@@ -11,12 +11,13 @@ task of a study (:mod:`castline.commands.sweep_study`).
 """
 
 import time
-from dataclasses import dataclass, replace
+from dataclasses import replace
 
 import numpy as np
 
 from castline.errors import CastlineError
 from castline.metrics import image_metrics
+from castline.records import record
 from castline.render import render, warm_up
 from castline.shading.texture_slots import FILTERS as TEXTURE_FILTERS
 from castline.shading.texture_slots import ImageTexture
@@ -24,7 +25,7 @@ from castline.shading.texture_slots import ImageTexture
 COLUMNS = ("renderer", "pattern", "filter", "texture", "spp", "seconds", "rmse", "flip", "nonfinite")
 
 
-@dataclass(frozen=True)
+@record
 class SweepPlan:
     """What a sweep runs: castline spp, Mitsuba spp, reference spp, repeats and the image size."""
 

@@ -8,12 +8,11 @@ setting task loads the scene from its :class:`~castline.study.bundle.SceneBundle
 process (:func:`castline.commands.sweep.measure_setting`).
 """
 
-from dataclasses import dataclass
-
 import numpy as np
 
 from castline.commands import sweep
 from castline.errors import CastlineError
+from castline.records import record
 from castline.study.bundle import bundle_scene, unpacked
 from castline.study.executors import advance, open_executor, progress_bar
 from castline.study.table import CsvTable
@@ -23,7 +22,7 @@ COLUMNS = (*sweep.COLUMNS, "variant", "threads", "host", "cpu", "task")
 NUMBERS = {"spp": int, "seconds": float, "rmse": float, "nonfinite": int, "threads": int}
 
 
-@dataclass(frozen=True)
+@record
 class Setting:
     """What a setting task gets: the scene bundle and size, the repeats, the setting and the reference."""
 
@@ -39,7 +38,7 @@ class Setting:
     variant: str
 
 
-@dataclass(frozen=True)
+@record
 class ReferenceJob:
     """What the reference task gets."""
 
@@ -107,7 +106,7 @@ def parse_row(line):
     return row
 
 
-@dataclass
+@record(frozen=False)
 class StudyResult:
     """What a sweep study left: every row in task order, the reference task's result, the failures, the rows kept."""
 

@@ -20,13 +20,12 @@ match.  Exit status of the command (:attr:`Validation.status`): 0 when every
 pixel matches castline's to half an 8-bit step, 1 when one differs.
 """
 
-from dataclasses import dataclass
-
 import numpy as np
 
 from castline.commands.mistakes import catalogue
 from castline.errors import CastlineError
 from castline.metrics import HALF_STEP, ONE_STEP, finite_mask, image_metrics, share_text
+from castline.records import record
 from castline.render import render, set_up
 
 EXPLAINS = 0.5  # a mistake must at least halve one robust measure of the difference
@@ -34,7 +33,7 @@ MAX_MISTAKES = 3  # mistakes combined in one diagnosis at most
 LISTED = 10  # non-finite pixels named one by one, at most
 
 
-@dataclass(frozen=True)
+@record
 class Measures:
     """How much two images differ, over the pixels where theirs is finite.
 
@@ -86,7 +85,7 @@ def remaining_part(before, after):
     return left(after.share, before.share) + left(after.rmse, before.rmse) + left(after.median, before.median)
 
 
-@dataclass(frozen=True)
+@record
 class Diagnosis:
     """A convention mistake and what correcting it does to the difference.
 
@@ -111,7 +110,7 @@ class Diagnosis:
                 f"median error {self.before.median:.3g} -> {self.after.median:.3g})")
 
 
-@dataclass
+@record(frozen=False)
 class Validation:
     """The result of validating one image against castline's render of the same scene.
 

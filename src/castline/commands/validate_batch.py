@@ -18,12 +18,12 @@ import hashlib
 import sys
 import tomllib
 import uuid
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from castline.errors import CastlineError
+from castline.records import record
 from castline.study.bundle import bundle_scene, unpacked
 from castline.study.executors import advance, open_executor, progress_bar
 from castline.study.table import CsvTable
@@ -35,7 +35,7 @@ PIPELINES = ("scanline", "raycast")
 PAIR_KEYS = ("scene", "image", "pipeline")
 
 
-@dataclass(frozen=True)
+@record
 class Pair:
     """An image to validate: its path, the scene's path (as named), the pipeline."""
 
@@ -117,7 +117,7 @@ def read_pairs(pairs):
     return loaded
 
 
-@dataclass(frozen=True)
+@record
 class ImageJob:
     """What an image task gets: the scene's bundle, the pipeline, the image's (h, w, 3) pixels, and its batch."""
 

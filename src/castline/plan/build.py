@@ -3,10 +3,10 @@
 ``render`` consults the plan; a stage the plan leaves out is not called at all.
 """
 
-from dataclasses import dataclass
 from functools import cached_property
 
 from castline.film import FRAME_BUFFER_FORMATS
+from castline.records import record
 from castline.shading import classic
 from castline.shading.shader import is_anisotropic
 from castline.plan.environment import environment_lobes, environment_stages
@@ -14,7 +14,7 @@ from castline.plan.stage import Stage
 from castline.plan.textures import texture_stages
 
 
-@dataclass(frozen=True)
+@record
 class MaterialLobes:
     """The lobes one material runs, and why the others do not."""
 
@@ -25,7 +25,7 @@ class MaterialLobes:
     used: bool
 
 
-@dataclass(frozen=True)
+@record
 class Plan:
     """Stages in execution order, the lobes of each material, and the frame-buffer formats of the view."""
 

@@ -1,9 +1,9 @@
 """One stage of the render plan: its name, whether it runs, and why (or why not)."""
 
-from dataclasses import dataclass
+from castline.records import record
 
 
-@dataclass(frozen=True)
+@record
 class Stage:
     """A stage of :class:`castline.plan.build.Plan`, as ``castline plan`` prints it."""
 

@@ -54,11 +54,10 @@ this module computes the face planes, the epsilon and the Morton order, and
 numbers the finished tree's fragments.
 """
 
-from dataclasses import dataclass
-
 import numpy as np
 
 from castline import _core
+from castline.records import record
 from castline.world import DEGENERATE_AREA
 
 EPSILON_RELATIVE = 1e-9  # default on-plane tolerance, relative to the bounding-box diagonal
@@ -66,7 +65,7 @@ RESOLUTION = 2.0**-44  # epsilon must be at least this times the box diagonal (~
 RESOLUTION_WORLD = 2.0**-50  # and this times the largest coordinate (4 roundings of a cut point's coordinates)
 
 
-@dataclass(frozen=True)
+@record
 class BSPTree:
     """A BSP tree of triangle fragments, see the module docstring.
 

@@ -9,11 +9,12 @@ far inside int64 range; the guard band lies far outside the viewport and
 never changes coverage.
 """
 
-from dataclasses import dataclass, field
+from dataclasses import field
 
 import numpy as np
 
 from castline import _core
+from castline.records import record
 from castline.threads import thread_count
 from castline.world import dropped_faces
 
@@ -21,7 +22,7 @@ from castline.world import dropped_faces
 GUARD_PIXELS = 2.0**20
 
 
-@dataclass(frozen=True)
+@record
 class ScreenTriangles:
     """Triangles ready for traversal, in submission order.
 

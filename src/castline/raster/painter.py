@@ -10,8 +10,6 @@ are coplanar), and reports the pairs the sort gets wrong and the cycles of
 the "in front of" relation, which no order can draw.
 """
 
-from dataclasses import dataclass
-
 import numpy as np
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
@@ -19,6 +17,7 @@ from scipy.sparse.csgraph import connected_components
 from castline import _core
 from castline.raster.clip import ScreenTriangles
 from castline.raster.traverse import TILE
+from castline.records import record
 
 # Relation of a pair (a, b), a < b (src/core/raster/painter.h): which one is in front over the whole overlap, both
 # in turn, or neither (coplanar: a depth tie, which the z-buffer gives to the first drawn and the painter to the last).
@@ -36,7 +35,7 @@ def reordered(tris, order):
                            tris.face[order], tris.culled)
 
 
-@dataclass(frozen=True)
+@record
 class PainterReport:
     """Where the painter's order is ambiguous, and where it is wrong.
 

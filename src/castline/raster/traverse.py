@@ -5,11 +5,10 @@ with the same fill rule), depth testing, counting, overwriting (painter) or
 peeling layers; :func:`tile_bins` bins the triangles once for several traversals.
 """
 
-from dataclasses import dataclass
-
 import numpy as np
 
 from castline import _core
+from castline.records import record
 from castline.sampling import POSITION_STEPS
 from castline.threads import thread_count
 
@@ -20,7 +19,7 @@ DEPTH_TEST, COUNT, OVERWRITE, LAYER = _core.DEPTH_TEST, _core.COUNT, _core.OVERW
 DEPTH_TEST_LAST = _core.DEPTH_TEST_LAST
 
 
-@dataclass(frozen=True)
+@record
 class TileBins:
     """Triangles binned to the screen's ``TILE`` px tiles, in submission order within each tile.
 

@@ -9,12 +9,12 @@ face.
 """
 
 import hashlib
-from dataclasses import dataclass
 
 import numpy as np
 
 from castline.raster.clip import ScreenTriangles, vertex_stage
 from castline.raster.traverse import tile_bins, traverse
+from castline.records import record
 from castline.scene.schema import VISIBILITIES as VISIBILITY  # the scene key's choices
 from castline.world import WorldMesh, dropped_faces
 
@@ -22,7 +22,7 @@ _TREES = {}  # the last BSP trees built, by a digest of their world geometry (a 
 KEPT_TREES = 2
 
 
-@dataclass
+@record(frozen=False)
 class Visibility:
     """What a hidden-surface algorithm produced.
 
@@ -128,7 +128,7 @@ def shown_faces(tris, tri_buf):
     return np.where(tri_buf >= 0, tris.face[np.maximum(tri_buf, 0)], -1)
 
 
-@dataclass(frozen=True)
+@record
 class BSPFrame:
     """A BSP tree's fragments projected for one camera, in both traversal orders.
 

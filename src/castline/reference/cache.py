@@ -15,16 +15,16 @@ match its checksum is rendered again).
 import hashlib
 import json
 import time
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from castline.cache_files import ENTRY_FORMAT, read_image_entry, write_image_entry
+from castline.records import record
 from castline.user_cache import cache_dir
 
 
-@dataclass
+@record(frozen=False)
 class Reference:
     """A Mitsuba render of a castline scene.
 

@@ -22,17 +22,17 @@ has its reference rendered (or read from the cache, as ``compare`` would).
 
 import re
 import shutil
-from dataclasses import dataclass
 from pathlib import Path
 
 from castline.errors import CastlineError
+from castline.records import record
 
 INTEGRATORS = ("local", "direct", "path")
 LOCAL_COMMENT = ("castline's local integrator (castline_local: every light summed at the first hit, plus Kd La "
                  "and the background) is not one of Mitsuba's plugins: exported as Mitsuba's direct")
 
 
-@dataclass(frozen=True)
+@record
 class FileRef:
     """A file the exported scene names, written or copied beside it.
 
@@ -51,7 +51,7 @@ class FileRef:
             shutil.copyfile(self.source, target)
 
 
-@dataclass
+@record(frozen=False)
 class Export:
     """The exported scene: a tree of plain values, the files it names, and its comments.
 

@@ -8,12 +8,13 @@ and signed difference heat maps with their colour bars; then its tables,
 notes, the error-against-time plot where there is one, and the render plan.
 """
 
-from dataclasses import dataclass, field
+from dataclasses import field
 from html import escape
 from pathlib import Path
 
 import numpy as np
 
+from castline.records import record
 from castline.report.html_assets import SCRIPT, STYLE
 from castline.report.png import data_uri, image_uri
 
@@ -22,7 +23,7 @@ MAX_ZOOM = 5  # the zoom control's top: 2^5 = 32 screen pixels per image pixel
 SHOWN_WIDTH = 256  # the zoom a section opens at draws its images at least this wide (or at MAX_ZOOM)
 
 
-@dataclass
+@record(frozen=False)
 class Table:
     """A table: ``caption``, the ``header`` cells and ``rows`` of cells (already text)."""
 
@@ -31,7 +32,7 @@ class Table:
     rows: list
 
 
-@dataclass
+@record(frozen=False)
 class Section:
     """What the report shows of one scene (or stress case).
 

@@ -12,11 +12,11 @@ farthest from the map's neutral value, so a single differing pixel stays visible
 """
 
 import functools
-from dataclasses import dataclass
 
 import numpy as np
 
 from castline.colour import srgb_encode
+from castline.records import record
 
 MIN_PANEL_WIDTH, MAX_PANEL_WIDTH = 320, 640  # narrower images are enlarged by whole factors (nearest)
 MARGIN = 12  # pixels around and between panels
@@ -34,7 +34,7 @@ NONFINITE = (0.0, 0.85, 0.0)
 """The colour of a heat map's NaN and infinite values (green: on none of the maps)."""
 
 
-@dataclass
+@record(frozen=False)
 class Panel:
     """One image of a sheet, made by :func:`picture` or :func:`heat`.
 

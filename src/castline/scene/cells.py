@@ -16,14 +16,13 @@ The camera's cell is the one whose bounds hold its position (the smallest,
 where bounds nest); objects in no cell are never portal culled.
 """
 
-from dataclasses import dataclass
-
 import numpy as np
 
+from castline.records import record
 from castline.scene.table import SceneTable
 
 
-@dataclass(frozen=True)
+@record
 class Cell:
     """A room: ``objects`` are indices into ``Scene.objects``; ``low``, ``high`` (3,) its world-space bounds."""
 
@@ -36,7 +35,7 @@ class Cell:
         return bool(((point >= self.low) & (point <= self.high)).all())
 
 
-@dataclass(frozen=True)
+@record
 class Portal:
     """An opening between cells ``cells`` (two indices into ``Scene.cells``): ``polygon`` (m, 3) world corners."""
 

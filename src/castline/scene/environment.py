@@ -7,11 +7,12 @@ is the constant ``render.background`` colour: background pixels, reflection
 and refraction lookups all see it.
 """
 
-from dataclasses import dataclass, field
+from dataclasses import field
 
 import numpy as np
 
 from castline.camera import IDENTITY
+from castline.records import record
 from castline.scene.schema import IOR_RANGE, MAX_INTENSITY, MAX_WEIGHT
 from castline.shading.environment import FACES
 from castline.shading.environment_response import NO_RESPONSE, EnvironmentResponse
@@ -20,7 +21,7 @@ MIN_IOR, MAX_IOR = IOR_RANGE
 MAX_BLUR = np.pi
 
 
-@dataclass(frozen=True)
+@record
 class Environment:
     """A distant environment: a lat-long map or six cube faces, seen through ``world_from_environment``.
 

@@ -29,7 +29,7 @@ message states its cap):
 
 import difflib
 import tomllib
-from dataclasses import dataclass, field, replace
+from dataclasses import field, replace
 from pathlib import Path
 
 import numpy as np
@@ -39,6 +39,7 @@ from castline.errors import SceneError
 from castline.meshes import (MAX_COORDINATE, PRIMITIVE_PARAMETERS, Mesh,
                              make_primitive, read_mesh_file, unit_rows)
 from castline.filters import ReconstructionFilter, make_filter
+from castline.records import record
 from castline.sampling import SamplePattern, make_pattern
 from castline.scene.cells import read_cells
 from castline.orbit import read_orbit
@@ -59,7 +60,7 @@ MAX_FAR_OVER_NEAR = 1e6
 TABLES = ("camera", "render", "lights", "materials", "objects", "environment", "cells", "portals", "orbit")
 
 
-@dataclass(frozen=True)
+@record
 class DirectionalLight:
     """A distant light: unit ``direction`` *towards* the light, in world space.
 
@@ -72,7 +73,7 @@ class DirectionalLight:
     space: str
 
 
-@dataclass(frozen=True)
+@record
 class ClassicMaterial:
     """The note's HW4 material: ``Ks sum Le (R.E)^s + Kd sum Le (N.L) + Ka La``."""
 
@@ -88,7 +89,7 @@ class ClassicMaterial:
     opacity: float = 1.0
 
 
-@dataclass(frozen=True)
+@record
 class SceneObject:
     """A mesh placed in the world.
 
@@ -131,7 +132,7 @@ class SceneObject:
         return unit_rows(self.mesh.normals @ matrix.T)
 
 
-@dataclass(frozen=True)
+@record
 class RenderSettings:
     """The ``[render]`` table, validated; ``seed`` is kept so ``--spp`` can rebuild a jitter pattern."""
 
@@ -156,7 +157,7 @@ class RenderSettings:
     coverage: str = "fixed"
 
 
-@dataclass(frozen=True)
+@record
 class Scene:
     """Everything a render needs, validated.
 

@@ -15,14 +15,13 @@ procedural texture's table), ``bump``, ``objects``, ``primitive.<name>`` (one
 per primitive of :mod:`castline.meshes`), ``cells`` and ``portals``.
 """
 
-from dataclasses import dataclass
-
 import numpy as np
 
 from castline.camera import HANDEDNESS
 from castline.orbit import MAX_FRAMES, TARGETS as ORBIT_TARGETS
 from castline.filters import FILTERS as RECONSTRUCTION_FILTERS
 from castline.meshes import MAX_COORDINATE, MAX_SIZE, MIN_SIZE, PRIMITIVE_LIMITS, PRIMITIVE_PARAMETERS
+from castline.records import record
 from castline.shading.models import MODELS, NAMES as MODEL_NAMES
 from castline.shading.procedural import PROCEDURALS
 from castline.shading.texture_slots import FILTERS as TEXTURE_FILTERS, MAX_ANISOTROPY, SPACES
@@ -61,7 +60,7 @@ MAX_INTENSITY = 1e6
 IOR_RANGE = (0.1, 10.0)
 
 
-@dataclass(frozen=True)
+@record
 class Key:
     """One scene key.
 

@@ -1,11 +1,13 @@
 """A material's response to the environment: the weights of its reflection, refraction and irradiance lookups."""
 
-from dataclasses import dataclass, field
+from dataclasses import field
 
 import numpy as np
 
+from castline.records import record
 
-@dataclass(frozen=True)
+
+@record
 class EnvironmentResponse:
     """How a material sees the environment: weights of env(R), env(T) and of the irradiance E(N)/pi.
 

@@ -6,16 +6,15 @@ scale preserve, so all three give the same image; model space therefore
 requires each object's transform to be such a similarity.
 """
 
-from dataclasses import dataclass
-
 import numpy as np
 
 from castline.camera import IDENTITY
 from castline.errors import SceneError
 from castline.meshes import unit_rows
+from castline.records import record
 
 
-@dataclass(frozen=True)
+@record
 class LightingFrame:
     """Everything the classic kernel needs, in one lighting space.
 

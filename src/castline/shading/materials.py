@@ -1,16 +1,17 @@
 """Physically based materials: a model, its checked parameters, and their row of the material table."""
 
-from dataclasses import dataclass, field
+from dataclasses import field
 
 import numpy as np
 
+from castline.records import record
 from castline.shading import models
 from castline.shading.environment_response import NO_RESPONSE, EnvironmentResponse
 from castline.shading.parameters import pack
 from castline.shading.texture_slots import NO_TEXTURES, MaterialTextures
 
 
-@dataclass(frozen=True)
+@record
 class PhysicalMaterial:
     """A material of one of :data:`castline.shading.models.MODELS`.
 

@@ -5,14 +5,14 @@ clamps them, and :func:`pack` lays them out as the model's row of the
 material table (numbers only: a choice is stored as its index).
 """
 
-from dataclasses import dataclass
-
 import numpy as np
+
+from castline.records import record
 
 ROW_WIDTH = 16  # parameter columns of the material table: the widest model's row fits
 
 
-@dataclass(frozen=True)
+@record
 class Parameter:
     """One scene key of a model.
 

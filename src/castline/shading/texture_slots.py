@@ -16,8 +16,9 @@ A material has up to four texture slots:
 Roughness, bump and normal maps act per sample, so they need Phong shading.
 """
 
-from dataclasses import dataclass
 from pathlib import Path
+
+from castline.records import record
 
 FILTERS = ("nearest", "bilinear", "trilinear", "anisotropic", "sat")
 NEAREST, BILINEAR, TRILINEAR, ANISOTROPIC, SAT = range(5)
@@ -31,7 +32,7 @@ COLOR_PARAMETER = {"classic": "kd", "lambert": "albedo", "phong": "kd", "blinn_p
 ROUGH_MODELS = ("disney", "ggx")  # models with a roughness a scalar texture may drive
 
 
-@dataclass(frozen=True)
+@record
 class ImageTexture:
     """An image file looked up at (u, v).
 
@@ -63,7 +64,7 @@ class ImageTexture:
         return f"{Path(self.file).name} ({self.filter}, {self.wrap}, {self.address}{quirk})"
 
 
-@dataclass(frozen=True)
+@record
 class ProceduralTexture:
     """A procedural texture of :mod:`castline.shading.procedural`, blending ``colors[0]`` into ``colors[1]``.
 
@@ -83,13 +84,13 @@ class ProceduralTexture:
         return f"procedural {self.procedural} ({self.space})"
 
 
-@dataclass(frozen=True)
+@record
 class BumpMap:
     texture: object  # ImageTexture or ProceduralTexture
     scale: float = 1.0
 
 
-@dataclass(frozen=True)
+@record
 class MaterialTextures:
     """The texture slots of one material (None: not textured)."""
 

@@ -11,11 +11,12 @@ import hashlib
 import os
 import tempfile
 import tomllib
-from dataclasses import dataclass
 from pathlib import Path
 
+from castline.records import record
 
-@dataclass(frozen=True)
+
+@record
 class SceneBundle:
     """A scene and its files.
 

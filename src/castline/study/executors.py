@@ -16,14 +16,14 @@ import multiprocessing
 import os
 import sys
 from concurrent import futures as local_futures
-from dataclasses import dataclass
 
 from castline.errors import CastlineError
+from castline.records import record
 from castline.study.machine import cpu_model, host
 from castline.threads import set_default_threads, thread_count
 
 
-@dataclass(frozen=True)
+@record
 class ExecutorSpec:
     """How a study runs: ``jobs`` tasks at once; ``scheduler`` None (local), ``"dask"`` or ``"tcp://HOST:PORT"``."""
 
@@ -45,7 +45,7 @@ def executor_spec(jobs, scheduler):
     return ExecutorSpec(jobs, scheduler)
 
 
-@dataclass
+@record(frozen=False)
 class TaskResult:
     """A finished task: its row (None when it failed), the error's one line, and the worker that ran it."""
 

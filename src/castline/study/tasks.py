@@ -2,11 +2,12 @@
 
 import hashlib
 import json
-from dataclasses import dataclass
 from importlib.metadata import version
 
+from castline.records import record
 
-@dataclass(frozen=True)
+
+@record
 class Task:
     """One independent piece of a study.
 

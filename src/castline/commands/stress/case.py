@@ -1,13 +1,14 @@
 """One stress case: what it renders or calls, the bound it must meet, and what it measured."""
 
-from dataclasses import dataclass, field
+from dataclasses import field
 from pathlib import Path
 
 from castline import load_scene
 from castline.commands.stress.measure import measure_scene, scene_verdict
+from castline.records import record
 
 
-@dataclass(frozen=True)
+@record
 class Case:
     """A catalogue entry.
 
@@ -31,7 +32,7 @@ class Case:
     slow: bool = False
 
 
-@dataclass
+@record(frozen=False)
 class Outcome:
     """What a case measured: numbers, the failed conditions (empty: passed), images worth a look.
 
