@@ -91,13 +91,20 @@ def test_02_an_image_entry_reads_back_exactly_and_a_damaged_one_is_a_miss(tmp_pa
 def test_03_a_mesh_entry_whose_arrays_changed_is_a_miss(tmp_path, monkeypatch, capsys):
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
     arrays = {"positions": np.arange(9.0).reshape(3, 3), "faces": np.array([[0, 1, 2]])}
-    path = tmp_path / "cache" / "castline" / "meshes" / "m.npz"
+    path = tmp_path / "cache" / "castline" / "meshes" / "m.arrays"
     assert write_arrays_entry(path, arrays)
-    assert read_arrays_entry(path).keys() == arrays.keys()
+    stored, whole = read_arrays_entry(path), path.read_bytes()
+    assert stored.keys() == arrays.keys() and all(np.array_equal(stored[k], arrays[k]) for k in arrays)
     digest = np.frombuffer(bytes.fromhex(arrays_digest(arrays)), np.uint8)
-    np.savez(path, positions=arrays["positions"] + 1, faces=arrays["faces"], **{CHECKSUM: digest})
+    with open(path, "wb") as file:  # the same layout, one value changed, the old checksum
+        for array in (np.array(list(arrays)), arrays["positions"] + 1, arrays["faces"], digest):
+            np.save(file, array)
     assert read_arrays_entry(path) is None
     assert capsys.readouterr().err.count("does not match its checksum") == 1
+    for broken in (b"", whole[:-40]):  # empty, truncated (each removed as it is found)
+        path.write_bytes(broken)
+        assert read_arrays_entry(path) is None
+    assert capsys.readouterr().err.count("cannot be read") == 2
 
 
 @pytest.mark.slow

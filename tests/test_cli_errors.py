@@ -5,6 +5,7 @@ garbage-mesh matrix and the grid/centre cases of the --spp pattern test also gua
 """
 
 import importlib
+import os
 import subprocess
 import sys
 import tomllib
@@ -133,12 +134,13 @@ def test_07_face_index_beyond_the_vertices(write_scene, tmp_path, capsys):
     assert "bad.ply" in err and "objects[0].mesh" in err and "face index 99" in err
 
 
-@pytest.mark.slow
-def test_08_trimesh_log_records_do_not_reach_the_terminal():
-    # Without scipy (a fresh install before it was a dependency) trimesh logged a traceback per mesh.
+def test_08_trimesh_log_records_do_not_reach_the_terminal(tmp_path):
+    # Without scipy (a fresh install before it was a dependency) trimesh logged a traceback per mesh;
+    # an empty cache, so trimesh builds the meshes
     code = ("import sys; sys.modules['scipy'] = None; from castline.cli import main; "
             f"sys.exit(main(['plan', {str(ROOT / 'scenes' / 'default.toml')!r}]))")
-    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    env = {**os.environ, "XDG_CACHE_HOME": str(tmp_path / "cache")}
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120, env=env)
     assert run.returncode == 0 and run.stderr == "", run.stderr
 
 

@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from castline.cache_files import read_arrays_entry
 from castline.meshes import PRIMITIVE_PARAMETERS, make_primitive
 from castline.mesh_cache import primitive_path
 from castline.meshes import read_mesh_file
@@ -29,7 +30,7 @@ def _arrays(mesh):
 @pytest.mark.parametrize("name", TRIMESH_PRIMITIVES)
 def test_01_a_cached_primitive_is_the_mesh_trimesh_builds(name, cache):
     built = make_primitive(name, {}, source="s.toml", field="objects[0].primitive")
-    assert len(list(cache.glob(f"{name}-*.npz"))) == 1
+    assert len(list(cache.glob(f"{name}-*.arrays"))) == 1
     loaded = make_primitive(name, {}, source="s.toml", field="objects[0].primitive")
     for a, b in zip(_arrays(built), _arrays(loaded)):
         assert (a is None) == (b is None)
@@ -47,12 +48,11 @@ def test_02_parameters_key_the_cache(cache):
 
 def test_03_an_unreadable_cache_file_is_built_again(cache):
     first = make_primitive("torus", {}, source="s", field="f")
-    (path,) = cache.glob("torus-*.npz")
-    path.write_bytes(b"not a zip file")
+    (path,) = cache.glob("torus-*.arrays")
+    path.write_bytes(b"not an arrays entry")
     again = make_primitive("torus", {}, source="s", field="f")
     np.testing.assert_array_equal(first.positions, again.positions)
-    with np.load(path) as stored:  # and written anew
-        np.testing.assert_array_equal(stored["positions"], first.positions)
+    np.testing.assert_array_equal(read_arrays_entry(path)["positions"], first.positions)  # and written anew
 
 
 def test_04_a_cache_folder_that_cannot_be_written_still_builds(tmp_path, monkeypatch):
@@ -78,7 +78,7 @@ def test_06_a_mesh_file_is_read_once_and_an_edited_file_again(cache, tmp_path):
     copy = tmp_path / "pot.obj"
     copy.write_bytes(source.read_bytes())
     first = read_mesh_file(copy, field="objects[0].mesh")
-    assert len(list(cache.glob("pot-*.npz"))) == 1
+    assert len(list(cache.glob("pot-*.arrays"))) == 1
     again = read_mesh_file(copy, field="objects[0].mesh")
     for a, b in zip(_arrays(first), _arrays(again)):
         assert (a is None) == (b is None)
@@ -89,7 +89,7 @@ def test_06_a_mesh_file_is_read_once_and_an_edited_file_again(cache, tmp_path):
     lines[vertex] = "v 0 0 0"  # a moved vertex: new bytes, a new key
     copy.write_text("\n".join(lines) + "\n")
     edited = read_mesh_file(copy, field="objects[0].mesh")
-    assert len(list(cache.glob("pot-*.npz"))) == 2
+    assert len(list(cache.glob("pot-*.arrays"))) == 2
     assert not np.array_equal(edited.positions, first.positions)
 
 
@@ -114,7 +114,7 @@ def test_08_a_changed_mesh_loader_never_reads_what_an_older_one_stored(cache, tm
     before = primitive_path("sphere", {"radius": 1.0, "subdivisions": 2})
     monkeypatch.setattr(mesh_cache, "BUILDER", "another loader")
     read_mesh_file(path)
-    assert len(list(cache.glob("tri-*.npz"))) == 2
+    assert len(list(cache.glob("tri-*.arrays"))) == 2
     assert primitive_path("sphere", {"radius": 1.0, "subdivisions": 2}) != before
 
 

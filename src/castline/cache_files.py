@@ -20,8 +20,6 @@ import contextlib
 import hashlib
 import os
 import sys
-import tempfile
-import zipfile
 from pathlib import Path
 
 import numpy as np
@@ -54,6 +52,8 @@ def write_atomically(path, write):
     OSError
         When the folder cannot be created or written (nothing is left behind).
     """
+    import tempfile  # only when an entry is written: its import is milliseconds of every warm render
+
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     handle, name = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=f".tmp{path.suffix}")
@@ -139,10 +139,26 @@ def arrays_digest(arrays):
     return h.hexdigest()
 
 
+ARRAYS_SUFFIX = ".arrays"
+"""The suffix of a named-arrays entry: ``.npy`` records one after another, read in order."""
+
+
 def write_arrays_entry(path, arrays):
-    """Store named arrays as the ``.npz`` ``path`` with their :func:`arrays_digest`; returns whether stored."""
+    """Store named arrays as the entry ``path`` (an :data:`ARRAYS_SUFFIX` file); returns whether stored.
+
+    The file is ``.npy`` records one after another: the names (a unicode
+    array), each array in that order, then their :func:`arrays_digest` as
+    bytes.  Reading them back takes no zip archive (an ``.npz``'s zipfile
+    import and directory cost a warm render of two cached meshes 7 ms).
+    """
     digest = np.frombuffer(bytes.fromhex(arrays_digest(arrays)), np.uint8)
-    return store_entry(path, lambda temporary: np.savez(temporary, **arrays, **{CHECKSUM: digest}))
+
+    def write(temporary):
+        with open(temporary, "wb") as file:
+            for array in (np.array(list(arrays), dtype=str), *arrays.values(), digest):
+                np.save(file, array, allow_pickle=False)
+
+    return store_entry(path, write)
 
 
 def read_arrays_entry(path):
@@ -151,11 +167,12 @@ def read_arrays_entry(path):
     if not path.is_file():
         return None
     try:
-        with np.load(path, allow_pickle=False) as stored:
-            arrays = {name: stored[name] for name in stored.files}
-    except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile) as error:
+        with open(path, "rb") as file:
+            names = np.load(file, allow_pickle=False)
+            arrays = {str(name): np.load(file, allow_pickle=False) for name in names}
+            digest = np.load(file, allow_pickle=False)
+    except (OSError, ValueError, EOFError) as error:
         return discard(path, f"cannot be read ({_first_line(str(error))})")
-    digest = arrays.pop(CHECKSUM, None)
-    if digest is None or digest.tobytes().hex() != arrays_digest(arrays):
+    if digest.tobytes().hex() != arrays_digest(arrays):
         return discard(path, "does not match its checksum")
     return arrays

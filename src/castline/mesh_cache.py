@@ -3,7 +3,7 @@
 Importing trimesh (and the scipy modules it loads) takes about 1.4 s, more than
 a warm render of the default scene.  A mesh's arrays are stored once in the
 user cache folder (``meshes/`` under :func:`castline.user_cache.cache_dir`) as
-``.npz``: a primitive keyed by its name, its parameters and trimesh's version;
+an ``.arrays`` entry (:func:`castline.cache_files.write_arrays_entry`): a primitive keyed by its name, its parameters and trimesh's version;
 a mesh file by the SHA-256 of its bytes, its suffix and trimesh's version (an
 edited file is a new key).  Both keys also hold the SHA-256 of the code that
 builds the meshes (``castline/meshes.py``), so a castline whose mesh loading
@@ -18,7 +18,7 @@ import json
 import sys
 from pathlib import Path
 
-from castline.cache_files import ENTRY_FORMAT, read_arrays_entry, write_arrays_entry
+from castline.cache_files import ARRAYS_SUFFIX, ENTRY_FORMAT, read_arrays_entry, write_arrays_entry
 from castline.user_cache import cache_dir
 
 FORMAT = ENTRY_FORMAT  # bump (at least to it) when the stored arrays change meaning
@@ -67,13 +67,13 @@ def cached_file(path, build):
         return _arrays(build())
     key = json.dumps([FORMAT, BUILDER, path.suffix.lower(), hashlib.sha256(contents).hexdigest(), version("trimesh")])
     stem = "".join(c if c.isalnum() or c in "-_" else "_" for c in path.stem)[:40]
-    return _cached(cache_dir() / "meshes" / f"{stem}-{_digest(key)}.npz", build)
+    return _cached(cache_dir() / "meshes" / f"{stem}-{_digest(key)}{ARRAYS_SUFFIX}", build)
 
 
 def primitive_path(name, parameters):
     """The cache file of a primitive."""
     key = json.dumps([FORMAT, BUILDER, name, parameters, version("trimesh")], sort_keys=True)
-    return cache_dir() / "meshes" / f"{name}-{_digest(key)}.npz"
+    return cache_dir() / "meshes" / f"{name}-{_digest(key)}{ARRAYS_SUFFIX}"
 
 
 def _digest(key):

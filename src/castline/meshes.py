@@ -5,7 +5,7 @@ Every unreadable, empty, truncated or non-finite file ends in a one-line
 :class:`SceneError` naming the file and the field.
 """
 
-import logging
+import functools
 from dataclasses import replace
 from pathlib import Path
 
@@ -23,10 +23,6 @@ MIN_SIZE, MAX_SIZE = 1e-12, 1e10
 """Primitive sizes (radius, extents, ...): trimesh's normalisations divide by them, and it merges
 primitive vertices on an int64 grid of 1e-8 units, which overflows beyond 9.2e10."""
 
-# trimesh logs recoverable problems (a missing optional module, a fallback) with tracebacks through
-# logging; without a handler Python prints them on stderr.  castline reports problems as SceneErrors, so
-# keep them off the terminal unless the application configures logging itself.
-logging.getLogger("trimesh").addHandler(logging.NullHandler())
 
 
 @record
@@ -173,9 +169,26 @@ def read_mesh_file(path, *, field="mesh"):
     return checked_mesh(positions, faces, normals, uvs, source=path, field=field)
 
 
+@functools.cache
+def _trimesh():
+    """trimesh, imported on a cache miss only (it takes about 1.4 s), with its log kept off the terminal.
+
+    trimesh logs recoverable problems (a missing optional module, a fallback)
+    with tracebacks through logging, from its import on; without a handler
+    Python prints them on stderr.  castline reports problems as SceneErrors, so
+    they stay silent unless the application configures logging itself.
+    """
+    import logging
+
+    logging.getLogger("trimesh").addHandler(logging.NullHandler())
+    import trimesh
+
+    return trimesh
+
+
 def _trimesh_file(path, *, field):
     """The mesh in ``path`` read by trimesh, as a checked :class:`Mesh` (uvs with v down)."""
-    import trimesh
+    trimesh = _trimesh()
 
     try:
         loaded = trimesh.load(str(path), force="mesh", process=False)
@@ -258,8 +271,7 @@ def make_primitive(name, parameters, *, source, field):
 
 def _trimesh_primitive(name, p, *, source, field):
     """trimesh's primitive ``name`` with parameters ``p``, as a checked :class:`Mesh`."""
-    import trimesh
-
+    trimesh = _trimesh()
     if name == "sphere":
         mesh = trimesh.creation.icosphere(subdivisions=p["subdivisions"], radius=p["radius"])
         # Exact sphere normals, not face averages.

@@ -8,7 +8,6 @@ is a real folder, so the meshes, textures and environment maps a scene names
 relative to its own file are found.
 """
 
-import difflib
 import re
 from importlib import resources
 from pathlib import Path
@@ -95,6 +94,8 @@ def resolve(scene):
     name = given.name.removesuffix(".toml")
     if name in names():
         return _shown(folder() / f"{name}.toml")
+    import difflib  # only for a name that is not shipped
+
     close = difflib.get_close_matches(name, names(), n=1)
     hint = f"did you mean '{close[0]}'? " if close else ""
     raise CastlineError(f"{scene}: scene file not found, and castline ships no scene '{name}' "

@@ -27,7 +27,6 @@ message states its cap):
   ``sections`` 3..65536, ``segments`` 1..1024 (2 M triangles).
 """
 
-import difflib
 import tomllib
 from dataclasses import field, replace
 from pathlib import Path
@@ -363,8 +362,12 @@ def _check_tables(root):
     one like no known table is left to ``root.finish()``'s unknown-key error.
     """
     for name, value in root.data.items():
+        if name in TABLES or not isinstance(value, (dict, list)):
+            continue
+        import difflib  # only for a misspelling: its import is a millisecond of every load
+
         close = difflib.get_close_matches(name, TABLES, n=1)
-        if name not in TABLES and isinstance(value, (dict, list)) and close:
+        if close:
             root.fail(name, f"unknown table {name!r} (did you mean {close[0]!r}?)")
 
 
