@@ -9,7 +9,25 @@ from castline.report.panels import MAX_PANEL_WIDTH, MIN_PANEL_WIDTH, heat, heat_
 EIGHT_BIT = 1.0 / 255.0
 
 
-def test_01_magma_is_matplotlibs_map_in_display_values():
+@pytest.fixture(params=["sampled", "from the cache"])
+def magma_cache(request, tmp_path, monkeypatch):
+    """An empty user cache, where the magma table is sampled; then a second process's view, read from it."""
+    from castline.report import panels
+
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
+    panels._magma_table.cache_clear()
+    if request.param == "from the cache":
+        panels._magma_table()
+        panels._magma_table.cache_clear()
+        import OpenImageIO as oiio
+
+        monkeypatch.setattr(oiio.ImageBufAlgo, "color_map", lambda *a, **k: pytest.fail("sampled again"))
+    yield
+    monkeypatch.undo()
+    panels._magma_table.cache_clear()
+
+
+def test_01_magma_is_matplotlibs_map_in_display_values(magma_cache):
     from matplotlib import colormaps
 
     x = np.linspace(0.0, 1.0, 41, dtype=np.float32)[None, :]

@@ -176,3 +176,12 @@ def read_arrays_entry(path):
     if digest.tobytes().hex() != arrays_digest(arrays):
         return discard(path, "does not match its checksum")
     return arrays
+
+
+def cached_arrays(path, build):
+    """The named arrays of the entry ``path``, or, on a miss, ``build()``'s (a dict), stored there."""
+    arrays = read_arrays_entry(path)
+    if arrays is None:
+        arrays = build()
+        write_arrays_entry(path, arrays)
+    return arrays

@@ -1,10 +1,10 @@
-"""Sheets of titled image panels, composed in numpy and lettered by OpenImageIO.
+"""Sheets of titled image panels, composed in numpy and lettered with OpenImageIO's glyphs.
 
 The comparison, reference and validation sheets are grids of images with a
-title each and colour bars beside the heat maps.  OpenImageIO renders the text
-and holds the colour maps, so writing a sheet imports no plotting library
-(matplotlib took 1.1 s to import and 0.6 s to save, most of a warm
-``castline render``).  Panels keep the image's own pixels (nearest, no
+title each and colour bars beside the heat maps.  OpenImageIO's font gives the
+text (:mod:`castline.report.lettering`) and OpenImageIO holds the colour maps,
+so writing a sheet imports no plotting library (matplotlib took 1.1 s to import
+and 0.6 s to save, most of a warm ``castline render``).  Panels keep the image's own pixels (nearest, no
 resampling), enlarged by a whole factor below :data:`MIN_PANEL_WIDTH`; images
 wider than :data:`MAX_PANEL_WIDTH` are reduced by a whole
 factor: block means for pictures, and for heat maps the value of each block
@@ -16,6 +16,7 @@ import functools
 import numpy as np
 
 from castline.colour import srgb_encode
+from castline.report import lettering
 from castline.records import record
 
 MIN_PANEL_WIDTH, MAX_PANEL_WIDTH = 320, 640  # narrower images are enlarged by whole factors (nearest)
@@ -153,15 +154,24 @@ MAGMA_ENTRIES = 4097
 def _magma_table():
     """(MAGMA_ENTRIES, 3) float32: OpenImageIO's linear "magma" map at evenly spaced values, sRGB-encoded.
 
-    Sampled once per process (OpenImageIO's own image conversions cost more
-    than a sheet's arithmetic); the sRGB curve is applied to the samples, so
-    between two of them (1/4096 apart) the map is linear in display values.
+    Sampled once and kept in the user cache beside the glyphs (``openimageio/``,
+    keyed by OpenImageIO's version): OpenImageIO's first colour map in a
+    process cost a warm render more than the sheet's arithmetic.  The sRGB
+    curve is applied to the samples, so between two of them (1/4096 apart) the
+    map is linear in display values.
     """
     import OpenImageIO as oiio
 
-    ramp = oiio.ImageBuf(np.linspace(0.0, 1.0, MAGMA_ENTRIES, dtype=np.float32).reshape(1, -1, 1))
-    linear = oiio.ImageBufAlgo.color_map(ramp, 0, "magma").get_pixels(oiio.FLOAT)[0, :, :3]
-    return srgb_encode(linear).astype(np.float32)
+    from castline.cache_files import ARRAYS_SUFFIX, ENTRY_FORMAT, cached_arrays
+    from castline.user_cache import cache_dir
+
+    def sampled():
+        ramp = oiio.ImageBuf(np.linspace(0.0, 1.0, MAGMA_ENTRIES, dtype=np.float32).reshape(1, -1, 1))
+        linear = oiio.ImageBufAlgo.color_map(ramp, 0, "magma").get_pixels(oiio.FLOAT)[0, :, :3]
+        return {"table": srgb_encode(linear).astype(np.float32)}
+
+    name = f"magma-{ENTRY_FORMAT}-{oiio.VERSION_STRING}-{MAGMA_ENTRIES}{ARRAYS_SUFFIX}"
+    return cached_arrays(cache_dir() / "openimageio" / name, sampled)["table"]
 
 
 def write_sheet(path, rows, *, title):
@@ -210,26 +220,30 @@ def write_sheet(path, rows, *, title):
 
 def _letter(canvas, x, top, text, align="center"):
     """Draw ``text`` in TEXT onto ``canvas`` (h, w, 3) uint8, centred on ``x`` (or starting there, ``align="left"``),
-    its first baseline FONT_SIZE below ``top``: OpenImageIO renders the glyphs' coverage into a buffer the
-    size of the text, and the canvas is blended with it there (converting the whole canvas to an ImageBuf
-    and back cost more than the sheet)."""
-    import OpenImageIO as oiio
-
-    extent = oiio.ImageBufAlgo.text_size(text, FONT_SIZE)
-    half = extent.width // 2 + 2
+    its first baseline FONT_SIZE below ``top``, as OpenImageIO's ``render_text`` centres and sets it
+    (:mod:`castline.report.lettering`): the glyphs' coverage fills a buffer the size of the text, and the
+    canvas is blended with it there."""
+    xbegin, xend, _, yend = lettering.measure(text, FONT_SIZE)
+    half = (xend - xbegin) // 2 + 2
     left = x - half if align == "center" else x - 2  # the text's box: 2 px spare on either side
-    height = FONT_SIZE + extent.yend + 2
-    coverage = oiio.ImageBuf(oiio.ImageSpec(2 * half, height, 1, oiio.FLOAT))
-    oiio.ImageBufAlgo.render_text(coverage, x - left, FONT_SIZE, text, FONT_SIZE, "", (1.0,), align, "baseline")
-    alpha = coverage.get_pixels(oiio.FLOAT)
+    height = FONT_SIZE + yend + 2
+    pen = x - left - ((xend - xbegin) // 2 + xbegin if align == "center" else 0)
+    alpha = np.zeros((height, 2 * half), np.float32)
+    lettering.draw(alpha, pen, FONT_SIZE, text, FONT_SIZE)
     # the part of the text's box inside the canvas
     y0, x0 = max(top, 0), max(left, 0)
     y1, x1 = min(top + height, canvas.shape[0]), min(left + 2 * half, canvas.shape[1])
     if y1 <= y0 or x1 <= x0:
         return
-    a = alpha[y0 - top:y1 - top, x0 - left:x1 - left]
+    a = alpha[y0 - top:y1 - top, x0 - left:x1 - left, None]
     region = canvas[y0:y1, x0:x1]
     region[:] = _eight_bit(region / np.float32(255.0) * (1.0 - a) + np.asarray(TEXT, np.float32) * a)
+
+
+def _text_width(text):
+    """Pixels ``text`` spans, as ``text_size`` measures it."""
+    xbegin, xend, _, _ = lettering.measure(text, FONT_SIZE)
+    return xend - xbegin
 
 
 def _fill(region, colour):
@@ -269,11 +283,9 @@ def _legend_height(panel):
 
 def _cell_width(panel):
     """Width of a panel's column: its content, or its title or legend where that is wider."""
-    import OpenImageIO as oiio
-
-    legend = max((SWATCH + MARGIN // 2 + oiio.ImageBufAlgo.text_size(text, FONT_SIZE).width
+    legend = max((SWATCH + MARGIN // 2 + _text_width(text)
                   for _, text in panel.legend or ()), default=0)
-    return max(_content_width(panel), oiio.ImageBufAlgo.text_size(panel.title, FONT_SIZE).width, legend)
+    return max(_content_width(panel), _text_width(panel.title), legend)
 
 
 def _draw_legend(canvas, x, top, legend):
