@@ -692,5 +692,29 @@ def main(argv=None):
     return status or 0
 
 
+QUICK_EXIT = ("render", "plan", "scenes")
+"""Commands after which :func:`console` ends the process without the interpreter's teardown."""
+
+
+def console():
+    """The ``castline`` command: :func:`main`, its status the exit status.
+
+    After a command of :data:`QUICK_EXIT`, whose every file castline itself
+    has written and closed, the process ends once its output is flushed,
+    without the interpreter's teardown (``os._exit``): freeing every module
+    and array, which the system frees anyway, took 19 ms of a warm
+    ``castline render``.  Other commands end normally, so the exit handlers of
+    Dask, Chromium's driver and Mitsuba run.
+    """
+    argv = sys.argv[1:]
+    status = main(argv)
+    if (argv or ["render"])[0] not in QUICK_EXIT:
+        return status
+    for stream in (sys.stdout, sys.stderr):
+        with contextlib.suppress(OSError):  # a reader that went away (castline render | head)
+            stream.flush()
+    os._exit(status)
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(console())

@@ -1,0 +1,49 @@
+"""The ``castline`` command ends a render without the interpreter's teardown, its output and status whole."""
+
+import os
+import subprocess
+import sys
+
+from conftest import camera_toml
+
+SCENE = """
+[[lights]]
+type = "directional"
+direction = [0, 0, -1]
+color = [1, 1, 1]
+[materials.m]
+shading = "flat"
+[[objects]]
+primitive = "box"
+material = "m"
+"""
+
+
+def command(*args, cwd):
+    """``castline ARGS`` as the console script runs it (``castline.cli:console``), stdout and stderr piped and
+    buffered as a user's are (without PYTHONUNBUFFERED, which CI shells may set)."""
+    env = {name: value for name, value in os.environ.items() if name != "PYTHONUNBUFFERED"}
+    return subprocess.run([sys.executable, "-c", "import sys; from castline.cli import console; sys.exit(console())",
+                           *map(str, args)], capture_output=True, text=True, timeout=300, cwd=cwd, env=env)
+
+
+def test_01_a_piped_render_prints_every_line_and_writes_every_file(write_scene, tmp_path):
+    scene = write_scene(camera_toml(width=32, height=24) + SCENE)
+    run = command("render", scene, "--pipeline", "both", "--no-progress", cwd=tmp_path)
+    lines = run.stdout.splitlines()
+    assert run.returncode == 0 and run.stderr == "", run.stderr
+    # block-buffered into the pipe: only a flush before the quick exit keeps these
+    assert lines[0].endswith("scene-sheet.png") and lines[-1].startswith("timings exclude the first render's")
+    for role in ("raycast", "scanline", "diff", "sheet"):
+        assert (tmp_path / "out" / f"scene-{role}.png").stat().st_size > 0
+
+
+def test_02_a_failed_render_keeps_its_status_and_its_one_line(tmp_path):
+    run = command("render", tmp_path / "missing.toml", "--no-progress", cwd=tmp_path)
+    assert run.returncode == 2 and run.stdout == ""
+    assert run.stderr.count("\n") == 1 and run.stderr.startswith("castline: error: ") and "missing.toml" in run.stderr
+
+
+def test_03_other_commands_end_normally_with_their_status(tmp_path):
+    run = command("compare", tmp_path / "missing.toml", cwd=tmp_path)
+    assert run.returncode == 2 and "missing.toml" in run.stderr
