@@ -72,6 +72,20 @@ def write_png8(path, codes):
 ])
 def test_01_command_defaults_are_the_documented_ones(argv, flag, documented):
     assert getattr(cli._parser().parse_args(argv), flag) == documented
+    assert getattr(cli._parser(argv[0]).parse_args(argv), flag) == documented  # as main() builds it
+
+
+def options(parser, command):
+    """Every option of ``parser``'s ``command``: (option strings, dest, default, choices, nargs)."""
+    (sub,) = [action for action in parser._actions if action.dest == "command"]
+    return [(tuple(a.option_strings), a.dest, a.default, a.choices, a.nargs) for a in sub.choices[command]._actions]
+
+
+def test_01b_a_command_parsed_alone_has_every_option_it_has_among_all():
+    whole = cli._parser()
+    for command in cli.COMMANDS:
+        assert options(cli._parser(command), command) == options(whole, command), command
+    assert len(options(whole, "render")) > 10 and options(cli._parser("render"), "render")
 
 
 def test_02_a_single_pipeline_render_writes_out_scene_pipeline_png(tmp_path, monkeypatch):

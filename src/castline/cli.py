@@ -31,98 +31,150 @@ class _Version(argparse.Action):
         parser.exit()
 
 
-def _parser():
+def _parser(command=None):
+    """castline's argument parser; with ``command`` (one of :data:`COMMANDS`), that subcommand's alone.
+
+    Building every subcommand's arguments took 6 ms of each start; a command
+    line whose first word names a command needs only that one.
+    """
     parser = argparse.ArgumentParser(prog="castline", description=__doc__.splitlines()[0])
     parser.add_argument("--version", action=_Version, nargs=0, help="print castline's version and exit")
     sub = parser.add_subparsers(dest="command")
-    r = sub.add_parser("render", help="render a scene (default: the shipped default scene)")
-    r.add_argument("scene", nargs="?", help=SCENE_HELP)
-    r.add_argument("--pipeline", choices=("raycast", "scanline", "both"))
-    r.add_argument("--raster", choices=("scanline", "lee"),
-                   help="the object-order traversal: scan-line spans or LEE edge equations (default scanline)")
-    r.add_argument("--visibility", choices=VISIBILITY_CHOICES, help=VISIBILITY_HELP)
-    r.add_argument("-o", "--output", help="output image (.png, .ppm, .exr); default out/<scene>-<pipeline>.png")
-    r.add_argument("--width", type=int)
-    r.add_argument("--height", type=int)
-    r.add_argument("--spp", type=int, help="samples per pixel (1 or a square, regular grid)")
-    r.add_argument("--wireframe", choices=("off", "overlay", "only"),
-                   help="draw triangle edges through the depth buffer (hidden lines removed)")
-    r.add_argument("--environment", choices=("lookup", "trace"),
-                   help="reflection and refraction: single map lookups, or rays traced by the ray caster")
-    r.add_argument("--no-progress", action="store_true", help="hide the progress bar")
-    r.add_argument("--orbit", type=int, metavar="N",
-                   help="render N frames of a full turn about [orbit] (default: the camera about the origin, axis +y) "
-                        "as <image stem>-orbit-000.png, ...")
-    r.add_argument("--gzpixel", action="store_true",
-                   help="also write GzRender's whole frame buffer (r, g, b, alpha: 12-bit; z: int32) as <image>.npz")
-    p = sub.add_parser("plan", help="print the stages a render of the scene runs and leaves out")
-    p.add_argument("scene", nargs="?", help=SCENE_HELP)
-    p.add_argument("--visibility", choices=VISIBILITY_CHOICES, help=VISIBILITY_HELP)
-    p.add_argument("--environment", choices=("lookup", "trace"),
-                   help="reflection and refraction: single map lookups, or rays traced by the ray caster")
-    c = sub.add_parser("compare", help="ray caster, rasterizer and a Mitsuba reference, every pair measured")
-    c.add_argument("scene", nargs="?", help=SCENE_HELP)
-    c.add_argument("-o", "--output", metavar="DIR", help="folder for the sheet, JSON and CSV (default out/)")
-    c.add_argument("--visibility", choices=VISIBILITY_CHOICES, help=VISIBILITY_HELP)
-    c.add_argument("--integrator", choices=("local", "direct", "path"), default="local",
-                   help="Mitsuba reference: castline's exact local integrator (default) or Mitsuba's own")
-    c.add_argument("--no-cache", action="store_true", help="render the reference anew, ignoring the disk cache")
-    c.add_argument("--width", type=int)
-    c.add_argument("--height", type=int)
-    c.add_argument("--spp", type=int, help="samples per pixel (keeps the scene's pattern where it fits)")
-    c.add_argument("--environment", choices=("lookup", "trace"),
-                   help="reflection and refraction: single map lookups, or rays traced by the ray caster")
-    c.add_argument("--no-progress", action="store_true", help="hide the progress bar")
-    c.add_argument("--html", metavar="FILE", help=HTML_HELP)
-    w = sub.add_parser("sweep", help="error against run time for every renderer over its quality settings")
-    w.add_argument("scene", nargs="?", help=SCENE_HELP)
-    w.add_argument("-o", "--output", metavar="DIR", help="folder for sweep.csv, sweep.png, sweep.md (default out/)")
-    w.add_argument("--quick", action="store_true", help="a small run (64x48, fewer sample counts, one repeat)")
-    w.add_argument("--no-cache", action="store_true", help="render the converged reference anew")
-    w.add_argument("--no-progress", action="store_true", help="hide the progress bar")
-    _study_arguments(w)
-    w.add_argument("--html", metavar="FILE", help=HTML_HELP)
-    v = sub.add_parser("validate", help="compare another renderer's image with castline's and name the mistakes")
-    v.add_argument("scene", nargs="?", help="scene TOML file (or shipped scene name) the image was rendered from")
-    v.add_argument("image", nargs="*", metavar="IMAGE_OR_DIR",
-                   help="the image to validate (PNG, PPM, EXR, ...); several, or folders of them: a batch")
-    v.add_argument("--batch", metavar="MANIFEST", help="validate the [[pair]]s (scene, image) of a TOML manifest")
-    v.add_argument("--jobs", type=int, default=1, metavar="N", help="a batch: validate N images at once")
-    v.add_argument("--scheduler", metavar="dask|tcp://HOST:PORT", help="a batch: on a Dask cluster (as for sweep)")
-    v.add_argument("--resume", action="store_true",
-                   help="a batch: keep the rows of validate.csv in -o DIR and validate only the other images")
-    v.add_argument("-o", "--output", metavar="DIR", help="folder for the difference heatmap (default out/)")
-    v.add_argument("--pipeline", choices=("scanline", "raycast"), default="scanline",
-                   help="castline's render to compare with (default: the rasterizer)")
-    v.add_argument("--no-progress", action="store_true", help="hide the progress line (a batch: the bar)")
-    v.add_argument("--html", metavar="FILE", help=HTML_HELP)
-    t = sub.add_parser("stress", help="stiff and extreme cases, each against float64 and the other pipeline")
-    t.add_argument("--case", action="append", metavar="NAME", help="run only this case (repeatable)")
-    t.add_argument("-o", "--output", metavar="DIR", help="folder for stress.md and stress.json (default out/stress)")
-    t.add_argument("--list", action="store_true", help="list the cases and their bounds, run nothing")
-    t.add_argument("--no-progress", action="store_true", help="hide the progress bar")
-    _study_arguments(t)
-    t.add_argument("--html", metavar="FILE", help=HTML_HELP)
-    h = sub.add_parser("report", help="the self-contained HTML report of scenes: renders, differences, errors, plan")
-    h.add_argument("scenes", nargs="*", metavar="SCENE", help=SCENE_HELP)
-    h.add_argument("-o", "--output", metavar="FILE", help="the HTML file (default out/report.html)")
-    h.add_argument("--sweep", action="store_true", help="run each scene's sweep too (error against time)")
-    h.add_argument("--quick", action="store_true", help="with --sweep: the sweep's small run")
-    h.add_argument("--no-cache", action="store_true", help="render the references anew, ignoring the disk cache")
-    h.add_argument("--width", type=int)
-    h.add_argument("--height", type=int)
-    h.add_argument("--spp", type=int, help="samples per pixel (keeps the scene's pattern where it fits)")
-    e = sub.add_parser("export", help="write the scene's Mitsuba translation as XML or a Python dict, files beside it")
-    e.add_argument("scene", nargs="?", help=SCENE_HELP)
-    e.add_argument("--mitsuba", metavar="FILE", help="Mitsuba 3 XML scene (.xml); PLY meshes, textures copied beside")
-    e.add_argument("--dict", metavar="FILE", help="Python file defining scene_dict(), for mi.load_dict (.py)")
-    e.add_argument("--integrator", choices=("local", "direct", "path"), default="local",
-                   help="as compare's; castline's local integrator is written as Mitsuba's direct")
-    e.add_argument("--width", type=int)
-    e.add_argument("--height", type=int)
-    e.add_argument("--spp", type=int, help="samples per pixel (keeps the scene's pattern where it fits)")
-    sub.add_parser("scenes", help="list the shipped scenes, one line each: NAME  description")
+    for name, (help_text, add_arguments) in COMMANDS.items():
+        if command in COMMANDS and name != command:
+            continue
+        subparser = sub.add_parser(name, help=help_text)
+        if add_arguments is not None:
+            add_arguments(subparser)
     return parser
+
+
+def _render_arguments(parser):
+    """The arguments of ``castline render``."""
+    parser.add_argument("scene", nargs="?", help=SCENE_HELP)
+    parser.add_argument("--pipeline", choices=("raycast", "scanline", "both"))
+    parser.add_argument("--raster", choices=("scanline", "lee"),
+                        help="the object-order traversal: scan-line spans or LEE edge equations (default scanline)")
+    parser.add_argument("--visibility", choices=VISIBILITY_CHOICES, help=VISIBILITY_HELP)
+    parser.add_argument("-o", "--output", help="output image (.png, .ppm, .exr); default out/<scene>-<pipeline>.png")
+    parser.add_argument("--width", type=int)
+    parser.add_argument("--height", type=int)
+    parser.add_argument("--spp", type=int, help="samples per pixel (1 or a square, regular grid)")
+    parser.add_argument("--wireframe", choices=("off", "overlay", "only"),
+                        help="draw triangle edges through the depth buffer (hidden lines removed)")
+    parser.add_argument("--environment", choices=("lookup", "trace"),
+                        help="reflection and refraction: single map lookups, or rays traced by the ray caster")
+    parser.add_argument("--no-progress", action="store_true", help="hide the progress bar")
+    parser.add_argument("--orbit", type=int, metavar="N",
+                        help="render N frames of a full turn about [orbit] (default: the camera about the origin, "
+                             "axis +y) as <image stem>-orbit-000.png, ...")
+    parser.add_argument("--gzpixel", action="store_true",
+                        help="also write GzRender's whole frame buffer (r, g, b, alpha: 12-bit; z: int32) as "
+                             "<image>.npz")
+
+
+def _plan_arguments(parser):
+    """The arguments of ``castline plan``."""
+    parser.add_argument("scene", nargs="?", help=SCENE_HELP)
+    parser.add_argument("--visibility", choices=VISIBILITY_CHOICES, help=VISIBILITY_HELP)
+    parser.add_argument("--environment", choices=("lookup", "trace"),
+                        help="reflection and refraction: single map lookups, or rays traced by the ray caster")
+
+
+def _compare_arguments(parser):
+    """The arguments of ``castline compare``."""
+    parser.add_argument("scene", nargs="?", help=SCENE_HELP)
+    parser.add_argument("-o", "--output", metavar="DIR", help="folder for the sheet, JSON and CSV (default out/)")
+    parser.add_argument("--visibility", choices=VISIBILITY_CHOICES, help=VISIBILITY_HELP)
+    parser.add_argument("--integrator", choices=("local", "direct", "path"), default="local",
+                        help="Mitsuba reference: castline's exact local integrator (default) or Mitsuba's own")
+    parser.add_argument("--no-cache", action="store_true", help="render the reference anew, ignoring the disk cache")
+    parser.add_argument("--width", type=int)
+    parser.add_argument("--height", type=int)
+    parser.add_argument("--spp", type=int, help="samples per pixel (keeps the scene's pattern where it fits)")
+    parser.add_argument("--environment", choices=("lookup", "trace"),
+                        help="reflection and refraction: single map lookups, or rays traced by the ray caster")
+    parser.add_argument("--no-progress", action="store_true", help="hide the progress bar")
+    parser.add_argument("--html", metavar="FILE", help=HTML_HELP)
+
+
+def _sweep_arguments(parser):
+    """The arguments of ``castline sweep``."""
+    parser.add_argument("scene", nargs="?", help=SCENE_HELP)
+    parser.add_argument("-o", "--output", metavar="DIR",
+                        help="folder for sweep.csv, sweep.png, sweep.md (default out/)")
+    parser.add_argument("--quick", action="store_true", help="a small run (64x48, fewer sample counts, one repeat)")
+    parser.add_argument("--no-cache", action="store_true", help="render the converged reference anew")
+    parser.add_argument("--no-progress", action="store_true", help="hide the progress bar")
+    _study_arguments(parser)
+    parser.add_argument("--html", metavar="FILE", help=HTML_HELP)
+
+
+def _validate_arguments(parser):
+    """The arguments of ``castline validate``."""
+    parser.add_argument("scene", nargs="?", help="scene TOML file (or shipped scene name) the image was rendered from")
+    parser.add_argument("image", nargs="*", metavar="IMAGE_OR_DIR",
+                        help="the image to validate (PNG, PPM, EXR, ...); several, or folders of them: a batch")
+    parser.add_argument("--batch", metavar="MANIFEST", help="validate the [[pair]]s (scene, image) of a TOML manifest")
+    parser.add_argument("--jobs", type=int, default=1, metavar="N", help="a batch: validate N images at once")
+    parser.add_argument("--scheduler", metavar="dask|tcp://HOST:PORT", help="a batch: on a Dask cluster (as for sweep)")
+    parser.add_argument("--resume", action="store_true",
+                        help="a batch: keep the rows of validate.csv in -o DIR and validate only the other images")
+    parser.add_argument("-o", "--output", metavar="DIR", help="folder for the difference heatmap (default out/)")
+    parser.add_argument("--pipeline", choices=("scanline", "raycast"), default="scanline",
+                        help="castline's render to compare with (default: the rasterizer)")
+    parser.add_argument("--no-progress", action="store_true", help="hide the progress line (a batch: the bar)")
+    parser.add_argument("--html", metavar="FILE", help=HTML_HELP)
+
+
+def _stress_arguments(parser):
+    """The arguments of ``castline stress``."""
+    parser.add_argument("--case", action="append", metavar="NAME", help="run only this case (repeatable)")
+    parser.add_argument("-o", "--output", metavar="DIR",
+                        help="folder for stress.md and stress.json (default out/stress)")
+    parser.add_argument("--list", action="store_true", help="list the cases and their bounds, run nothing")
+    parser.add_argument("--no-progress", action="store_true", help="hide the progress bar")
+    _study_arguments(parser)
+    parser.add_argument("--html", metavar="FILE", help=HTML_HELP)
+
+
+def _report_arguments(parser):
+    """The arguments of ``castline report``."""
+    parser.add_argument("scenes", nargs="*", metavar="SCENE", help=SCENE_HELP)
+    parser.add_argument("-o", "--output", metavar="FILE", help="the HTML file (default out/report.html)")
+    parser.add_argument("--sweep", action="store_true", help="run each scene's sweep too (error against time)")
+    parser.add_argument("--quick", action="store_true", help="with --sweep: the sweep's small run")
+    parser.add_argument("--no-cache", action="store_true", help="render the references anew, ignoring the disk cache")
+    parser.add_argument("--width", type=int)
+    parser.add_argument("--height", type=int)
+    parser.add_argument("--spp", type=int, help="samples per pixel (keeps the scene's pattern where it fits)")
+
+
+def _export_arguments(parser):
+    """The arguments of ``castline export``."""
+    parser.add_argument("scene", nargs="?", help=SCENE_HELP)
+    parser.add_argument("--mitsuba", metavar="FILE",
+                        help="Mitsuba 3 XML scene (.xml); PLY meshes, textures copied beside")
+    parser.add_argument("--dict", metavar="FILE", help="Python file defining scene_dict(), for mi.load_dict (.py)")
+    parser.add_argument("--integrator", choices=("local", "direct", "path"), default="local",
+                        help="as compare's; castline's local integrator is written as Mitsuba's direct")
+    parser.add_argument("--width", type=int)
+    parser.add_argument("--height", type=int)
+    parser.add_argument("--spp", type=int, help="samples per pixel (keeps the scene's pattern where it fits)")
+
+
+COMMANDS = {
+    "render": ("render a scene (default: the shipped default scene)", _render_arguments),
+    "plan": ("print the stages a render of the scene runs and leaves out", _plan_arguments),
+    "compare": ("ray caster, rasterizer and a Mitsuba reference, every pair measured", _compare_arguments),
+    "sweep": ("error against run time for every renderer over its quality settings", _sweep_arguments),
+    "validate": ("compare another renderer's image with castline's and name the mistakes", _validate_arguments),
+    "stress": ("stiff and extreme cases, each against float64 and the other pipeline", _stress_arguments),
+    "report": ("the self-contained HTML report of scenes: renders, differences, errors, plan", _report_arguments),
+    "export": ("write the scene's Mitsuba translation as XML or a Python dict, files beside it", _export_arguments),
+    "scenes": ("list the shipped scenes, one line each: NAME  description", None),
+}
+"""Each subcommand: its one-line help and the function that adds its arguments."""
 
 
 def _study_arguments(parser):
@@ -667,7 +719,8 @@ def _validate_command(args):
 def main(argv=None):
     """Entry point of the ``castline`` console script; returns the exit status."""
     argv = sys.argv[1:] if argv is None else list(argv)
-    args = _parser().parse_args(argv or ["render"])  # bare `castline` renders the default comparison
+    argv = argv or ["render"]  # bare `castline` renders the default comparison
+    args = _parser(argv[0]).parse_args(argv)
     keep_freed_memory()
     try:
         status = {"render": _render, "plan": _plan, "compare": _compare, "sweep": _sweep,
