@@ -105,12 +105,8 @@ def build_world(scene):
     # row-major, as the core's kernels take them (a mirrored object's reordered faces come column-major)
     positions = np.ascontiguousarray(np.concatenate(positions), np.float64)
     faces = np.ascontiguousarray(np.concatenate(faces), np.int32)
-    v0, v1, v2 = (positions[faces[:, i]] for i in range(3))
-    cross = np.cross(v1 - v0, v2 - v0)
-    length = np.linalg.norm(cross, axis=1, keepdims=True)
-    longest = np.max([np.einsum("ij,ij->i", a - b, a - b) for a, b in ((v1, v0), (v2, v1), (v0, v2))], axis=0)
-    degenerate = ~(length[:, 0] > DEGENERATE_AREA * longest)
-    face_normals = np.divide(cross, length, out=np.zeros_like(cross), where=~degenerate[:, None])
+    face_normals, degenerate = np.empty((len(faces), 3)), np.empty(len(faces), np.bool_)
+    _core.face_geometry(positions, faces, DEGENERATE_AREA, face_normals, degenerate, thread_count())
     return WorldMesh(positions, faces, np.concatenate(normals), face_normals,
                      np.concatenate(face_object), np.array(face_offset), np.array(vertex_offset),
                      np.array(has_normals), degenerate, np.concatenate(uvs),

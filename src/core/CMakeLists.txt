@@ -89,7 +89,8 @@ add_library(castline_kernels STATIC
   environment/table.cpp
   environment/response.cpp
   environment/pass.cpp
-  world/dropped_faces.cpp)
+  world/dropped_faces.cpp
+  world/face_geometry.cpp)
 target_include_directories(castline_kernels PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(castline_kernels PRIVATE -Wall -Wextra)
 # The vectorised shading's scalar reference (shading/simd/): its lanes compiled one at a time.

@@ -5,6 +5,7 @@
 #include "bindings/module.h"
 #include "sampling/pattern.h"
 #include "world/dropped_faces.h"
+#include "world/face_geometry.h"
 
 namespace castline::bindings {
 namespace {
@@ -23,6 +24,15 @@ void dropped_faces(In<double, nb::shape<-1, 3>> positions, In<int32_t, nb::shape
   castline::world::dropped_faces({positions.data(), faces.data(), face_normals.data(), degenerate.data(),
                                   face_object.data(), n},
                                  closed.data(), eye.data(), out.data(), threads);
+}
+
+void face_geometry(In<double, nb::shape<-1, 3>> positions, In<int32_t, nb::shape<-1, 3>> faces, double degenerate_area,
+                   Out<double, nb::shape<-1, 3>> face_normals, Out<bool, nb::shape<-1>> degenerate, int threads) {
+  require(face_normals.shape(0) == faces.shape(0) && degenerate.shape(0) == faces.shape(0),
+          "face_normals, degenerate: one per face");
+  nb::gil_scoped_release release;
+  castline::world::face_geometry(positions.data(), faces.data(), static_cast<int64_t>(faces.shape(0)),
+                                 degenerate_area, face_normals.data(), degenerate.data(), threads);
 }
 
 void sample_offsets(In<double, nb::shape<-1, 2>> offsets, In<int64_t, nb::shape<-1, 2>> jitter_first,
@@ -49,6 +59,11 @@ void bind_world(nb::module_& m) {
         "out"_a.noconvert(), "threads"_a,
         "out[f]: face f has no area, or is a back face of a closed object seen from eye "
         "(castline.world.dropped_faces; src/core/world/dropped_faces.h).");
+  m.def("face_geometry", &face_geometry, "positions"_a.noconvert(), "faces"_a.noconvert(), "degenerate_area"_a,
+        "face_normals"_a.noconvert(), "degenerate"_a.noconvert(), "threads"_a,
+        "face_normals[f], degenerate[f]: face f's unit geometric normal (zero without area), and whether its "
+        "doubled area is not above degenerate_area times its longest edge squared "
+        "(castline.world.build_world; src/core/world/face_geometry.h).");
   m.def("sample_offsets", &sample_offsets, "offsets"_a.noconvert(), "jitter_first"_a.noconvert(),
         "jitter_count"_a.noconvert(), "seed"_a, "sample"_a.noconvert(), "col"_a.noconvert(), "row"_a.noconvert(),
         "width"_a, "out"_a.noconvert(),
