@@ -1,15 +1,16 @@
 """The scenes shipped with castline, named without a path (``castline render mirror-sphere``).
 
 The repository's ``scenes/`` is the source; a wheel holds a copy as package data,
-``castline/scenes/``, and an editable install's finder (scikit-build-core's) resolves
-the same name to the repository's ``scenes/``, and so does a source tree imported
-through ``PYTHONPATH=src`` (tests/mutations.py's copies).  Either way :func:`folder`
-is a real folder, so the meshes, textures and environment maps a scene names
-relative to its own file are found.
+``castline/scenes/`` beside the modules, and an editable install's finder
+(scikit-build-core's) maps that name to the repository's ``scenes/``, beside
+``src/castline/``, where a source tree imported through ``PYTHONPATH=src``
+(tests/mutations.py's copies) finds it too.  :func:`folder` looks in those two
+places on disk (``importlib.resources`` would find the same folder, and its import
+took 10 ms of every start), so the meshes, textures and environment maps a scene
+names relative to its own file are found.
 """
 
 import re
-from importlib import resources
 from pathlib import Path
 
 from castline.errors import CastlineError
@@ -29,13 +30,12 @@ def folder():
     CastlineError
         When the installation holds no scenes (a broken install).
     """
-    root = resources.files("castline") / "scenes"
-    if isinstance(root, Path) and root.is_dir():
-        return root
-    source_tree = Path(__file__).resolve().parents[2] / "scenes"  # src/castline/ beside scenes/
-    if source_tree.is_dir():
-        return source_tree
-    raise CastlineError(f"castline's shipped scenes are missing ({root}): reinstall castline")
+    package = Path(__file__).resolve().parent
+    wheel, source_tree = package / "scenes", package.parents[1] / "scenes"  # src/castline/ beside scenes/
+    for root in (wheel, source_tree):
+        if root.is_dir():
+            return root
+    raise CastlineError(f"castline's shipped scenes are missing ({wheel}): reinstall castline")
 
 
 def names():
