@@ -458,6 +458,10 @@ def _write_both(scene, paths, args):
     from castline.report.sheets import comparison_sheet
     from castline.threads import run_tasks
 
+    # OpenImageIO imported here, on one thread before the files' writers start: imported by the first writer, its
+    # import also stalled the sheet's thread (9 ms of a warm render)
+    import OpenImageIO  # noqa: F401
+
     total = scene.render.pattern.count * scene.camera.width * scene.camera.height
     with _progress_bar(total, not args.no_progress) as bar:
         comparison = compare_pipelines(scene, progress=bar.update, needs_samples="--gzpixel" if args.gzpixel else None)

@@ -3,18 +3,19 @@
 Importing trimesh (and the scipy modules it loads) takes about 1.4 s, more than
 a warm render of the default scene.  A mesh's arrays are stored once in the
 user cache folder (``meshes/`` under :func:`castline.user_cache.cache_dir`) as
-an ``.arrays`` entry (:func:`castline.cache_files.write_arrays_entry`): a primitive keyed by its name, its parameters and trimesh's version;
-a mesh file by the SHA-256 of its bytes, its suffix and trimesh's version (an
-edited file is a new key).  Both keys also hold the SHA-256 of the code that
-builds the meshes (``castline/meshes.py``), so a castline whose mesh loading
-changed never reads what an older one stored.  Entries are written and checked by
-:mod:`castline.cache_files`: a cache file that cannot be read or does not match its checksum is built
-again (one warning line); a folder that cannot be written is one warning line, and the mesh is then
-built every time.  Only meshes that were built without error are stored.
+an ``.arrays`` entry (:func:`castline.cache_files.write_arrays_entry`): a
+primitive keyed by its name, its parameters and trimesh's version; a mesh file
+by the SHA-256 of its bytes, its suffix and trimesh's version (an edited file
+is a new key).  Both keys also hold the SHA-256 of the code that builds the
+meshes (``castline/meshes.py``), so a castline whose mesh loading changed never
+reads what an older one stored.  Entries are written and checked by
+:mod:`castline.cache_files`: a cache file that cannot be read or does not match
+its checksum is built again (one warning line); a folder that cannot be written
+is one warning line, and the mesh is then built every time.  Only meshes that
+were built without error are stored.
 """
 
 import hashlib
-import json
 import sys
 from pathlib import Path
 
@@ -65,14 +66,14 @@ def cached_file(path, build):
         contents = path.read_bytes()
     except OSError:  # unreadable: the reader reports it
         return _arrays(build())
-    key = json.dumps([FORMAT, BUILDER, path.suffix.lower(), hashlib.sha256(contents).hexdigest(), version("trimesh")])
+    key = repr([FORMAT, BUILDER, path.suffix.lower(), hashlib.sha256(contents).hexdigest(), version("trimesh")])
     stem = "".join(c if c.isalnum() or c in "-_" else "_" for c in path.stem)[:40]
     return _cached(cache_dir() / "meshes" / f"{stem}-{_digest(key)}{ARRAYS_SUFFIX}", build)
 
 
 def primitive_path(name, parameters):
     """The cache file of a primitive."""
-    key = json.dumps([FORMAT, BUILDER, name, parameters, version("trimesh")], sort_keys=True)
+    key = repr([FORMAT, BUILDER, name, sorted(parameters.items()), version("trimesh")])  # JSON values: a canonical text
     return cache_dir() / "meshes" / f"{name}-{_digest(key)}{ARRAYS_SUFFIX}"
 
 
