@@ -10,7 +10,9 @@ In the same run, round-robin, medians:
   (``_core.count_hits``), robust mode as castline builds its scenes, the same
   thread count, no rebuild, no shading;
 * castline's visibility: the SurfaceSamples of the same frame (rays generated,
-  intersected, hits rebuilt in float64), as ``render`` runs it.
+  intersected, hits rebuilt in float64), as ``render`` runs it, with the ray
+  caster's widest clone (``_core.raycast_clone()``), and again with its scalar
+  reference clone: what the vectorised batch kernels buy.
 
 Prints each median, the rates in rays per second, and castline's visibility
 rate as "N % of the bare Embree rate" (goal, issue 25: at least 85 %): the
@@ -44,6 +46,18 @@ def bandwidth_copy():
     return (lambda: np.copyto(target, source)), 2 * COPY_BYTES
 
 
+def with_clone(clone, run):
+    """``run`` under the ray caster's clone ``clone``, the clone in use restored after."""
+    def timed():
+        before = _core.raycast_clone()
+        _core.set_raycast_clone(clone)
+        try:
+            run()
+        finally:
+            _core.set_raycast_clone(before)
+    return timed
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=7)
@@ -69,15 +83,17 @@ def main():
                          "same rays")
     print(f"scene: icosphere({args.subdivisions}), {len(prepared.world.faces):,} triangles, {args.size}x{args.size}, "
           f"{rays:,} primary rays, {hits / rays:.0%} hit; {threads} threads; Embree robust mode")
+    print(f"ray caster clone: {_core.raycast_clone()} (of {', '.join(_core.raycast_clones())})")
     times = interleaved_times({
         "memory copy": copy,
         "bare Embree (rtcIntersect1)": lambda: _core.count_hits(embree.direct.scene, origins, directions, threads),
         "castline visibility": lambda: visibility(scene, prepared, "raycast"),
+        "castline visibility, reference": with_clone("reference", lambda: visibility(scene, prepared, "raycast")),
     }, args.repeats)
     medians = medians_of(times)
     print(f"medians of {args.repeats}, round-robin:")
     for name, seconds in medians.items():
-        print(f"  {name:<28} {seconds * 1e3:8.1f} ms")
+        print(f"  {name:<31} {seconds * 1e3:8.1f} ms")
     bandwidth = moved / medians["memory copy"] / 1e9
     bare = rays / medians["bare Embree (rtcIntersect1)"]
     castline = rays / medians["castline visibility"]
@@ -86,11 +102,14 @@ def main():
     print(f"bare Embree rate: {bare / 1e6:.2f} M rays/s; castline visibility: {castline / 1e6:.2f} M rays/s")
     print(f"castline visibility: {share:.1%} of the bare Embree rate (goal: at least 85 %; the median of the "
           f"{args.repeats} rounds' ratios, each round timing both back to back)")
+    scalar = paired_ratio(times, "bare Embree (rtcIntersect1)", "castline visibility, reference")
+    print(f"with the scalar reference clone: {scalar:.1%} of the bare Embree rate")
     if args.json:
         Path(args.json).write_text(json.dumps({
             "machine": machine_line(), "repeats": args.repeats, "threads": threads, "rays": rays,
             "medians_s": medians, "bandwidth_GBps": bandwidth, "bare_rays_per_s": bare,
-            "castline_rays_per_s": castline, "share_of_bare": share}, indent=2))
+            "castline_rays_per_s": castline, "share_of_bare": share, "raycast_clone": _core.raycast_clone(),
+            "share_of_bare_reference_clone": scalar}, indent=2))
         print(f"wrote {args.json}")
 
 

@@ -28,7 +28,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _common import frame_rays, icosphere_scene, interleaved_times, machine_line, medians_of, paired_ratio  # noqa: E402
 
-from castline import render  # noqa: E402
+from castline import _core, render  # noqa: E402
 from castline.render import Prepared, visibility  # noqa: E402
 
 
@@ -52,6 +52,8 @@ def main():
     parser.add_argument("--json", metavar="FILE", help="also write the medians and ratios as JSON")
     args = parser.parse_args()
     print(machine_line())
+    print(f"ray caster clone: {_core.raycast_clone()} (of {', '.join(_core.raycast_clones())}); "
+          f"shading clone: {_core.shading_clone()}")
     with tempfile.TemporaryDirectory() as tmp:
         scene = icosphere_scene(tmp, subdivisions=args.subdivisions, size=args.size)
     start = time.perf_counter()

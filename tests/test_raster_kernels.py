@@ -270,10 +270,11 @@ def test_04_a_clone_the_cpu_does_not_run_is_refused_in_one_line():
                           capture_output=True, text=True)
     assert done.stdout.strip() == "reference"
     assert SUPPORTED[:2] == ["reference", "sse2"] and set(SUPPORTED) <= set(ALL_CLONES)
-    # unset, both families start on the widest clone this CPU runs
+    # unset, every family starts on the widest clone this CPU runs
     del env["CASTLINE_RASTER_CLONE"]
     env.pop("CASTLINE_SHADING_CLONE", None)
-    script = "import castline._core as c; print(c.raster_clone(), c.shading_clone())"
+    env.pop("CASTLINE_RAYCAST_CLONE", None)
+    script = "import castline._core as c; print(c.raster_clone(), c.shading_clone(), c.raycast_clone())"
     done = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True, text=True)
-    assert done.stdout.split() == [SUPPORTED[-1], SUPPORTED[-1]]
+    assert done.stdout.split() == [SUPPORTED[-1]] * 3
 

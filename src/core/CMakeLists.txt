@@ -62,6 +62,9 @@ add_library(castline_kernels STATIC
   raycast/hits.cpp
   raycast/differentials.cpp
   raycast/primary.cpp
+  raycast/simd/batch_clones.cpp
+  raycast/simd/clones.cpp
+  raycast/simd/reference.cpp
   raycast/secondary.cpp
   shading/frame.cpp
   shading/lambert.cpp
@@ -93,9 +96,9 @@ add_library(castline_kernels STATIC
   world/face_geometry.cpp)
 target_include_directories(castline_kernels PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(castline_kernels PRIVATE -Wall -Wextra)
-# The vectorised shading's scalar reference (shading/simd/): its lanes compiled one at a time.
+# The vectorised kernels' scalar references (shading/simd/, raster/simd/, raycast/simd/): their lanes one at a time.
 set_source_files_properties(shading/simd/phong_reference.cpp raster/simd/cover_reference.cpp
-                            raster/simd/rebuild_reference.cpp
+                            raster/simd/rebuild_reference.cpp raycast/simd/reference.cpp
                             PROPERTIES COMPILE_OPTIONS "-fno-tree-vectorize;-fno-tree-slp-vectorize")
 find_package(Threads REQUIRED)
 target_link_libraries(castline_kernels PUBLIC Threads::Threads ${CMAKE_DL_LIBS})  # dlopen: the Embree library

@@ -16,6 +16,7 @@
 #include "raycast/embree_scene.h"
 #include "raycast/hits.h"
 #include "raycast/primary.h"
+#include "raycast/simd/clones.h"
 
 namespace castline::bindings {
 namespace {
@@ -160,7 +161,20 @@ void rebuild_hits(In<int32_t, nb::shape<-1>> geom_id, In<int32_t, nb::shape<-1>>
 
 }  // namespace
 
+// The ray caster's vectorised batch kernels' clones (src/core/raycast/simd/clones.h); CASTLINE_RAYCAST_CLONE is
+// read here, at import, so a bad value fails the import with its one line.
+void bind_raycast_clones(nb::module_& m) {
+  castline::raycast::simd::selected_clone();
+  m.def("raycast_clones", &castline::raycast::simd::supported_clones,
+        "The ray caster clones this CPU runs, narrowest first: 'reference' (scalar), 'sse2', 'avx2', 'avx512f'.");
+  m.def("raycast_clone", &castline::raycast::simd::selected_clone, "The ray caster clone in use.");
+  m.def("set_raycast_clone", &castline::raycast::simd::select_clone, "name"_a,
+        "Generate primary rays and rebuild hits with clone `name` from now on (ValueError when this CPU does "
+        "not run it).");
+}
+
 void bind_raycast(nb::module_& m) {
+  bind_raycast_clones(m);
   m.def("load_embree", &castline::embree::load, "path"_a,
         "Load the Embree 4 library at path once per process: '' on success, else why not (raycast/embree.h).");
   nb::class_<castline::embree::CommittedScene>(m, "EmbreeScene",

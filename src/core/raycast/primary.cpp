@@ -1,9 +1,11 @@
-// Primary rays: sample position -> screen ray -> Embree -> rebuilt hit, a batch of 64 at a time.
+// Primary rays: sample position -> screen ray -> Embree -> rebuilt hit, a batch of 64 at a time (the
+// batch's rays and rebuild: the kernels of the clone in use, simd/clones.h).
 #include "raycast/primary.h"
 
 #include <algorithm>
 
 #include "camera/screen_ray.h"
+#include "raycast/simd/clones.h"
 #include "sampling/position.h"
 #include "threads.h"
 
@@ -24,15 +26,7 @@ void generate_batch(sampling::FrameCursor& sample, int64_t m, const PrimaryRays&
     const sampling::ScreenPoint q = sampling::cursor_position(sample, rays.pattern, rays.width);
     x[k] = q.x, y[k] = q.y;
   }
-  // local copies of the matrix and the frame: the batch's stores cannot alias them, so the loop vectorises
-  double matrix[16];
-  std::copy(rays.world_from_screen, rays.world_from_screen + 16, matrix);
-  const double fx = rays.frame[0], fy = rays.frame[1], fz = rays.frame[2], z_far = rays.z_far;
-  for (int64_t k = 0; k < m; ++k) {
-    const camera::Ray r = camera::screen_ray(x[k], y[k], matrix, z_far);
-    b.o[0][k] = r.ox - fx, b.o[1][k] = r.oy - fy, b.o[2][k] = r.oz - fz;
-    b.d[0][k] = r.dx, b.d[1][k] = r.dy, b.d[2][k] = r.dz;
-  }
+  simd::kernels().rays(m, x, y, rays.world_from_screen, rays.z_far, rays.frame, b);
 }
 
 }  // namespace
