@@ -12,8 +12,9 @@ classic Phong (per-sample normals, two directional lights + ambient).
   triangle's bounding box instead of the scan-line walk);
 * castline raycast: the whole ray-cast frame (BVH built once, outside).
 
-Then, per row, the scan-line frame's stages timed one by one in the same rounds (the frame streams
-the rebuild and the shading chunk by chunk; here each runs whole): vertex stage, binning, traversal,
+Then, per row, the scan-line frame's stages timed one by one, in rounds of their own after the frames'
+(the frame streams the rebuild and the shading chunk by chunk; here each runs whole, on whole-frame
+arrays, which timed between the frames slowed the frame after them): vertex stage, binning, traversal,
 sample rebuild, shading, resolve, in ms and in ns per sample.  The machine's load average is printed
 before and after: the ratios within one run are what to compare.
 
@@ -225,10 +226,12 @@ def main():
                 if gl is not None:
                     frames["llvmpipe"] = gl.frame(scene, world)
                     frames["llvmpipe"]()
-                stages = scanline_stages(scene, world)
-                frames.update({f"stage {name}": stage for name, stage in stages.items()})
                 times = interleaved_times(frames, args.repeats)  # round-robin: the same load for all
-                medians = medians_of(times)
+                # the stages after the frames, in rounds of their own: each runs whole, on whole-frame arrays, and
+                # timed between the frames they slowed the frame after them by half (at 5k triangles, 1024x1024)
+                stages = interleaved_times({f"stage {name}": stage
+                                            for name, stage in scanline_stages(scene, world).items()}, args.repeats)
+                medians = medians_of({**times, **stages})
                 t_scan, t_lee, t_ray = medians["scanline"], medians["lee"], medians["raycast"]
                 # the ratios: medians over rounds of each round's own ratio (a drifting host moves both)
                 ratio = {"scanline/raycast": paired_ratio(times, "scanline", "raycast"),
