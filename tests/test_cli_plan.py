@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 from castline import build_plan, cli, load_scene, render
-from castline.film import read_image, resolve, to_gz12
+from castline.film import read_image, resolve
+from castline.gzpixel import to_gz12
 from castline.sampling import make_pattern
 from conftest import camera_toml
 

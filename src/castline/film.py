@@ -126,11 +126,6 @@ FRAME_BUFFER_FORMATS = (
 )
 
 
-def to_gz12(image):
-    """GzRender's GzIntensity: ``ctoi(c) = (short)(c * 4095)`` per channel, (h, w, 3) -> uint16."""
-    return (np.clip(image, 0.0, 1.0) * 4095.0).astype(np.uint16)
-
-
 PNG_COMPRESSION = 1
 PNG_FILTER_NONE = 8  # libpng's PNG_FILTER_NONE: rows stored as they are, no per-row filter search
 """PNG files are written with zlib level 1 and no row filters: a 2200 x 500 sheet in 7 ms instead of 28 ms

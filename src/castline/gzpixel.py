@@ -2,7 +2,7 @@
 
 * ``ctoi``: a float colour channel becomes a 12-bit ``GzIntensity`` as the
   skeleton does it, ``(int)(c * 4095)`` after clamping to [0, 1], i.e.
-  truncated (:func:`castline.film.to_gz12`).
+  truncated (:func:`to_gz12`).
 * 8-bit files under ``[render] quantization = "gz"`` hold those values with
   their low 4 bits dropped (``GzFlushDisplay2File`` writes ``r >> 4``);
   under ``"none"`` they are ``round(c * 255)`` of the clamped float.
@@ -12,10 +12,12 @@
 
 import numpy as np
 
-from castline.film import to_gz12
-
-
 ROWS_AT_A_TIME = 64  # to_8bit converts this many rows at a time: its float temporaries stay small
+
+
+def to_gz12(image):
+    """GzRender's GzIntensity: ``ctoi(c) = (short)(c * 4095)`` per channel, (h, w, 3) -> uint16."""
+    return (np.clip(image, 0.0, 1.0) * 4095.0).astype(np.uint16)
 
 
 def to_8bit(image, quantization="none", *, scale=None):
