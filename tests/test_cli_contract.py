@@ -86,6 +86,10 @@ def test_01b_a_command_parsed_alone_has_every_option_it_has_among_all():
     for command in cli.COMMANDS:
         assert options(cli._parser(command), command) == options(whole, command), command
     assert len(options(whole, "render")) > 10 and options(cli._parser("render"), "render")
+    # usage lines and errors name every command, whichever one the parser was built for
+    assert cli._parser("render").format_usage() == whole.format_usage()
+    (sub,) = [action for action in cli._parser("plan")._actions if action.dest == "command"]
+    assert list(sub.choices) == list(cli.COMMANDS)
 
 
 def test_02_a_single_pipeline_render_writes_out_scene_pipeline_png(tmp_path, monkeypatch):

@@ -51,6 +51,11 @@ def test_02_glyphs_come_from_the_cache_the_second_time(empty_cache, monkeypatch)
     lettering.draw(ours, 2, 18, lettering.PRINTABLE, FONT_SIZE)
     np.testing.assert_array_equal(ours, oiio_coverage(lettering.PRINTABLE, 900, 30, 2, 18, FONT_SIZE))
     assert entry.name.endswith(f"-{FONT_SIZE}px.arrays")
+    monkeypatch.setenv("OPENIMAGEIO_FONTS", "/elsewhere")  # another font folder first: another entry
+    lettering._cached_glyphs.cache_clear()
+    monkeypatch.setattr(lettering, "_rendered", lambda character, size: None)
+    lettering.measure("x", FONT_SIZE)
+    assert len(list(empty_cache.iterdir())) == 2
 
 
 @pytest.mark.parametrize("align", ["center", "left"])

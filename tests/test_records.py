@@ -62,7 +62,7 @@ def test_02_frozen_fields_set_once_by_init_only():
     assert (point.a, point.b, point.hidden) == (1, (2,), 0.5)
     assert dataclasses.replace(point, a=7) == ours(7, (2,))
     copied = pickle.loads(pickle.dumps(Stored(1, (2,))))
-    assert copied == Stored(1, (2,)) and copied is not Stored(1, (2,))
+    assert copied == Stored(1, (2,)) and type(copied) is Stored and hash(copied) == hash(Stored(1, (2,)))
 
 
 def test_03_mutable_records_assign():
@@ -81,3 +81,26 @@ def test_04_every_castline_dataclass_is_a_record():
     from castline.scene import Scene
 
     assert Scene.__eq__.__module__ == "castline.records" and "__init__" in vars(Scene)
+
+
+def test_05_methods_a_class_defines_itself_are_kept():
+    """As dataclasses keeps them: castline.shading.environment_response compares its arrays by a key."""
+    from castline.shading.environment_response import EnvironmentResponse
+
+    @record
+    class Keyed:
+        values: list
+
+        def __eq__(self, other):
+            return isinstance(other, Keyed) and sorted(self.values) == sorted(other.values)
+
+        def __hash__(self):
+            return hash(tuple(sorted(self.values)))
+
+        def __repr__(self):
+            return "Keyed(...)"
+
+    assert Keyed([2, 1]) == Keyed([1, 2]) and hash(Keyed([2, 1])) == hash(Keyed([1, 2]))
+    assert repr(Keyed([1])) == "Keyed(...)"
+    assert EnvironmentResponse() == EnvironmentResponse() and len({EnvironmentResponse(), EnvironmentResponse()}) == 1
+

@@ -29,7 +29,7 @@ from castline.user_cache import cache_dir
 
 ENTRY_FORMAT = 2
 """In every cache key: entries an older castline wrote without a checksum are never read (nor warned about)."""
-CHECKSUM = "castline:sha256"  # the EXR header attribute, and the name of a mesh entry's checksum array
+CHECKSUM = "castline:sha256"  # the EXR header attribute that holds an image entry's checksum
 _reported = set()  # cache folders whose write failure was reported (one line each per process)
 
 

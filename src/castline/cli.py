@@ -32,19 +32,18 @@ class _Version(argparse.Action):
 
 
 def _parser(command=None):
-    """castline's argument parser; with ``command`` (one of :data:`COMMANDS`), that subcommand's alone.
+    """castline's argument parser; with ``command`` (one of :data:`COMMANDS`), only that subcommand's arguments.
 
-    Building every subcommand's arguments took 6 ms of each start; a command
-    line whose first word names a command needs only that one.
+    Every subcommand is named (usage lines and errors list them all), but
+    building every one's arguments took 6 ms of each start: a command line
+    whose first word names a command needs only that one's.
     """
     parser = argparse.ArgumentParser(prog="castline", description=__doc__.splitlines()[0])
     parser.add_argument("--version", action=_Version, nargs=0, help="print castline's version and exit")
     sub = parser.add_subparsers(dest="command")
     for name, (help_text, add_arguments) in COMMANDS.items():
-        if command in COMMANDS and name != command:
-            continue
         subparser = sub.add_parser(name, help=help_text)
-        if add_arguments is not None:
+        if add_arguments is not None and (command not in COMMANDS or name == command):
             add_arguments(subparser)
     return parser
 
@@ -722,8 +721,7 @@ def _validate_command(args):
 
 def main(argv=None):
     """Entry point of the ``castline`` console script; returns the exit status."""
-    argv = sys.argv[1:] if argv is None else list(argv)
-    argv = argv or ["render"]  # bare `castline` renders the default comparison
+    argv = _command_line(sys.argv[1:] if argv is None else argv)
     args = _parser(argv[0]).parse_args(argv)
     keep_freed_memory()
     try:
@@ -763,14 +761,31 @@ def console():
     ``castline render``.  Other commands end normally, so the exit handlers of
     Dask, Chromium's driver and Mitsuba run.
     """
-    argv = sys.argv[1:]
+    argv = _command_line(sys.argv[1:])
     status = main(argv)
-    if (argv or ["render"])[0] not in QUICK_EXIT:
+    if argv[0] not in QUICK_EXIT:
         return status
-    for stream in (sys.stdout, sys.stderr):
-        with contextlib.suppress(OSError):  # a reader that went away (castline render | head)
-            stream.flush()
-    os._exit(status)
+    os._exit(_flushed(status))
+
+
+def _flushed(status):
+    """``status`` once stdout and stderr are flushed: 141 where the reader went away (``castline plan | head``,
+    as :func:`main` answers it), 2 with one line where the output could not be written (a full disk)."""
+    try:
+        sys.stdout.flush()
+    except BrokenPipeError:
+        return 141
+    except OSError as error:
+        print(f"castline: error: cannot write the standard output: {_one_line(error)}", file=sys.stderr)
+        status = 2
+    with contextlib.suppress(OSError):
+        sys.stderr.flush()
+    return status
+
+
+def _command_line(argv):
+    """``argv`` as a list, ``render`` where it is empty: bare ``castline`` renders the default comparison."""
+    return list(argv) or ["render"]
 
 
 if __name__ == "__main__":

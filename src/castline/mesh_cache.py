@@ -73,7 +73,7 @@ def cached_file(path, build):
 
 def primitive_path(name, parameters):
     """The cache file of a primitive."""
-    key = repr([FORMAT, BUILDER, name, sorted(parameters.items()), version("trimesh")])  # JSON values: a canonical text
+    key = repr([FORMAT, BUILDER, name, sorted(parameters.items()), version("trimesh")])  # another spelling: a miss
     return cache_dir() / "meshes" / f"{name}-{_digest(key)}{ARRAYS_SUFFIX}"
 
 

@@ -10,9 +10,10 @@ method whose signature is the class's own, and gives every record the same few
 functions for the rest, reading the class's field names from tuples made once.
 They behave as dataclasses' own: equal when of the same class with equal
 compared fields, hashed on those fields when frozen (unhashable when not),
-shown as ``Name(field=value, ...)``.  A frozen record's fields are set once, by
-``__init__``; assigning or deleting any attribute afterwards raises
-:class:`dataclasses.FrozenInstanceError`.
+shown as ``Name(field=value, ...)``, and an ``__eq__``, ``__hash__`` or
+``__repr__`` the class defines itself is kept.  A frozen record's fields are
+set once (by ``__init__``): assigning a field already set, or any attribute
+that is no field, and deleting any, raise :class:`dataclasses.FrozenInstanceError`.
 """
 
 from dataclasses import FrozenInstanceError, dataclass, fields
@@ -40,11 +41,15 @@ def record(cls=None, *, frozen=True):
 
 
 def _make(cls, frozen):
+    own = dict(vars(cls))  # what the class defines itself stays, as dataclasses keeps it
     cls = dataclass(cls, eq=False, repr=False)
     cls.__record_compared__ = tuple(f.name for f in fields(cls) if f.compare)
     cls.__record_shown__ = tuple(f.name for f in fields(cls) if f.repr)
-    cls.__eq__, cls.__repr__ = _equal, _text
-    cls.__hash__ = _hash if frozen else None
+    for name, method in (("__eq__", _equal), ("__repr__", _text)):
+        if name not in own:
+            setattr(cls, name, method)
+    if own.get("__hash__") is None:  # not defined, or None because the class defines __eq__ alone
+        cls.__hash__ = _hash if frozen else None
     if frozen:
         cls.__setattr__, cls.__delattr__ = _set_once, _refuse_delete
     return cls

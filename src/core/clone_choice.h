@@ -1,7 +1,7 @@
 // Which instruction-set clone of a family of vectorised kernels runs: "reference" (scalar), "sse2", "avx2"
 // or "avx512f".  The first choice is the clone an environment variable names, else the widest the CPU
 // runs; select changes it (tests and benchmarks run each clone in turn).  One per family (raster/simd,
-// shading/simd), each indexing its own kernel table in clone_names' order.
+// raycast/simd, shading/simd), each indexing its own kernel table in clone_names' order.
 #pragma once
 
 #include <atomic>

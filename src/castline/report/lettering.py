@@ -7,8 +7,8 @@ render``, more than both renders' shading.  Here each character is taken from
 OpenImageIO once -- its bitmap cut from a ``render_text`` of it alone, its
 metrics from ``text_size`` -- and the printable ASCII characters are kept in the
 user cache (``openimageio/`` under :func:`castline.user_cache.cache_dir`, keyed
-by OpenImageIO's version and the font size); any other character is taken when it
-first appears, for the process.  Text is then set as ``render_text`` sets it
+by OpenImageIO's version, the variables that point it at other fonts and the
+font size); any other character is taken when it first appears, for the process.  Text is then set as ``render_text`` sets it
 (OpenImageIO's ``imagebufalgo_draw.cpp``): the pen starts at the origin on the
 baseline and moves right by each glyph's advance, a newline takes it back to
 the start and one font size down, and each glyph's bitmap box is written over
@@ -25,6 +25,8 @@ from castline.records import record
 PRINTABLE = "".join(chr(code) for code in range(32, 127))
 """The characters kept in the user cache."""
 FORMAT = 1  # bump when what a cache entry stores changes meaning
+FONT_VARIABLES = ("OPENIMAGEIO_FONTS", "OpenImageIO_ROOT")
+"""Where OpenImageIO looks for its default font before its own folder and the system's."""
 _TRAILER = "M" * 8  # measured after a character, its end lies beyond the character's own box: the advance
 
 
@@ -131,9 +133,19 @@ def _cached_glyphs(size):
     from castline.cache_files import ARRAYS_SUFFIX, ENTRY_FORMAT, cached_arrays
     from castline.user_cache import cache_dir
 
-    name = f"glyphs-{ENTRY_FORMAT}.{FORMAT}-{_oiio().VERSION_STRING}-{size}px{ARRAYS_SUFFIX}"
+    name = f"glyphs-{ENTRY_FORMAT}.{FORMAT}-{_oiio().VERSION_STRING}-{_font_search()}-{size}px{ARRAYS_SUFFIX}"
     return _unpacked(cached_arrays(cache_dir() / "openimageio" / name,
                                    lambda: _packed({character: _rendered(character, size) for character in PRINTABLE})))
+
+
+def _font_search():
+    """A short digest of the variables that tell OpenImageIO where to look for its default font first
+    (``OPENIMAGEIO_FONTS``, ``OpenImageIO_ROOT``): another font is another cache entry."""
+    import hashlib
+    import os
+
+    where = "\0".join(os.environ.get(name, "") for name in FONT_VARIABLES)
+    return hashlib.sha256(where.encode()).hexdigest()[:12]
 
 
 def _packed(glyphs):

@@ -11,8 +11,9 @@ struct Ray {
 };
 
 // world_from_screen is (4, 4) row-major.  The same operations in the same order as the numba helper,
-// so rays (and hence Embree's ids) are bit for bit those of the kernels still in numba.
-inline Ray screen_ray(double x, double y, const double* world_from_screen, double z_far) {
+// so rays (and hence Embree's ids) are bit for bit those the numba kernels cast; always inlined, so the
+// batch loops of raycast/simd/ vectorise it for their clone's instruction set.
+[[gnu::always_inline]] inline Ray screen_ray(double x, double y, const double* world_from_screen, double z_far) {
   const double* m = world_from_screen;
   const double w0 = m[12] * x + m[13] * y + m[15];
   const double w1 = w0 + m[14] * z_far;

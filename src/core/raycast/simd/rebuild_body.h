@@ -3,7 +3,8 @@
 // lanes at once (branch-free, so it vectorises; each lane's operations and their order are the scalar
 // ones), the few lanes whose weights sum past 1 are scaled in a pass of their own, and the rows are
 // written lane by lane.  Included by reference.cpp and batch_clones.cpp only: each compiles it its own
-// way, so it has internal linkage and is inlined into the function that instantiates it.
+// way, so it has internal linkage, and its lane loops (refine, place) are always inlined into the function
+// that instantiates it; the lane-by-lane gathers and writes may stay calls.
 #pragma once
 
 #include <algorithm>
@@ -13,7 +14,6 @@
 
 namespace castline::raycast::simd {
 namespace {
-
 
 // Python's max(x, 0.0), as the numba kernel computed it: x unless 0 is greater (NaN stays NaN).
 [[gnu::always_inline]] inline double at_least_zero(double x) { return 0.0 > x ? 0.0 : x; }
@@ -106,7 +106,7 @@ inline bool before_far_plane(double zs, const DepthTest& depth) {
 }
 
 inline void write_hit(int64_t s, const embree::FirstHit& hit, const Rebuilt& q, int64_t l, const DepthTest& depth,
-               const HitRows& rows) {
+                      const HitRows& rows) {
   rows.object_id[s] = hit.geom_id;
   rows.prim_id[s] = hit.prim_id;
   rows.bary[3 * s] = q.b0[l], rows.bary[3 * s + 1] = q.b1[l], rows.bary[3 * s + 2] = q.b2[l];
