@@ -42,8 +42,9 @@ def _parser(command=None):
     parser.add_argument("--version", action=_Version, nargs=0, help="print castline's version and exit")
     sub = parser.add_subparsers(dest="command")
     for name, (help_text, add_arguments) in COMMANDS.items():
-        subparser = sub.add_parser(name, help=help_text)
-        if add_arguments is not None and (command not in COMMANDS or name == command):
+        built = command not in COMMANDS or name == command  # the others parse nothing: named, without -h
+        subparser = sub.add_parser(name, help=help_text, add_help=built)
+        if add_arguments is not None and built:
             add_arguments(subparser)
     return parser
 
