@@ -81,6 +81,20 @@ def options(parser, command):
     return [(tuple(a.option_strings), a.dest, a.default, a.choices, a.nargs) for a in sub.choices[command]._actions]
 
 
+@pytest.mark.parametrize("columns", ["57", "133", "", "x"])
+def test_01c_help_is_argparses_own_at_the_terminals_width(monkeypatch, columns):
+    import argparse
+    import shutil
+
+    monkeypatch.setenv("COLUMNS", columns)
+    ours = [cli._parser().format_help(), cli._parser("render")._subparsers._group_actions[0].choices["render"]
+            .format_help()]
+    monkeypatch.setattr(cli, "_HelpFormatter", argparse.HelpFormatter)  # argparse's, through shutil
+    theirs = [cli._parser().format_help(), cli._parser("render")._subparsers._group_actions[0].choices["render"]
+              .format_help()]
+    assert ours == theirs and cli._terminal_columns() == shutil.get_terminal_size().columns
+
+
 def test_01b_a_command_parsed_alone_has_every_option_it_has_among_all():
     whole = cli._parser()
     for command in cli.COMMANDS:

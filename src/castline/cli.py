@@ -31,6 +31,30 @@ class _Version(argparse.Action):
         parser.exit()
 
 
+class _HelpFormatter(argparse.HelpFormatter):
+    """argparse's formatter, at the width it takes from ``shutil.get_terminal_size`` (:func:`_terminal_columns`
+    less its margin of 2): argparse makes one for every argument it checks, and importing shutil (with its
+    archive modules) for them took 3 ms of every start."""
+
+    def __init__(self, prog):
+        super().__init__(prog, width=_terminal_columns() - 2)
+
+
+def _terminal_columns():
+    """The terminal's columns as ``shutil.get_terminal_size`` finds them: ``COLUMNS``, else stdout's terminal,
+    else 80."""
+    try:
+        columns = int(os.environ.get("COLUMNS", 0))
+    except ValueError:
+        columns = 0
+    if columns <= 0:
+        try:
+            columns = os.get_terminal_size(sys.__stdout__.fileno()).columns
+        except (AttributeError, ValueError, OSError):
+            columns = 0
+    return columns or 80
+
+
 def _parser(command=None):
     """castline's argument parser; with ``command`` (one of :data:`COMMANDS`), only that subcommand's arguments.
 
@@ -38,12 +62,13 @@ def _parser(command=None):
     building every one's arguments took 6 ms of each start: a command line
     whose first word names a command needs only that one's.
     """
-    parser = argparse.ArgumentParser(prog="castline", description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog="castline", description=__doc__.splitlines()[0],
+                                     formatter_class=_HelpFormatter)
     parser.add_argument("--version", action=_Version, nargs=0, help="print castline's version and exit")
     sub = parser.add_subparsers(dest="command")
     for name, (help_text, add_arguments) in COMMANDS.items():
         built = command not in COMMANDS or name == command  # the others parse nothing: named, without -h
-        subparser = sub.add_parser(name, help=help_text, add_help=built)
+        subparser = sub.add_parser(name, help=help_text, add_help=built, formatter_class=_HelpFormatter)
         if add_arguments is not None and built:
             add_arguments(subparser)
     return parser
