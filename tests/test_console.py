@@ -63,4 +63,10 @@ def test_04_output_that_cannot_be_written_is_an_error_and_a_gone_reader_is_141(w
     finally:
         os.close(write)
     assert run.returncode == 141 and run.stderr == ""
+    with open("/dev/full", "w") as full:  # and a command that ends normally: its interpreter's exit tries no more
+        run = command("scenes", cwd=tmp_path, stdout=full)
+        other = command("stress", "--list", cwd=tmp_path, stdout=full)
+    for done in (run, other):  # one line, whether the write failed in the command or in the last flush
+        assert done.returncode == 2 and done.stderr.count("\n") == 1, done.stderr
+        assert done.stderr.startswith("castline: error: ") and "No space left" in done.stderr
 

@@ -780,30 +780,32 @@ QUICK_EXIT = ("render", "plan", "scenes")
 def console():
     """The ``castline`` command: :func:`main`, its status the exit status.
 
-    After a command of :data:`QUICK_EXIT`, whose every file castline itself
-    has written and closed, the process ends once its output is flushed,
-    without the interpreter's teardown (``os._exit``): freeing every module
-    and array, which the system frees anyway, took 19 ms of a warm
-    ``castline render``.  Other commands end normally, so the exit handlers of
-    Dask, Chromium's driver and Mitsuba run.
+    Its output is flushed first (:func:`_flushed`).  After a command of
+    :data:`QUICK_EXIT`, whose every file castline itself has written and
+    closed, the process then ends without the interpreter's teardown
+    (``os._exit``): freeing every module and array, which the system frees
+    anyway, took 19 ms of a warm ``castline render``.  Other commands end
+    normally, so the exit handlers of Dask, Chromium's driver and Mitsuba run.
     """
     argv = _command_line(sys.argv[1:])
-    status = main(argv)
+    status = _flushed(main(argv))
     if argv[0] not in QUICK_EXIT:
         return status
-    os._exit(_flushed(status))
+    os._exit(status)
 
 
 def _flushed(status):
     """``status`` once stdout and stderr are flushed: 141 where the reader went away (``castline plan | head``,
-    as :func:`main` answers it), 2 with one line where the output could not be written (a full disk)."""
+    as :func:`main` answers it), 2 with one line where the output could not be written (a full disk).  What
+    could not be written is dropped (stdout then goes to the null device), so the interpreter's exit does not
+    try again."""
     try:
         sys.stdout.flush()
-    except BrokenPipeError:
-        return 141
     except OSError as error:
-        print(f"castline: error: cannot write the standard output: {_one_line(error)}", file=sys.stderr)
-        status = 2
+        if not isinstance(error, BrokenPipeError):
+            print(f"castline: error: cannot write the standard output: {_one_line(error)}", file=sys.stderr)
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        status = 141 if isinstance(error, BrokenPipeError) else 2
     with contextlib.suppress(OSError):
         sys.stderr.flush()
     return status
