@@ -19,7 +19,7 @@ import hashlib
 import sys
 from pathlib import Path
 
-from castline.cache_files import ARRAYS_SUFFIX, ENTRY_FORMAT, read_arrays_entry, write_arrays_entry
+from castline.cache_files import ARRAYS_SUFFIX, ENTRY_FORMAT, cached_arrays
 from castline.user_cache import cache_dir
 
 FORMAT = ENTRY_FORMAT  # bump (at least to it) when the stored arrays change meaning
@@ -82,13 +82,12 @@ def _digest(key):
 
 
 def _cached(path, build):
-    """The four arrays stored at ``path``, or built by ``build()`` and stored there."""
-    stored = read_arrays_entry(path)
-    if stored is not None:
-        return tuple(stored.get(key) for key in FIELDS)
-    arrays = _arrays(build())
-    write_arrays_entry(path, {key: value for key, value in zip(FIELDS, arrays) if value is not None})
-    return arrays
+    """The four arrays stored at ``path``, or built by ``build()`` and stored there (None where a mesh has none)."""
+    def built():
+        return {key: value for key, value in zip(FIELDS, _arrays(build())) if value is not None}
+
+    stored = cached_arrays(path, built)
+    return tuple(stored.get(key) for key in FIELDS)
 
 
 def _arrays(mesh):
