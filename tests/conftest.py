@@ -55,6 +55,20 @@ def smooth_sky(directions):
     return 0.5 + 0.3 * d + 0.1 * d[..., [1, 2, 0]] ** 2
 
 
+FLAT_BOX = """
+[[lights]]
+type = "directional"
+direction = [0, 0, -1]
+color = [1, 1, 1]
+[materials.m]
+shading = "flat"
+[[objects]]
+primitive = "box"
+material = "m"
+"""
+"""A scene's body after camera_toml(): one flat-shaded box in one light."""
+
+
 ALL_CLONES = ["reference", "sse2", "avx2", "avx512f"]
 """Every instruction-set clone of the core's vectorised kernels (src/core/clone_choice.h), narrowest first."""
 
@@ -79,3 +93,27 @@ def clone_switch(selected, select):
         select(before)
 
     return use_clone
+
+
+def assert_clone_choice(family, variable, selected):
+    """A clone family's choice (src/core/clone_choice.h): a clone this CPU does not run is refused in one line,
+    from the call and from ``variable``, which fails the import naming itself; ``variable`` naming
+    "reference" starts the family there.  ``selected``: the name of ``_core``'s function naming the clone in use
+    ("raster_clone"); its setter is ``set_`` and that name."""
+    import os
+    import subprocess
+    import sys
+
+    from castline import _core
+
+    with pytest.raises(ValueError, match=f"{family} clone 'avx9': not one this CPU runs"):
+        getattr(_core, f"set_{selected}")("avx9")
+    env = dict(os.environ, **{variable: "avx9"})
+    done = subprocess.run([sys.executable, "-c", "import castline._core"], env=env, capture_output=True, text=True)
+    assert done.returncode != 0
+    assert f"{variable}: {family} clone 'avx9'" in done.stderr.strip().splitlines()[-1]
+    env[variable] = "reference"
+    done = subprocess.run([sys.executable, "-c", f"import castline._core as c; print(c.{selected}())"], env=env,
+                          capture_output=True, text=True)
+    assert done.stdout.strip() == "reference"
+

@@ -18,22 +18,10 @@ from pathlib import Path
 import pytest
 
 from castline import cli, load_scene, shipped_scenes
-from conftest import camera_toml
+from conftest import FLAT_BOX, camera_toml
 
 ROOT = Path(__file__).resolve().parents[1]
 SMALL = ("--width", "32", "--height", "24", "--no-progress")
-
-SCENE = """
-[[lights]]
-type = "directional"
-direction = [0, 0, -1]
-color = [1, 1, 1]
-[materials.m]
-shading = "flat"
-[[objects]]
-primitive = "box"
-material = "m"
-"""
 
 
 def test_01_shipped_scenes_are_the_repository_scenes():
@@ -66,7 +54,7 @@ def test_03_a_shipped_scene_is_named_without_a_path(tmp_path, capsys, monkeypatc
 @pytest.mark.parametrize("name", ["mirror-sphere", "mirror-sphere.toml"])
 def test_04_a_path_wins_over_a_shipped_scene(tmp_path, capsys, monkeypatch, name):
     monkeypatch.chdir(tmp_path)
-    (tmp_path / name).write_text(camera_toml() + SCENE)
+    (tmp_path / name).write_text(camera_toml() + FLAT_BOX)
     assert cli.main(["plan", name]) == 0
     assert capsys.readouterr().out.startswith(f"scene: {name} ")
 

@@ -4,19 +4,7 @@ import os
 import subprocess
 import sys
 
-from conftest import camera_toml
-
-SCENE = """
-[[lights]]
-type = "directional"
-direction = [0, 0, -1]
-color = [1, 1, 1]
-[materials.m]
-shading = "flat"
-[[objects]]
-primitive = "box"
-material = "m"
-"""
+from conftest import FLAT_BOX, camera_toml
 
 
 def command(*args, cwd, stdout=subprocess.PIPE):
@@ -29,7 +17,7 @@ def command(*args, cwd, stdout=subprocess.PIPE):
 
 
 def test_01_a_piped_render_prints_every_line_and_writes_every_file(write_scene, tmp_path):
-    scene = write_scene(camera_toml(width=32, height=24) + SCENE)
+    scene = write_scene(camera_toml(width=32, height=24) + FLAT_BOX)
     run = command("render", scene, "--pipeline", "both", "--no-progress", cwd=tmp_path)
     lines = run.stdout.splitlines()
     assert run.returncode == 0 and run.stderr == "", run.stderr
@@ -51,7 +39,7 @@ def test_03_other_commands_end_normally_with_their_status(tmp_path):
 
 
 def test_04_output_that_cannot_be_written_is_an_error_and_a_gone_reader_is_141(write_scene, tmp_path):
-    scene = write_scene(camera_toml(width=32, height=24) + SCENE)
+    scene = write_scene(camera_toml(width=32, height=24) + FLAT_BOX)
     with open("/dev/full", "w") as full:  # every write fails: no space left
         run = command("plan", scene, cwd=tmp_path, stdout=full)
     assert run.returncode == 2

@@ -34,7 +34,7 @@ from castline.raster.pipeline import surface_samples
 from castline.raster.traverse import TILE, tile_bins, traverse
 from castline.render import Prepared
 from castline.sampling import make_pattern, offsets_at
-from conftest import ALL_CLONES, camera_toml, clone_params, clone_switch
+from conftest import ALL_CLONES, assert_clone_choice, camera_toml, clone_params, clone_switch
 from test_core_raster import OBJECTS
 
 SUPPORTED = _core.raster_clones()
@@ -259,19 +259,11 @@ def test_03_the_bins_on_one_and_two_threads_are_one_pass_in_submission_order(tmp
 
 
 def test_04_a_clone_the_cpu_does_not_run_is_refused_in_one_line():
-    with pytest.raises(ValueError, match="raster clone 'avx9': not one this CPU runs"):
-        _core.set_raster_clone("avx9")
-    env = dict(os.environ, CASTLINE_RASTER_CLONE="avx9")
-    done = subprocess.run([sys.executable, "-c", "import castline._core"], env=env, capture_output=True, text=True)
-    assert done.returncode != 0
-    assert "CASTLINE_RASTER_CLONE: raster clone 'avx9'" in done.stderr.strip().splitlines()[-1]
-    env["CASTLINE_RASTER_CLONE"] = "reference"
-    done = subprocess.run([sys.executable, "-c", "import castline._core as c; print(c.raster_clone())"], env=env,
-                          capture_output=True, text=True)
-    assert done.stdout.strip() == "reference"
+    assert_clone_choice("raster", "CASTLINE_RASTER_CLONE", "raster_clone")
     assert SUPPORTED[:2] == ["reference", "sse2"] and set(SUPPORTED) <= set(ALL_CLONES)
     # unset, every family starts on the widest clone this CPU runs
-    del env["CASTLINE_RASTER_CLONE"]
+    env = dict(os.environ)
+    env.pop("CASTLINE_RASTER_CLONE", None)
     env.pop("CASTLINE_SHADING_CLONE", None)
     env.pop("CASTLINE_RAYCAST_CLONE", None)
     script = "import castline._core as c; print(c.raster_clone(), c.shading_clone(), c.raycast_clone())"

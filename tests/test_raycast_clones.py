@@ -13,12 +13,11 @@ import os
 import subprocess
 import sys
 
-import numpy as np
 import pytest
 
 from castline import _core, load_scene
 from castline.render import Prepared, render, visibility
-from conftest import ALL_CLONES, camera_toml, clone_params, clone_switch
+from conftest import ALL_CLONES, assert_clone_choice, camera_toml, clone_params, clone_switch
 
 SUPPORTED = _core.raycast_clones()
 use_clone = clone_switch(_core.raycast_clone, _core.set_raycast_clone)
@@ -76,17 +75,9 @@ def test_01_every_clone_traces_and_shades_the_references_bits(oblique_scene, clo
 
 
 def test_02_a_clone_the_cpu_does_not_run_is_refused_in_one_line():
-    with pytest.raises(ValueError, match="raycast clone 'avx9': not one this CPU runs"):
-        _core.set_raycast_clone("avx9")
-    env = dict(os.environ, CASTLINE_RAYCAST_CLONE="avx9")
-    done = subprocess.run([sys.executable, "-c", "import castline._core"], env=env, capture_output=True, text=True)
-    assert done.returncode != 0
-    assert "CASTLINE_RAYCAST_CLONE: raycast clone 'avx9'" in done.stderr.strip().splitlines()[-1]
-    env["CASTLINE_RAYCAST_CLONE"] = "reference"
-    done = subprocess.run([sys.executable, "-c", "import castline._core as c; print(c.raycast_clone())"], env=env,
-                          capture_output=True, text=True)
-    assert done.stdout.strip() == "reference"
-    del env["CASTLINE_RAYCAST_CLONE"]  # unset: the widest clone this CPU runs
+    assert_clone_choice("raycast", "CASTLINE_RAYCAST_CLONE", "raycast_clone")
+    env = dict(os.environ)
+    env.pop("CASTLINE_RAYCAST_CLONE", None)  # unset: the widest clone this CPU runs
     done = subprocess.run([sys.executable, "-c", "import castline._core as c; print(c.raycast_clone())"], env=env,
                           capture_output=True, text=True)
     assert done.stdout.strip() == SUPPORTED[-1] and SUPPORTED[:2] == ["reference", "sse2"]

@@ -25,17 +25,13 @@ clone this CPU lacks is skipped with its reason.
 * test_04: the benchmark's batch (``_core.phong_batch``) of each model's lanes.
 """
 
-import os
-import subprocess
-import sys
-
 import numpy as np
 import pytest
 
 from castline import _core
 from castline.shading.disney import VARIANTS
 from castline.shading.models import BLINN_PHONG, CLASSIC, DISNEY, GGX, LAMBERT, PHONG
-from conftest import ALL_CLONES, clone_params, clone_switch
+from conftest import ALL_CLONES, assert_clone_choice, clone_params, clone_switch
 
 SUPPORTED = _core.shading_clones()
 N_FACES = 160  # edge_case_scene's
@@ -277,12 +273,7 @@ def test_02_the_phong_golden_cases_render_bit_for_bit_under_every_clone(clone, u
 
 
 def test_03_a_clone_the_cpu_does_not_run_is_refused_in_one_line():
-    with pytest.raises(ValueError, match="shading clone 'avx9': not one this CPU runs"):
-        _core.set_shading_clone("avx9")
-    env = dict(os.environ, CASTLINE_SHADING_CLONE="avx9")
-    done = subprocess.run([sys.executable, "-c", "import castline._core"], env=env, capture_output=True, text=True)
-    assert done.returncode != 0
-    assert "CASTLINE_SHADING_CLONE: shading clone 'avx9'" in done.stderr.strip().splitlines()[-1]
+    assert_clone_choice("shading", "CASTLINE_SHADING_CLONE", "shading_clone")
     assert SUPPORTED[:2] == ["reference", "sse2"] and set(SUPPORTED) <= set(ALL_CLONES)
 
 
