@@ -8,7 +8,8 @@ OpenImageIO once -- its bitmap cut from a ``render_text`` of it alone, its
 metrics from ``text_size`` -- and the printable ASCII characters are kept in the
 user cache (``openimageio/`` under :func:`castline.user_cache.cache_dir`, keyed
 by OpenImageIO's version, the variables that point it at other fonts and the
-font size); any other character is taken when it first appears, for the process.  Text is then set as ``render_text`` sets it
+font size); any other character is taken when it first appears, for the
+process.  Text is then set as ``render_text`` sets it
 (OpenImageIO's ``imagebufalgo_draw.cpp``): the pen starts at the origin on the
 baseline and moves right by each glyph's advance, a newline takes it back to
 the start and one font size down, and each glyph's bitmap box is written over
@@ -127,15 +128,23 @@ def glyph_of(character, size):
     return glyphs[character]
 
 
-@functools.cache
-def _cached_glyphs(size):
-    """The printable ASCII glyphs at ``size``, from the user cache or rendered and stored (a dict to add to)."""
+def from_openimageio(kind, key, build):
+    """Named arrays taken from OpenImageIO, kept in the user cache (``openimageio/``) under ``kind``, the
+    cache's entry format, OpenImageIO's version and ``key``; on a miss ``build()``'s, stored there."""
     from castline.cache_files import ARRAYS_SUFFIX, ENTRY_FORMAT, cached_arrays
     from castline.user_cache import cache_dir
 
-    name = f"glyphs-{ENTRY_FORMAT}.{FORMAT}-{_oiio().VERSION_STRING}-{_font_search()}-{size}px{ARRAYS_SUFFIX}"
-    return _unpacked(cached_arrays(cache_dir() / "openimageio" / name,
-                                   lambda: _packed({character: _rendered(character, size) for character in PRINTABLE})))
+    name = f"{kind}-{ENTRY_FORMAT}-{_oiio().VERSION_STRING}-{key}{ARRAYS_SUFFIX}"
+    return cached_arrays(cache_dir() / "openimageio" / name, build)
+
+
+@functools.cache
+def _cached_glyphs(size):
+    """The printable ASCII glyphs at ``size``, from the user cache or rendered and stored (a dict to add to)."""
+    def rendered():
+        return _packed({character: _rendered(character, size) for character in PRINTABLE})
+
+    return _unpacked(from_openimageio("glyphs", f"{FORMAT}-{_font_search()}-{size}px", rendered))
 
 
 def _font_search():
@@ -180,20 +189,26 @@ def _unpacked(arrays):
 
 
 def _rendered(character, size):
-    """``character``'s :class:`Glyph` taken from OpenImageIO: metrics from ``text_size``, bitmap from ``render_text``."""
+    """``character``'s :class:`Glyph` taken from OpenImageIO: metrics from ``text_size``, bitmap from
+    ``render_text``."""
     oiio = _oiio()
     box = oiio.ImageBufAlgo.text_size(character, size)
     if box.xbegin > box.xend:  # FreeType could not load it: text_size leaves its empty box
         return None
     left, top = box.xbegin, -box.ybegin
     width, rows = box.xend - box.xbegin - 1, box.yend - box.ybegin - 1
-    advance = (oiio.ImageBufAlgo.text_size(character + _TRAILER, size).xend
-               - oiio.ImageBufAlgo.text_size(_TRAILER, size).xend)
+    advance = oiio.ImageBufAlgo.text_size(character + _TRAILER, size).xend - _trailer_end(size)
     # the glyph alone, its bitmap's first pixel at (1, 1): what render_text writes there is the bitmap
     canvas = oiio.ImageBuf(oiio.ImageSpec(width + 2, rows + 2, 1, oiio.FLOAT))
     oiio.ImageBufAlgo.render_text(canvas, 1 - left, 1 + top, character, size, "", (1.0,), "left", "baseline")
     pixels = canvas.get_pixels(oiio.FLOAT)[..., 0]
     return Glyph(left, top, advance, np.ascontiguousarray(pixels[1:rows + 1, 1:width + 1], np.float32))
+
+
+@functools.cache
+def _trailer_end(size):
+    """Where the trailer alone ends (``text_size``'s xend): measured once per size, not once per character."""
+    return _oiio().ImageBufAlgo.text_size(_TRAILER, size).xend
 
 
 def _oiio():

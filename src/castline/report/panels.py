@@ -163,16 +163,12 @@ def _magma_table():
     """
     import OpenImageIO as oiio
 
-    from castline.cache_files import ARRAYS_SUFFIX, ENTRY_FORMAT, cached_arrays
-    from castline.user_cache import cache_dir
-
     def sampled():
         ramp = oiio.ImageBuf(np.linspace(0.0, 1.0, MAGMA_ENTRIES, dtype=np.float32).reshape(1, -1, 1))
         linear = oiio.ImageBufAlgo.color_map(ramp, 0, "magma").get_pixels(oiio.FLOAT)[0, :, :3]
         return {"table": srgb_encode(linear).astype(np.float32)}
 
-    name = f"magma-{ENTRY_FORMAT}-{oiio.VERSION_STRING}-{MAGMA_ENTRIES}{ARRAYS_SUFFIX}"
-    return cached_arrays(cache_dir() / "openimageio" / name, sampled)["table"]
+    return lettering.from_openimageio("magma", MAGMA_ENTRIES, sampled)["table"]
 
 
 def write_sheet(path, rows, *, title):
